@@ -1,0 +1,190 @@
+//! Exact rationals at the edges: parsing the case-file number forms, writing lowest-terms strings,
+//! and the one place where an exact value becomes an `f64`.
+//!
+//! Exact: everything here except [`rational_to_f64`], which rounds to nearest, ties to even
+//! (IEEE 754 `roundTiesToEven`), subnormals included. `rug::Rational::to_f64` truncates and must
+//! not be used for outputs.
+
+use rug::float::Round;
+use rug::{Float, Integer, Rational};
+use std::cmp::Ordering;
+
+/// Why a number in an input file could not be read.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum NumberError {
+    /// A JSON number whose nearest f64 is infinite (e.g. `1e400`).
+    NotFinite(String),
+    /// A string that is not `"p"` or `"p/q"` with decimal digits.
+    BadRationalString(String),
+    /// A `"p/0"` string.
+    ZeroDenominator(String),
+    /// Neither a JSON number nor a string.
+    WrongType,
+}
+
+impl std::fmt::Display for NumberError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NumberError::NotFinite(s) => write!(f, "number {s} is not a finite f64"),
+            NumberError::BadRationalString(s) => {
+                write!(f, "string {s:?} is not an exact rational \"p\" or \"p/q\"")
+            }
+            NumberError::ZeroDenominator(s) => write!(f, "rational {s:?} has a zero denominator"),
+            NumberError::WrongType => write!(f, "expected a number or a \"p/q\" string"),
+        }
+    }
+}
+
+impl std::error::Error for NumberError {}
+
+/// Parses a JSON number's decimal text as the nearest f64 (Rust's `str::parse::<f64>` is correctly
+/// rounded), then returns that binary value exactly.
+pub fn parse_json_number(text: &str) -> Result<Rational, NumberError> {
+    let x: f64 = text
+        .parse()
+        .map_err(|_| NumberError::BadRationalString(text.to_string()))?;
+    if !x.is_finite() {
+        return Err(NumberError::NotFinite(text.to_string()));
+    }
+    Ok(Rational::from_f64(x).expect("finite f64 converts exactly"))
+}
+
+/// Parses `"p"` or `"p/q"`: optional `-`, decimal digits, `q > 0`. No spaces, no `+`, no decimals.
+pub fn parse_rational_string(s: &str) -> Result<Rational, NumberError> {
+    let bad = || NumberError::BadRationalString(s.to_string());
+    let digits = |t: &str| !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit());
+    let (num, den) = match s.split_once('/') {
+        Some((n, d)) => (n, Some(d)),
+        None => (s, None),
+    };
+    let unsigned = num.strip_prefix('-').unwrap_or(num);
+    if !digits(unsigned) || den.is_some_and(|d| !digits(d)) {
+        return Err(bad());
+    }
+    let n: Integer = num.parse().map_err(|_| bad())?;
+    let d: Integer = match den {
+        Some(d) => d.parse().map_err(|_| bad())?,
+        None => Integer::from(1),
+    };
+    if d == 0 {
+        return Err(NumberError::ZeroDenominator(s.to_string()));
+    }
+    Ok(Rational::from((n, d)))
+}
+
+/// The canonical output form `"p/q"`: lowest terms, sign on the numerator, `q` always written.
+pub fn rational_string(q: &Rational) -> String {
+    format!("{}/{}", q.numer(), q.denom())
+}
+
+/// The f64 nearest to `q`, ties to even, with IEEE subnormals and overflow to infinity.
+///
+/// MPFR rounds once to 53 bits with an unbounded exponent; `subnormalize_ieee_round` then redoes
+/// the rounding in the subnormal range using the first rounding's direction, so there is no
+/// double-rounding error. Zero is +0.0.
+pub fn rational_to_f64(q: &Rational) -> f64 {
+    if q.is_zero() {
+        return 0.0;
+    }
+    let (mut f, dir) = Float::with_val_round(53, q, Round::Nearest);
+    f.subnormalize_ieee_round(dir, Round::Nearest);
+    f.to_f64()
+}
+
+/// Exact value of a finite f64.
+pub fn f64_to_rational(x: f64) -> Option<Rational> {
+    Rational::from_f64(x)
+}
+
+/// Compares the exact values `a` and `b` (for sorting).
+pub fn cmp_rational(a: &Rational, b: &Rational) -> Ordering {
+    a.cmp(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Independent check of round-to-nearest-even: the result is an f64 `f` with no f64 strictly
+    /// closer to `q`, and on a tie its significand is even.
+    fn check_rne(q: &Rational) {
+        let f = rational_to_f64(q);
+        assert!(f.is_finite());
+        let fr = Rational::from_f64(f).unwrap();
+        let err = Rational::from(&fr - q).abs();
+        for nb in [f.next_up(), f.next_down()] {
+            if !nb.is_finite() {
+                continue;
+            }
+            let e2 = Rational::from(&Rational::from_f64(nb).unwrap() - q).abs();
+            assert!(err <= e2, "{q} -> {f} but {nb} is closer");
+            if err == e2 {
+                assert_eq!(f.to_bits() & 1, 0, "tie at {q} not to even");
+            }
+        }
+    }
+
+    #[test]
+    fn parse_forms() {
+        assert_eq!(parse_rational_string("-3/6").unwrap(), Rational::from((-1, 2)));
+        assert_eq!(parse_rational_string("7").unwrap(), Rational::from(7));
+        for bad in ["", "-", "1/", "/2", "+1", "1.5", "1/-2", " 1", "1/2/3", "0x1"] {
+            assert!(parse_rational_string(bad).is_err(), "{bad:?}");
+        }
+        assert_eq!(
+            parse_rational_string("1/0"),
+            Err(NumberError::ZeroDenominator("1/0".into()))
+        );
+        assert_eq!(
+            parse_json_number("0.1").unwrap(),
+            Rational::from((3602879701896397u64, 36028797018963968u64))
+        );
+        assert!(matches!(
+            parse_json_number("1e400"),
+            Err(NumberError::NotFinite(_))
+        ));
+    }
+
+    #[test]
+    fn output_string_form() {
+        assert_eq!(rational_string(&Rational::from(3)), "3/1");
+        assert_eq!(rational_string(&Rational::from(0)), "0/1");
+        assert_eq!(rational_string(&Rational::from((4, -6))), "-2/3");
+    }
+
+    #[test]
+    fn rounding_is_nearest_even() {
+        // 1/3 truncates and rounds differently.
+        let third = Rational::from((1, 3));
+        check_rne(&third);
+        // Exact tie between 1 and 1 + 2^-52: rounds to the even one (1.0).
+        let tie = Rational::from(1) + Rational::from((1, 1u64 << 53));
+        assert_eq!(rational_to_f64(&tie), 1.0);
+        let tie_up = Rational::from(1) + Rational::from((3, 1u64 << 53));
+        assert_eq!(rational_to_f64(&tie_up), 1.0 + 2.0 * f64::EPSILON);
+        // Subnormal range: 3/2 of the smallest subnormal is a tie between 1 and 2 ulps -> 2.
+        let tiny = Rational::from_f64(f64::from_bits(1)).unwrap();
+        assert_eq!(rational_to_f64(&(tiny.clone() * Rational::from((3, 2)))), f64::from_bits(2));
+        assert_eq!(rational_to_f64(&(tiny * Rational::from((5, 4)))), f64::from_bits(1));
+        // Truncation differs from rounding here:
+        let q = Rational::from((2, 3));
+        assert_ne!(q.to_f64(), rational_to_f64(&q));
+        // A pseudo-random sweep (fixed LCG: portable).
+        let mut s: u64 = 0x9E3779B97F4A7C15;
+        for _ in 0..2000 {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let n = (s >> 11) as i64 - (1 << 52);
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let d = (s >> 40) | 1;
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let shift = (s >> 58) as i32 * 20 - 600;
+            let mut q = Rational::from((n, d));
+            if shift >= 0 {
+                q <<= shift as u32;
+            } else {
+                q >>= (-shift) as u32;
+            }
+            check_rne(&q);
+        }
+    }
+}

@@ -1,0 +1,231 @@
+//! Reading case files (`polyoracle-cases/1`, see `golden/README.md`).
+//!
+//! Every problem is reported as an [`InputError`] naming the case and the field; nothing panics.
+
+use crate::exact::num::{NumberError, parse_json_number, parse_rational_string};
+use rug::Rational;
+use serde_json::Value;
+use std::collections::HashSet;
+
+/// The format tag of a case file.
+pub const CASES_FORMAT: &str = "polyoracle-cases/1";
+
+/// An operation and its inputs.
+#[derive(Clone, Debug)]
+pub enum Op {
+    /// Convex hull of points.
+    Hull {
+        /// The points (any number, duplicates allowed).
+        points: Vec<[Rational; 3]>,
+    },
+    /// Intersection of half-spaces `a x + b y + c z + d <= 0`.
+    Halfspaces {
+        /// The planes `[a, b, c, d]`.
+        planes: Vec<[Rational; 4]>,
+    },
+    /// Mass properties of the hull of vertices.
+    Mass {
+        /// The vertices (their hull is measured).
+        vertices: Vec<[Rational; 3]>,
+    },
+    /// The hull of vertices cut by a plane.
+    Clip {
+        /// The vertices (their hull is cut).
+        vertices: Vec<[Rational; 3]>,
+        /// The cutting plane `[a, b, c, d]`, non-zero normal.
+        plane: [Rational; 4],
+    },
+}
+
+impl Op {
+    /// The op's name in the file format.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Op::Hull { .. } => "hull",
+            Op::Halfspaces { .. } => "halfspaces",
+            Op::Mass { .. } => "mass",
+            Op::Clip { .. } => "clip",
+        }
+    }
+}
+
+/// One case of a case file.
+#[derive(Clone, Debug)]
+pub struct Case {
+    /// The case's id (unique in its file).
+    pub id: String,
+    /// What to compute.
+    pub op: Op,
+}
+
+/// A problem in an input file: which case, which field, what is wrong.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct InputError {
+    /// The case id (or its position, `#3`, when the id itself is unusable); `None` at file level.
+    pub case: Option<String>,
+    /// The field path, e.g. `points[3][1]`.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.case {
+            Some(c) => write!(f, "case {c}: field {}: {}", self.field, self.message),
+            None => write!(f, "field {}: {}", self.field, self.message),
+        }
+    }
+}
+
+impl std::error::Error for InputError {}
+
+struct Ctx<'a> {
+    case: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, field: &str, message: impl Into<String>) -> InputError {
+        InputError { case: Some(self.case.to_string()), field: field.to_string(), message: message.into() }
+    }
+
+    fn number(&self, v: &Value, field: &str) -> Result<Rational, InputError> {
+        let r = match v {
+            Value::Number(n) => parse_json_number(&n.to_string()),
+            Value::String(s) => parse_rational_string(s),
+            _ => Err(NumberError::WrongType),
+        };
+        r.map_err(|e| self.err(field, e.to_string()))
+    }
+
+    fn tuple<const N: usize>(&self, v: &Value, field: &str) -> Result<[Rational; N], InputError> {
+        let a = v
+            .as_array()
+            .ok_or_else(|| self.err(field, format!("expected an array of {N} numbers")))?;
+        if a.len() != N {
+            return Err(self.err(field, format!("expected {N} numbers, found {}", a.len())));
+        }
+        let mut out: [Rational; N] = std::array::from_fn(|_| Rational::new());
+        for (i, x) in a.iter().enumerate() {
+            out[i] = self.number(x, &format!("{field}[{i}]"))?;
+        }
+        Ok(out)
+    }
+
+    fn list<const N: usize>(&self, obj: &Value, key: &str) -> Result<Vec<[Rational; N]>, InputError> {
+        let v = obj.get(key).ok_or_else(|| self.err(key, "missing"))?;
+        let a = v.as_array().ok_or_else(|| self.err(key, "expected an array"))?;
+        a.iter().enumerate().map(|(i, x)| self.tuple::<N>(x, &format!("{key}[{i}]"))).collect()
+    }
+
+    fn single<const N: usize>(&self, obj: &Value, key: &str) -> Result<[Rational; N], InputError> {
+        let v = obj.get(key).ok_or_else(|| self.err(key, "missing"))?;
+        self.tuple::<N>(v, key)
+    }
+}
+
+/// Parses a whole case file. The first problem found is returned.
+pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
+    let file_err = |field: &str, message: String| InputError { case: None, field: field.into(), message };
+    let root: Value = serde_json::from_str(text).map_err(|e| file_err("(file)", format!("malformed JSON: {e}")))?;
+    match root.get("format").and_then(Value::as_str) {
+        Some(CASES_FORMAT) => {}
+        Some(other) => return Err(file_err("format", format!("expected \"{CASES_FORMAT}\", found \"{other}\""))),
+        None => return Err(file_err("format", format!("missing; expected \"{CASES_FORMAT}\""))),
+    }
+    let cases = root
+        .get("cases")
+        .and_then(Value::as_array)
+        .ok_or_else(|| file_err("cases", "missing or not an array".into()))?;
+    let mut seen = HashSet::new();
+    let mut out = Vec::with_capacity(cases.len());
+    for (i, c) in cases.iter().enumerate() {
+        let pos = format!("#{i}");
+        if !c.is_object() {
+            return Err(InputError { case: Some(pos), field: "(case)".into(), message: "expected an object".into() });
+        }
+        let id = match c.get("id") {
+            Some(Value::String(s)) if !s.is_empty() => s.clone(),
+            Some(_) => {
+                return Err(InputError { case: Some(pos), field: "id".into(), message: "expected a non-empty string".into() });
+            }
+            None => return Err(InputError { case: Some(pos), field: "id".into(), message: "missing".into() }),
+        };
+        let ctx = Ctx { case: &id };
+        if !seen.insert(id.clone()) {
+            return Err(ctx.err("id", "duplicate id"));
+        }
+        let op = match c.get("op") {
+            None => return Err(ctx.err("op", "missing")),
+            Some(Value::String(s)) => s.as_str(),
+            Some(_) => return Err(ctx.err("op", "expected a string")),
+        };
+        let op = match op {
+            "hull" => Op::Hull { points: ctx.list::<3>(c, "points")? },
+            "halfspaces" => Op::Halfspaces { planes: ctx.list::<4>(c, "planes")? },
+            "mass" => Op::Mass { vertices: ctx.list::<3>(c, "vertices")? },
+            "clip" => {
+                let vertices = ctx.list::<3>(c, "vertices")?;
+                let plane = ctx.single::<4>(c, "plane")?;
+                if plane[..3].iter().all(|x| *x == 0) {
+                    return Err(ctx.err("plane", "the normal (a, b, c) is zero"));
+                }
+                Op::Clip { vertices, plane }
+            }
+            other => {
+                return Err(ctx.err("op", format!("unknown op \"{other}\" (known: hull, halfspaces, mass, clip)")));
+            }
+        };
+        out.push(Case { id, op });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(text: &str) -> String {
+        parse_cases(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn errors_name_case_and_field() {
+        let head = r#"{"format":"polyoracle-cases/1","cases":["#;
+        assert_eq!(
+            err(&format!(r#"{head}{{"id":"a","op":"hull","points":[[1,2]]}}]}}"#)),
+            "case a: field points[0]: expected 3 numbers, found 2"
+        );
+        assert_eq!(
+            err(&format!(r#"{head}{{"id":"a","op":"hull","points":[[1,2,1e400]]}}]}}"#)),
+            "case a: field points[0][2]: number 1e400 is not a finite f64"
+        );
+        assert_eq!(
+            err(&format!(r#"{head}{{"id":"b","op":"clip","vertices":[]}}]}}"#)),
+            "case b: field plane: missing"
+        );
+        assert_eq!(
+            err(&format!(r#"{head}{{"id":"b","op":"halfspaces","planes":[[1,0,0,"1/0"]]}}]}}"#)),
+            "case b: field planes[0][3]: rational \"1/0\" has a zero denominator"
+        );
+        assert_eq!(err(&format!(r#"{head}{{"op":"hull"}}]}}"#)), "case #0: field id: missing");
+        assert_eq!(
+            err(&format!(r#"{head}{{"id":"x","op":"hull","points":[]}},{{"id":"x","op":"hull","points":[]}}]}}"#)),
+            "case x: field id: duplicate id"
+        );
+        assert!(err("{").starts_with("field (file): malformed JSON"));
+        assert!(err(r#"{"format":"x","cases":[]}"#).starts_with("field format"));
+        assert!(err(&format!(r#"{head}{{"id":"q","op":"voronoi"}}]}}"#)).contains("unknown op"));
+        assert!(err(&format!(r#"{head}{{"id":"q","op":"hull","points":[[true,0,0]]}}]}}"#)).contains("points[0][0]"));
+    }
+
+    #[test]
+    fn numbers_are_exact() {
+        let c = parse_cases(r#"{"format":"polyoracle-cases/1","cases":[{"id":"a","op":"hull","points":[[0.1,"-2/4",3]]}]}"#)
+            .unwrap();
+        let Op::Hull { points } = &c[0].op else { panic!() };
+        assert_eq!(points[0][0], Rational::from_f64(0.1).unwrap());
+        assert_eq!(points[0][1], Rational::from((-1, 2)));
+        assert_eq!(points[0][2], Rational::from(3));
+    }
+}

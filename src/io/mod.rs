@@ -1,0 +1,7 @@
+//! Files: reading case files, evaluating cases, writing result files atomically.
+
+pub mod cases;
+pub mod results;
+
+pub use cases::{CASES_FORMAT, Case, InputError, Op, parse_cases};
+pub use results::{RESULTS_FORMAT, evaluate, results_text, write_atomically};

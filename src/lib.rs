@@ -1,0 +1,20 @@
+//! polyoracle: an exact-geometry reference implementation of the polyhedral DEM of J. Eliáš,
+//! "DEM simulation of ballast oedometric test" (2014).
+//!
+//! Layers, imports flowing downward only (see `ARCHITECTURE.md`):
+//! - [`exact`]: rationals, exact points and planes, sign predicates, rounding to f64, MPFR precision;
+//! - [`geometry`]: convex polyhedra: hull, half-space intersection, clipping, mass properties;
+//! - [`io`]: case and result files (`golden/README.md`), evaluation of cases.
+//!
+//! Exact: every geometric decision and every constructed point, plane, volume, centroid and inertia.
+//! Rounded: f64 outputs (to nearest, ties to even, from the exact value) and MPFR quantities at a
+//! documented [`exact::Precision`].
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod exact;
+pub mod geometry;
+pub mod io;
+
+pub use geometry::{ConvexPolyhedron, Face, HalfspaceError, HullError, MassProperties, Principal};

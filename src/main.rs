@@ -1,0 +1,176 @@
+//! The `polyoracle` command line: `eval`, `golden`, `demo`.
+
+use clap::{Parser, Subcommand};
+use polyoracle::exact::Precision;
+use polyoracle::io::{Case, evaluate, parse_cases, results_text, write_atomically};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Exact-geometry reference for polyhedral DEM (Eliáš 2014): evaluates case files exactly.
+#[derive(Parser)]
+#[command(name = "polyoracle", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Evaluate a case file (polyoracle-cases/1) and write its results (polyoracle-results/1).
+    ///
+    /// Exit status 2 on bad input (one line naming the case and field); no output file is
+    /// written then. Geometrically degenerate but valid cases get their status in the results.
+    Eval {
+        /// Case file (see golden/README.md).
+        cases: PathBuf,
+        /// Result file (written atomically); standard output when omitted.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// MPFR precision in bits for irrational outputs (principal axes).
+        #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(53..=65536))]
+        precision: u32,
+        /// Instead of results, print `ID<TAB>mean seconds` per case over N evaluations.
+        #[arg(long, value_name = "N")]
+        time_repeats: Option<u32>,
+    },
+    /// Regenerate golden/exact/*.json from golden/cases/*.json and say which files changed.
+    Golden {
+        /// The golden directory (holding cases/ and exact/).
+        #[arg(long, default_value = "golden")]
+        dir: PathBuf,
+        /// Write nothing; exit 1 if any result file would change.
+        #[arg(long)]
+        check: bool,
+    },
+    /// Evaluate the embedded example cases and print a summary (the README's first command).
+    Demo {
+        /// Also write the full results here.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+}
+
+const DEMO_CASES: &str = include_str!("../golden/cases/demo.json");
+
+fn read_cases(path: &Path) -> Result<Vec<Case>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    parse_cases(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn eval_text(cases: &[Case], prec: Precision) -> String {
+    let results: Vec<_> = cases.iter().map(|c| evaluate(c, prec)).collect();
+    results_text(&results)
+}
+
+fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
+    match cli.command {
+        Command::Eval { cases, output, precision, time_repeats } => {
+            let cases = read_cases(&cases).map_err(|e| (2, e))?;
+            let prec = Precision(precision);
+            if let Some(n) = time_repeats {
+                let n = n.max(1);
+                for c in &cases {
+                    let t = Instant::now();
+                    for _ in 0..n {
+                        std::hint::black_box(evaluate(c, prec));
+                    }
+                    println!("{}\t{:.9}", c.id, t.elapsed().as_secs_f64() / n as f64);
+                }
+                return Ok(ExitCode::SUCCESS);
+            }
+            let text = eval_text(&cases, prec);
+            match output {
+                Some(path) => write_atomically(&path, &text).map_err(|e| (1, format!("{}: {e}", path.display())))?,
+                None => print!("{text}"),
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Golden { dir, check } => {
+            let cases_dir = dir.join("cases");
+            let exact_dir = dir.join("exact");
+            let mut names: Vec<PathBuf> = std::fs::read_dir(&cases_dir)
+                .map_err(|e| (2, format!("{}: {e}", cases_dir.display())))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "json"))
+                .collect();
+            names.sort();
+            // Read and check every input before writing anything.
+            let mut parsed = Vec::new();
+            for p in &names {
+                parsed.push((p.clone(), read_cases(p).map_err(|e| (2, e))?));
+            }
+            if !check {
+                std::fs::create_dir_all(&exact_dir).map_err(|e| (1, format!("{}: {e}", exact_dir.display())))?;
+            }
+            let mut changed = 0;
+            for (p, cases) in parsed {
+                let out = exact_dir.join(p.file_name().unwrap());
+                let text = eval_text(&cases, Precision::default());
+                let old = std::fs::read_to_string(&out).ok();
+                let state = match &old {
+                    None => "new",
+                    Some(o) if *o == text => "unchanged",
+                    Some(_) => "changed",
+                };
+                if state != "unchanged" {
+                    changed += 1;
+                    if !check {
+                        write_atomically(&out, &text).map_err(|e| (1, format!("{}: {e}", out.display())))?;
+                    }
+                }
+                println!("{state:>9}  {}  ({} cases)", out.display(), cases.len());
+            }
+            if check && changed > 0 {
+                eprintln!("{changed} golden result file(s) differ from what the code produces");
+                return Ok(ExitCode::from(1));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Demo { output } => {
+            let cases = parse_cases(DEMO_CASES).map_err(|e| (1, format!("embedded demo cases: {e}")))?;
+            let prec = Precision::default();
+            let results: Vec<_> = cases.iter().map(|c| evaluate(c, prec)).collect();
+            println!("{:<28} {:<11} {:<10} {:>3} {:>3}  volume (exact = f64)", "case", "op", "status", "V", "F");
+            for r in &results {
+                let pieces: Vec<&serde_json::Value> = ["polyhedron", "below", "above"]
+                    .iter()
+                    .filter_map(|k| r.get(*k))
+                    .collect();
+                let head = format!("{:<28} {:<11} {:<10}", r["id"].as_str().unwrap_or(""), r["op"].as_str().unwrap_or(""), r["status"].as_str().unwrap_or(""));
+                if pieces.is_empty() {
+                    println!("{head}");
+                }
+                for b in pieces {
+                    if b.is_null() {
+                        println!("{head} {:>3} {:>3}  (empty piece)", "-", "-");
+                        continue;
+                    }
+                    println!(
+                        "{head} {:>3} {:>3}  {} = {}",
+                        b["vertices"].as_array().map_or(0, |v| v.len()),
+                        b["faces"].as_array().map_or(0, |v| v.len()),
+                        b["volume"]["exact"].as_str().unwrap_or(""),
+                        b["volume"]["f64"]
+                    );
+                }
+            }
+            if let Some(path) = output {
+                write_atomically(&path, &results_text(&results)).map_err(|e| (1, format!("{}: {e}", path.display())))?;
+                println!("results written to {}", path.display());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err((code, msg)) => {
+            eprintln!("polyoracle: {msg}");
+            ExitCode::from(code)
+        }
+    }
+}
