@@ -1045,7 +1045,7 @@ def gen_clip():
               "x = y through two opposite edges: two triangular prisms of volume 1/2")
     clip_case(f, "clip-cube-two-vertical-edges", cube, [1, 1, 0, -1],
               "x+y = 1 through the edges (1,0,z) and (0,1,z): two prisms")
-    clip_case(f, "clip-cube-through-edge-and-vertex", cube, [1, 0, -1, 0],
+    clip_case(f, "clip-cube-x-eq-z-two-edges", cube, [1, 0, -1, 0],
               "x = z through the edges (0,y,0) and (1,y,1)")
     clip_case(f, "clip-cube-face-plane-top", cube, [0, 0, 1, -1], "z = 1, the top face plane")
     clip_case(f, "clip-cube-face-plane-bottom", cube, [0, 0, 1, 0], "z = 0, the bottom face plane")

@@ -167,7 +167,7 @@ mod tests {
         assert_eq!(rational_to_f64(&(tiny.clone() * Rational::from((3, 2)))), f64::from_bits(2));
         assert_eq!(rational_to_f64(&(tiny * Rational::from((5, 4)))), f64::from_bits(1));
         // Truncation differs from rounding here:
-        let q = Rational::from((2, 3));
+        let q = Rational::from((1, 10));
         assert_ne!(q.to_f64(), rational_to_f64(&q));
         // A pseudo-random sweep (fixed LCG: portable).
         let mut s: u64 = 0x9E3779B97F4A7C15;

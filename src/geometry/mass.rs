@@ -3,7 +3,7 @@
 
 use super::polyhedron::ConvexPolyhedron;
 use crate::exact::{Precision, rational_to_f64};
-use rug::{Float, Rational};
+use rug::{Float, Integer, Rational};
 use std::cmp::Ordering;
 
 /// Exact mass properties of a polyhedron of unit density.
@@ -37,9 +37,10 @@ impl ConvexPolyhedron {
         let r = v[0].coords();
         let rel: Vec<[Rational; 3]> =
             v.iter().map(|p| { let c = p.coords(); [0, 1, 2].map(|i| Rational::from(&c[i] - &r[i])) }).collect();
-        let mut six_v = Rational::new();
-        let mut first = [Rational::new(), Rational::new(), Rational::new()]; // times 24
-        let mut second: [[Rational; 3]; 3] = Default::default(); // times 120
+        // Ten accumulators (6V, 24 x first moment, 120 x second moments), each summed as a
+        // balanced tree: exact sums of many rationals with different denominators cost far
+        // less that way than left to right.
+        let mut terms: [Vec<Rational>; 10] = Default::default();
         for f in self.faces() {
             let c = &f.corners;
             for k in 1..c.len() - 1 {
@@ -49,19 +50,24 @@ impl ConvexPolyhedron {
                     continue;
                 }
                 let s: [Rational; 3] = [0, 1, 2].map(|i| Rational::from(&a[i] + &b[i]) + &d[i]);
+                let mut slot = 4;
                 for i in 0..3 {
-                    first[i] += Rational::from(&det * &s[i]);
+                    terms[1 + i].push(Rational::from(&det * &s[i]));
                     for j in i..3 {
                         let mut t = Rational::from(&a[i] * &a[j]);
                         t += Rational::from(&b[i] * &b[j]);
                         t += Rational::from(&d[i] * &d[j]);
                         t += Rational::from(&s[i] * &s[j]);
-                        second[i][j] += t * &det;
+                        terms[slot].push(t * &det);
+                        slot += 1;
                     }
                 }
-                six_v += det;
+                terms[0].push(det);
             }
         }
+        let [six_v, f0, f1, f2, s00, s01, s02, s11, s12, s22] = terms.map(tree_sum);
+        let first = [f0, f1, f2];
+        let second = [[s00, s01, s02], [Rational::new(), s11, s12], [Rational::new(), Rational::new(), s22]];
         let volume = Rational::from(&six_v / 6u32);
         // centroid offset = first / 24 / V = first / (4 * six_v)
         let off: [Rational; 3] = [0, 1, 2].map(|i| Rational::from(&first[i] / &six_v) / 4u32);
@@ -87,6 +93,25 @@ impl ConvexPolyhedron {
     }
 }
 
+/// The exact sum of `v`, added pairwise (a balanced tree).
+fn tree_sum(mut v: Vec<Rational>) -> Rational {
+    if v.is_empty() {
+        return Rational::new();
+    }
+    while v.len() > 1 {
+        let mut next = Vec::with_capacity(v.len().div_ceil(2));
+        let mut it = v.into_iter();
+        while let Some(a) = it.next() {
+            match it.next() {
+                Some(b) => next.push(a + b),
+                None => next.push(a),
+            }
+        }
+        v = next;
+    }
+    v.pop().unwrap()
+}
+
 fn det3(a: &[Rational; 3], b: &[Rational; 3], c: &[Rational; 3]) -> Rational {
     let m = |x: &Rational, y: &Rational| Rational::from(x * y);
     let t1 = m(&b[1], &c[2]) - m(&b[2], &c[1]);
@@ -95,64 +120,128 @@ fn det3(a: &[Rational; 3], b: &[Rational; 3], c: &[Rational; 3]) -> Rational {
     m(&a[0], &t1) - m(&a[1], &t2) + m(&a[2], &t3)
 }
 
-/// A polynomial with rational coefficients, lowest degree first.
+/// A polynomial with integer coefficients, lowest degree first (no trailing zeros except for the
+/// zero polynomial `[0]`), evaluated exactly at dyadic rationals `m 2^e` (every f64, and every
+/// midpoint of two f64s, is one).
 #[derive(Clone, Debug)]
-struct Poly(Vec<Rational>);
+struct IntPoly(Vec<Integer>);
 
-impl Poly {
-    fn trim(mut self) -> Poly {
+/// A dyadic rational `m 2^e`.
+#[derive(Clone, Debug)]
+struct Dyadic {
+    m: Integer,
+    e: i32,
+}
+
+impl Dyadic {
+    fn of_f64(x: f64) -> Dyadic {
+        let q = Rational::from_f64(x).expect("finite");
+        let k = q.denom().significant_bits() as i32 - 1; // denominator is 2^k
+        Dyadic { m: q.numer().clone(), e: -k }
+    }
+    /// The midpoint of two dyadics.
+    fn midpoint(a: &Dyadic, b: &Dyadic) -> Dyadic {
+        let e = a.e.min(b.e);
+        let m = Integer::from(&a.m << (a.e - e) as u32) + Integer::from(&b.m << (b.e - e) as u32);
+        Dyadic { m, e: e - 1 }
+    }
+}
+
+impl IntPoly {
+    fn trim(mut self) -> IntPoly {
         while self.0.len() > 1 && self.0.last().is_some_and(|c| *c == 0) {
             self.0.pop();
         }
         self
     }
-    fn degree(&self) -> usize {
-        self.0.len() - 1
-    }
-    fn eval(&self, x: &Rational) -> Rational {
-        let mut acc = Rational::new();
-        for c in self.0.iter().rev() {
-            acc *= x;
-            acc += c;
-        }
-        acc
-    }
-    fn derivative(&self) -> Poly {
-        Poly((1..self.0.len()).map(|i| Rational::from(&self.0[i] * i as u32)).collect()).trim()
-    }
-    /// Remainder of self divided by `d` (d non-zero).
-    fn rem(&self, d: &Poly) -> Poly {
-        let mut r = self.0.clone();
-        let dd = d.degree();
-        let lead = d.0[dd].clone();
-        while r.len() > dd && !(r.len() == 1 && r[0] == 0) {
-            let k = r.len() - 1;
-            let f = Rational::from(&r[k] / &lead);
-            for i in 0..=dd {
-                r[k - dd + i] -= Rational::from(&f * &d.0[i]);
-            }
-            r.pop();
-            if r.is_empty() {
-                r.push(Rational::new());
-            }
-        }
-        Poly(r).trim()
-    }
     fn is_zero(&self) -> bool {
         self.0.len() == 1 && self.0[0] == 0
     }
+    fn derivative(&self) -> IntPoly {
+        let d: Vec<Integer> = (1..self.0.len()).map(|i| Integer::from(&self.0[i] * i as u32)).collect();
+        if d.is_empty() { IntPoly(vec![Integer::new()]) } else { IntPoly(d).trim() }
+    }
+    /// A positive multiple of the remainder of `self` divided by `b` (pseudo-division with the
+    /// multiplier |lc(b)| at each step, so signs are kept), divided by its content.
+    fn positive_rem(&self, b: &IntPoly) -> IntPoly {
+        let db = b.degree();
+        let lb = &b.0[db];
+        let abs_lb = Integer::from(lb.abs_ref());
+        let neg = *lb < 0;
+        let mut r = self.0.clone();
+        while r.len() > db && !(r.len() == 1 && r[0] == 0) {
+            let k = r.len() - 1 - db;
+            let lr = r[r.len() - 1].clone();
+            for c in r.iter_mut() {
+                *c *= &abs_lb;
+            }
+            for i in 0..=db {
+                let t = Integer::from(&lr * &b.0[i]);
+                if neg { r[k + i] += t } else { r[k + i] -= t }
+            }
+            r.pop();
+            if r.is_empty() {
+                r.push(Integer::new());
+            }
+            while r.len() > 1 && r.last().is_some_and(|c| *c == 0) {
+                r.pop();
+            }
+        }
+        let mut g = Integer::new();
+        for c in &r {
+            g.gcd_mut(c);
+        }
+        if g > 1 {
+            for c in r.iter_mut() {
+                c.div_exact_mut(&g);
+            }
+        }
+        IntPoly(r)
+    }
+
+    fn degree(&self) -> usize {
+        self.0.len() - 1
+    }
+    /// The sign of the polynomial at `x`, in integers only: for `x = m / 2^k` it is the sign of
+    /// `sum c_i m^i 2^(k (deg - i))`, by homogeneous Horner.
+    fn sign_at(&self, x: &Dyadic) -> Ordering {
+        let n = self.degree();
+        let mut acc = self.0[n].clone();
+        if x.e >= 0 {
+            let xv = Integer::from(&x.m << x.e as u32);
+            for i in (0..n).rev() {
+                acc *= &xv;
+                acc += &self.0[i];
+            }
+        } else {
+            let k = (-x.e) as u32;
+            for i in (0..n).rev() {
+                acc *= &x.m;
+                acc += Integer::from(&self.0[i] << (k * (n - i) as u32));
+            }
+        }
+        acc.cmp0()
+    }
 }
 
-/// Sturm chain of a square-free polynomial.
-fn sturm_chain(p: &Poly) -> Vec<Poly> {
+/// The Sturm chain of `p` (p, p', then negated remainders, each scaled by a positive constant),
+/// ending at the last non-zero member, which is gcd(p, p') up to a constant.
+fn sturm_chain(p: &IntPoly) -> Vec<IntPoly> {
     let mut chain = vec![p.clone(), p.derivative()];
     loop {
         let n = chain.len();
-        let r = chain[n - 2].rem(&chain[n - 1]);
+        if chain[n - 1].is_zero() {
+            chain.pop();
+            break;
+        }
+        if chain[n - 1].degree() == 0 {
+            break;
+        }
+        let r = chain[n - 2].positive_rem(&chain[n - 1]);
         if r.is_zero() {
             break;
         }
-        chain.push(Poly(r.0.into_iter().map(|c| -c).collect()));
+        chain.push(IntPoly(r.0.into_iter().map(|c| -c).collect()));
     }
     chain
 }
@@ -169,54 +258,77 @@ fn sign_changes(values: impl Iterator<Item = Ordering>) -> usize {
     n
 }
 
-/// Number of distinct real roots `<= x` of the square-free polynomial with Sturm chain `chain`.
-fn roots_at_most(chain: &[Poly], x: &Rational) -> usize {
-    let at_minus_inf = sign_changes(chain.iter().map(|p| {
-        let lead = p.0[p.degree()].cmp0();
-        if p.degree() % 2 == 1 { lead.reverse() } else { lead }
-    }));
-    at_minus_inf - sign_changes(chain.iter().map(|p| p.eval(x).cmp0()))
+/// Exact root counting for a square-free polynomial through its Sturm chain.
+struct RootCounter {
+    chain: Vec<IntPoly>,
+    at_minus_inf: usize,
+    /// The polynomial's roots are `scale` times the values being rounded.
+    scale: Integer,
 }
 
-/// The correctly rounded f64 of the `k`-th smallest (0-based) non-negative root of a square-free
-/// polynomial, by bisection over f64 bit patterns with exact Sturm counts, then an exact
-/// comparison with the midpoint between the two bracketing f64s (ties to even).
-fn rounded_root(chain: &[Poly], k: usize) -> f64 {
-    let value = |bits: u64| Rational::from_f64(f64::from_bits(bits)).unwrap();
-    // Precondition (inertia tensors): no negative root, so the k-th root is the (k+1)-th from -inf.
-    let target = k + 1;
-    let (mut lo, mut hi) = (0u64, f64::MAX.to_bits());
-    if roots_at_most(chain, &value(hi)) < target {
-        return f64::INFINITY;
+impl RootCounter {
+    fn new(chain: Vec<IntPoly>, scale: Integer) -> RootCounter {
+        let at_minus_inf = sign_changes(chain.iter().map(|p| {
+            let lead = p.0[p.degree()].cmp0();
+            if p.degree() % 2 == 1 { lead.reverse() } else { lead }
+        }));
+        RootCounter { chain, at_minus_inf, scale }
     }
-    // Invariant: N(value(hi)) >= target, N(value(lo)) < target unless lo == 0 holds it.
-    if roots_at_most(chain, &value(0)) >= target {
-        return 0.0;
+    /// (number of distinct roots <= x, whether x is a root).
+    fn at_most(&self, x: &Dyadic) -> (usize, bool) {
+        let x = Dyadic { m: Integer::from(&x.m * &self.scale), e: x.e };
+        let signs: Vec<Ordering> = self.chain.iter().map(|p| p.sign_at(&x)).collect();
+        (self.at_minus_inf - sign_changes(signs.iter().copied()), signs[0] == Ordering::Equal)
     }
-    while hi - lo > 1 {
-        let mid = lo + (hi - lo) / 2;
-        if roots_at_most(chain, &value(mid)) >= target {
-            hi = mid;
-        } else {
-            lo = mid;
+    /// Number of distinct roots < x.
+    fn below(&self, x: &Dyadic) -> usize {
+        let (n, root) = self.at_most(x);
+        n - usize::from(root)
+    }
+
+    /// Whether the `k`-th smallest root (0-based) rounds to the positive finite f64 `f` under
+    /// round to nearest, ties to even: it lies in f's rounding interval, whose ends (midpoints to
+    /// the neighbours) belong to it when f's significand is even.
+    fn rounds_to(&self, k: usize, f: f64) -> bool {
+        if !(f > 0.0 && f.next_up().is_finite()) {
+            return false;
         }
+        let d = Dyadic::of_f64(f);
+        let lo = Dyadic::midpoint(&Dyadic::of_f64(f.next_down()), &d);
+        let hi = Dyadic::midpoint(&d, &Dyadic::of_f64(f.next_up()));
+        let even = f.to_bits() & 1 == 0;
+        let above_lo = if even { self.below(&lo) <= k } else { self.at_most(&lo).0 <= k };
+        let below_hi = if even { self.at_most(&hi).0 > k } else { self.below(&hi) > k };
+        above_lo && below_hi
     }
-    // Root in (value(lo), value(hi)].
-    let (xl, xh) = (value(lo), value(hi));
-    if chain[0].eval(&xh) == 0 && roots_at_most(chain, &xh) == target {
-        return f64::from_bits(hi);
-    }
-    let m = Rational::from(&xl + &xh) / 2u32;
-    let at_m = roots_at_most(chain, &m);
-    let root_at_m = chain[0].eval(&m) == 0;
-    let below_m = at_m - usize::from(root_at_m);
-    if below_m >= target {
-        f64::from_bits(lo)
-    } else if at_m >= target {
-        // Exact tie: even significand.
-        if lo & 1 == 0 { f64::from_bits(lo) } else { f64::from_bits(hi) }
-    } else {
-        f64::from_bits(hi)
+
+    /// The correctly rounded f64 of the `k`-th smallest (0-based) root, which must be
+    /// non-negative: first the candidate `guess` is certified; failing that, bisection over f64
+    /// bit patterns finds the f64 interval of the root and the midpoint decides.
+    fn rounded_root(&self, k: usize, guess: f64) -> f64 {
+        if self.rounds_to(k, guess) {
+            return guess;
+        }
+        let value = |bits: u64| Dyadic::of_f64(f64::from_bits(bits));
+        let target = k + 1;
+        if self.at_most(&value(0)).0 >= target {
+            return 0.0;
+        }
+        let (mut lo, mut hi) = (0u64, f64::MAX.to_bits());
+        if self.at_most(&value(hi)).0 < target {
+            return f64::INFINITY;
+        }
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            if self.at_most(&value(mid)).0 >= target {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        // The root is in (value(lo), value(hi)]; one of the two is its rounding.
+        let f = f64::from_bits(hi);
+        if self.rounds_to(k, f) { f } else { f64::from_bits(lo) }
     }
 }
 
@@ -225,42 +337,57 @@ fn rounded_root(chain: &[Poly], k: usize) -> f64 {
 ///
 /// Repeated eigenvalues are rational and found exactly from gcd(p, p'); three simple ones are
 /// isolated with a Sturm chain of the characteristic polynomial p and rounded by
-/// [`rounded_root`]. No floating-point decision anywhere.
+/// [`RootCounter::rounded_root`]. The f64 guesses from Jacobi are only candidates: every answer
+/// is certified by exact sign evaluations.
 pub fn eigenvalues_rounded(m: &[[Rational; 3]; 3]) -> [f64; 3] {
-    let mul = |a: &Rational, b: &Rational| Rational::from(a * b);
-    let tr = Rational::from(&m[0][0] + &m[1][1]) + &m[2][2];
-    let minors = mul(&m[0][0], &m[1][1]) - mul(&m[0][1], &m[1][0]) + mul(&m[0][0], &m[2][2])
-        - mul(&m[0][2], &m[2][0])
-        + mul(&m[1][1], &m[2][2])
-        - mul(&m[1][2], &m[2][1]);
-    let det = det3(&m[0], &m[1], &m[2]);
-    // p(x) = x^3 - tr x^2 + minors x - det
-    let p = Poly(vec![-det, minors, -tr.clone(), Rational::from(1)]);
-    let dp = p.derivative();
-    // gcd(p, p') by Euclid.
-    let (mut a, mut b) = (p.clone(), dp);
-    while !b.is_zero() {
-        let r = a.rem(&b);
-        a = b;
-        b = r;
+    // Scale to an integer matrix A = L m; its eigenvalues are L times those of m.
+    let mut l = Integer::from(1);
+    for row in m {
+        for x in row {
+            l.lcm_mut(x.denom());
+        }
     }
-    match a.degree() {
+    let a: [[Integer; 3]; 3] =
+        std::array::from_fn(|i| std::array::from_fn(|j| Integer::from(m[i][j].numer() * Integer::from(&l / m[i][j].denom()))));
+    let mul = |x: &Integer, y: &Integer| Integer::from(x * y);
+    let tr = Integer::from(&a[0][0] + &a[1][1]) + &a[2][2];
+    let minors = mul(&a[0][0], &a[1][1]) - mul(&a[0][1], &a[1][0]) + mul(&a[0][0], &a[2][2])
+        - mul(&a[0][2], &a[2][0])
+        + mul(&a[1][1], &a[2][2])
+        - mul(&a[1][2], &a[2][1]);
+    let det = Integer::from(&a[0][0] * (mul(&a[1][1], &a[2][2]) - mul(&a[1][2], &a[2][1])))
+        - Integer::from(&a[0][1] * (mul(&a[1][0], &a[2][2]) - mul(&a[1][2], &a[2][0])))
+        + Integer::from(&a[0][2] * (mul(&a[1][0], &a[2][1]) - mul(&a[1][1], &a[2][0])));
+    // p(x) = x^3 - tr x^2 + minors x - det
+    let p = IntPoly(vec![-det, minors, -tr.clone(), Integer::from(1)]);
+    let chain = sturm_chain(&p);
+    let g = chain.last().expect("chain holds p");
+    let scaled = |n: Integer, d: Integer| Rational::from((n, d * &l));
+    match g.degree() {
         0 => {
-            let chain = sturm_chain(&p);
-            [0, 1, 2].map(|k| rounded_root(&chain, k))
+            let counter = RootCounter::new(chain, l.clone());
+            let mut guess = approximate_eigenvalues(m);
+            guess.sort_by(f64::total_cmp);
+            [0, 1, 2].map(|k| counter.rounded_root(k, guess[k]))
         }
         1 => {
-            // (x - r)^2 (x - s): r is the root of the gcd, s = tr - 2 r.
-            let r = -Rational::from(&a.0[0] / &a.0[1]);
-            let s = tr - Rational::from(&r * 2u32);
+            // gcd(p, p') = g1 x + g0: p = (x - r)^2 (x - s), r = -g0/g1, s = tr - 2 r.
+            let r = scaled(-g.0[0].clone(), g.0[1].clone());
+            let s = scaled(tr, Integer::from(1)) - Rational::from(&r * 2u32);
             let (r, s) = (rational_to_f64(&r), rational_to_f64(&s));
             if r <= s { [r, r, s] } else { [s, r, r] }
         }
         _ => {
-            let r = rational_to_f64(&(tr / 3u32));
+            let r = rational_to_f64(&scaled(tr, Integer::from(3)));
             [r, r, r]
         }
     }
+}
+
+/// Eigenvalue guesses for [`RootCounter::rounded_root`]: Jacobi at 128 bits, rounded. Only a
+/// starting point; the answer is certified exactly either way.
+fn approximate_eigenvalues(m: &[[Rational; 3]; 3]) -> [f64; 3] {
+    jacobi_mpfr(m, Precision(128)).0.map(|v| v.to_f64())
 }
 
 /// Eigen-decomposition of a symmetric 3x3 matrix by cyclic Jacobi rotations in MPFR.
@@ -406,5 +533,12 @@ mod tests {
         approx.sort_by(|a, b| a.partial_cmp(b).unwrap());
         assert_eq!(e.to_vec(), approx);
         assert!(e[0] < e[1] && e[1] < e[2]);
+        // The bisection path (a wrong guess) finds the same roundings.
+        let p = IntPoly([-23, 29, -10, 1].map(Integer::from).to_vec());
+        let counter = RootCounter::new(sturm_chain(&p), Integer::from(1));
+        for k in 0..3 {
+            assert!(!counter.rounds_to(k, 1.0));
+            assert_eq!(counter.rounded_root(k, 1.0), e[k]);
+        }
     }
 }

@@ -198,7 +198,7 @@ mod tests {
         );
         assert_eq!(
             err(&format!(r#"{head}{{"id":"a","op":"hull","points":[[1,2,1e400]]}}]}}"#)),
-            "case a: field points[0][2]: number 1e400 is not a finite f64"
+            "case a: field points[0][2]: number 1e+400 is not a finite f64"
         );
         assert_eq!(
             err(&format!(r#"{head}{{"id":"b","op":"clip","vertices":[]}}]}}"#)),

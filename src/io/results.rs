@@ -79,15 +79,10 @@ fn points(qs: &[[Rational; 3]]) -> Vec<Point> {
     qs.iter().map(Point::from_rationals).collect()
 }
 
-/// The result of one case as a JSON object (keys in the documented order).
-pub fn evaluate(case: &Case, prec: Precision) -> Value {
-    let mut out = Map::new();
-    out.insert("id".into(), Value::String(case.id.clone()));
-    out.insert("op".into(), Value::String(case.op.name().into()));
-    let status = |out: &mut Map<String, Value>, s: &str| {
-        out.insert("status".into(), Value::String(s.into()));
-    };
-    let produced: Result<Vec<(&str, Option<ConvexPolyhedron>)>, &str> = match &case.op {
+/// The polyhedra a case produces, each under its result key (`polyhedron`, or `below` and
+/// `above`; `None` for an empty piece), or the non-`ok` status.
+pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron>)>, &'static str> {
+    match &case.op {
         Op::Hull { points: pts } | Op::Mass { vertices: pts } => match ConvexPolyhedron::from_points(&points(pts)) {
             Ok(p) => Ok(vec![("polyhedron", Some(p))]),
             Err(HullError::Degenerate) => Err("degenerate"),
@@ -106,7 +101,18 @@ pub fn evaluate(case: &Case, prec: Precision) -> Value {
             }
             Err(HullError::Degenerate) => Err("degenerate"),
         },
+    }
+}
+
+/// The result of one case as a JSON object (keys in the documented order).
+pub fn evaluate(case: &Case, prec: Precision) -> Value {
+    let mut out = Map::new();
+    out.insert("id".into(), Value::String(case.id.clone()));
+    out.insert("op".into(), Value::String(case.op.name().into()));
+    let status = |out: &mut Map<String, Value>, s: &str| {
+        out.insert("status".into(), Value::String(s.into()));
     };
+    let produced = compute(case);
     match produced {
         Err(s) => status(&mut out, s),
         Ok(pieces) => {

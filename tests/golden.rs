@@ -1,0 +1,146 @@
+//! Golden files: `golden/exact` is what the code produces for `golden/cases`, every produced
+//! polyhedron passes `validate()`, and `golden/exact` agrees with the CGAL oracle's `golden/cgal`
+//! value for value (exact strings, f64 bits, face loops up to rotation).
+//!
+//! `golden/cgal` is regenerated from the CGAL program by `scripts/test` before this test runs,
+//! which fails if it differs from what is checked in. A missing CGAL file fails this test: the
+//! comparison is never skipped.
+
+use polyoracle::exact::Precision;
+use polyoracle::io::{compute, evaluate, parse_cases, results_text};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("golden")
+}
+
+fn case_files() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(golden_dir().join("cases"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    v.sort();
+    v
+}
+
+fn read_json(p: &Path) -> Value {
+    let text = std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn there_are_at_least_200_cases_outside_the_benchmarks() {
+    let mut n = 0;
+    for f in case_files() {
+        let cases = parse_cases(&std::fs::read_to_string(&f).unwrap()).unwrap();
+        n += cases.len();
+    }
+    assert!(n >= 200, "only {n} golden cases");
+}
+
+#[test]
+fn exact_results_are_what_the_code_produces_and_validate() {
+    for f in case_files() {
+        let cases = parse_cases(&std::fs::read_to_string(&f).unwrap()).unwrap();
+        for c in &cases {
+            if let Ok(pieces) = compute(c) {
+                for (key, p) in pieces {
+                    if let Some(p) = p {
+                        p.validate().unwrap_or_else(|e| panic!("{} {}: {key}: {e}", f.display(), c.id));
+                    }
+                }
+            }
+        }
+        let results: Vec<Value> = cases.iter().map(|c| evaluate(c, Precision::default())).collect();
+        let expected = golden_dir().join("exact").join(f.file_name().unwrap());
+        let on_disk = std::fs::read_to_string(&expected)
+            .unwrap_or_else(|e| panic!("{}: {e} (run `polyoracle golden`)", expected.display()));
+        assert!(
+            on_disk == results_text(&results),
+            "{} is stale: run `cargo run --release -- golden` and review the diff",
+            expected.display()
+        );
+    }
+}
+
+fn f64_bits(v: &Value) -> u64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}")).to_bits()
+}
+
+/// Compares two JSON values where numbers must be equal as f64 bit patterns.
+fn same_numbers(a: &Value, b: &Value, at: &str) {
+    match (a, b) {
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}: lengths differ");
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                same_numbers(p, q, &format!("{at}[{i}]"));
+            }
+        }
+        (Value::Number(_), Value::Number(_)) => assert_eq!(f64_bits(a), f64_bits(b), "{at}: {a} vs {b}"),
+        _ => assert_eq!(a, b, "{at}"),
+    }
+}
+
+/// A face's loop rotated to start at its smallest index.
+fn canonical_loop(l: &Value) -> Vec<u64> {
+    let mut v: Vec<u64> = l.as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect();
+    if let Some(k) = (0..v.len()).min_by_key(|&i| v[i]) {
+        v.rotate_left(k);
+    }
+    v
+}
+
+fn compare_block(ours: &Value, cgal: &Value, at: &str) {
+    if ours.is_null() || cgal.is_null() {
+        assert_eq!(ours.is_null(), cgal.is_null(), "{at}: one piece is empty, the other not");
+        return;
+    }
+    for key in ["vertices"] {
+        let (a, b) = (ours[key].as_array().unwrap(), cgal[key].as_array().unwrap());
+        assert_eq!(a.len(), b.len(), "{at}: vertex counts differ");
+        for (i, (x, y)) in a.iter().zip(b).enumerate() {
+            assert_eq!(x["exact"], y["exact"], "{at}: vertex {i}");
+            same_numbers(&x["f64"], &y["f64"], &format!("{at}: vertex {i} f64"));
+        }
+    }
+    let faces = |v: &Value| -> BTreeMap<Vec<u64>, Value> {
+        v["faces"].as_array().unwrap().iter().map(|f| (canonical_loop(&f["loop"]), f["plane"].clone())).collect()
+    };
+    assert_eq!(faces(ours), faces(cgal), "{at}: faces differ");
+    for key in ["volume", "centroid", "inertia"] {
+        assert_eq!(ours[key]["exact"], cgal[key]["exact"], "{at}: {key} exact");
+        same_numbers(&ours[key]["f64"], &cgal[key]["f64"], &format!("{at}: {key} f64"));
+    }
+}
+
+#[test]
+fn exact_results_agree_with_cgal() {
+    let mut compared = 0;
+    for f in case_files() {
+        let name = f.file_name().unwrap();
+        let ours = read_json(&golden_dir().join("exact").join(name));
+        let cgal_path = golden_dir().join("cgal").join(name);
+        assert!(cgal_path.exists(), "{} missing: run scripts/cgal/run", cgal_path.display());
+        let cgal = read_json(&cgal_path);
+        assert_eq!(cgal["format"], "polyoracle-results/1");
+        let (a, b) = (ours["results"].as_array().unwrap(), cgal["results"].as_array().unwrap());
+        assert_eq!(a.len(), b.len(), "{}: result counts differ", name.to_string_lossy());
+        for (x, y) in a.iter().zip(b) {
+            let at = format!("{} {}", name.to_string_lossy(), x["id"]);
+            assert_eq!(x["id"], y["id"], "{at}: ids differ");
+            assert_eq!(x["op"], y["op"], "{at}: ops differ");
+            assert_eq!(x["status"], y["status"], "{at}: statuses differ");
+            for key in ["polyhedron", "below", "above"] {
+                assert_eq!(x.get(key).is_some(), y.get(key).is_some(), "{at}: {key} present in one only");
+                if let (Some(p), Some(q)) = (x.get(key), y.get(key)) {
+                    compare_block(p, q, &format!("{at} {key}"));
+                }
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared >= 200, "only {compared} cases compared with CGAL");
+}

@@ -1,0 +1,127 @@
+//! Property tests of the exact kernel's algebraic invariants (proptest). Every output is also
+//! checked with `validate()`. Failures found are frozen as named tests at the end.
+
+use polyoracle::ConvexPolyhedron;
+use polyoracle::exact::{Plane, Point};
+use proptest::prelude::*;
+use rug::{Integer, Rational};
+
+fn point(c: &[i64; 3], den: i64) -> Point {
+    Point::from_rationals(&c.map(|x| Rational::from((x, den))))
+}
+
+/// Points on a small integer grid (so coplanar and collinear subsets are frequent) over a
+/// denominator, sometimes with large offsets.
+fn cloud() -> impl Strategy<Value = Vec<Point>> {
+    (prop::collection::vec(prop::array::uniform3(-6i64..=6), 4..40), 1i64..=7).prop_map(|(v, den)| {
+        v.iter().map(|c| point(c, den)).collect()
+    })
+}
+
+fn plane_strategy() -> impl Strategy<Value = Plane> {
+    (prop::array::uniform3(-5i64..=5), -30i64..=30)
+        .prop_filter("non-zero normal", |(n, _)| n.iter().any(|x| *x != 0))
+        .prop_map(|(n, d)| {
+            Plane::from_integers([Integer::from(n[0]), Integer::from(n[1]), Integer::from(n[2]), Integer::from(d)])
+                .unwrap()
+        })
+}
+
+fn translate(p: &Point, t: &[Rational; 3]) -> Point {
+    let c = p.coords();
+    Point::from_rationals(&[0, 1, 2].map(|i| Rational::from(&c[i] + &t[i])))
+}
+
+fn planes_of(p: &ConvexPolyhedron) -> Vec<[Rational; 4]> {
+    p.planes().map(|pl| pl.coefficients().clone().map(Rational::from)).collect()
+}
+
+fn check_clip(hull: &ConvexPolyhedron, plane: &Plane) {
+    let whole = hull.mass_properties();
+    let (below, above) = hull.clip(plane);
+    let mut volume = Rational::new();
+    let mut moment = [Rational::new(), Rational::new(), Rational::new()];
+    for piece in [below, above].into_iter().flatten() {
+        piece.validate().unwrap();
+        let m = piece.mass_properties();
+        for i in 0..3 {
+            moment[i] += Rational::from(&m.centroid[i] * &m.volume);
+        }
+        volume += m.volume;
+    }
+    assert_eq!(volume, whole.volume);
+    for i in 0..3 {
+        assert_eq!(moment[i], Rational::from(&whole.centroid[i] * &whole.volume));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    #[test]
+    fn clip_pieces_sum_to_the_whole(pts in cloud(), plane in plane_strategy()) {
+        let Ok(hull) = ConvexPolyhedron::from_points(&pts) else { return Ok(()) };
+        hull.validate().unwrap();
+        check_clip(&hull, &plane);
+    }
+
+    #[test]
+    fn hull_is_invariant_under_permutation_and_translation(
+        pts in cloud(),
+        seed in any::<u64>(),
+        t in prop::array::uniform3((-1000i64..1000, 1i64..50)),
+    ) {
+        let Ok(hull) = ConvexPolyhedron::from_points(&pts) else { return Ok(()) };
+        hull.validate().unwrap();
+        // Fisher-Yates with a fixed LCG from the seed.
+        let mut perm = pts.clone();
+        let mut s = seed;
+        for i in (1..perm.len()).rev() {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            perm.swap(i, (s >> 33) as usize % (i + 1));
+        }
+        prop_assert_eq!(&ConvexPolyhedron::from_points(&perm).unwrap(), &hull);
+        let t = t.map(|(n, d)| Rational::from((n, d)));
+        let moved: Vec<Point> = perm.iter().map(|p| translate(p, &t)).collect();
+        let moved_hull = ConvexPolyhedron::from_points(&moved).unwrap();
+        moved_hull.validate().unwrap();
+        let expect: Vec<Point> = hull.vertices().iter().map(|p| translate(p, &t)).collect();
+        prop_assert_eq!(moved_hull.vertices(), &expect[..]);
+        prop_assert_eq!(moved_hull.faces().len(), hull.faces().len());
+        for (a, b) in moved_hull.faces().iter().zip(hull.faces()) {
+            prop_assert_eq!(&a.corners, &b.corners);
+        }
+    }
+
+    #[test]
+    fn halfspaces_of_own_planes_give_it_back(pts in cloud(), extra in prop::collection::vec(plane_strategy(), 0..4)) {
+        let Ok(hull) = ConvexPolyhedron::from_points(&pts) else { return Ok(()) };
+        let mut planes = planes_of(&hull);
+        planes.reverse();
+        prop_assert_eq!(&ConvexPolyhedron::from_halfspaces(&planes).unwrap(), &hull);
+        // Extra planes: the result is the hull clipped by them, equal either way round.
+        let mut all = planes.clone();
+        all.extend(extra.iter().map(|p| p.coefficients().clone().map(Rational::from)));
+        let mut clipped = Some(hull.clone());
+        for p in &extra {
+            clipped = clipped.and_then(|c| c.clip(p).0);
+        }
+        match (ConvexPolyhedron::from_halfspaces(&all), clipped) {
+            (Ok(a), Some(b)) => { a.validate().unwrap(); prop_assert_eq!(a, b); }
+            (Err(_), None) => {}
+            (a, b) => prop_assert!(false, "halfspaces {:?} vs clipping {:?}", a.is_ok(), b.is_some()),
+        }
+    }
+}
+
+// Frozen regression cases (named after what they exercise).
+
+#[test]
+fn frozen_clip_through_a_vertex_and_along_an_edge() {
+    let cube: Vec<Point> = (0..8).map(|i| point(&[i & 1, i >> 1 & 1, i >> 2 & 1], 1)).collect();
+    let hull = ConvexPolyhedron::from_points(&cube).unwrap();
+    for c in [[1, 1, 0, -1], [1, -1, 0, 0], [1, 1, 1, -1], [0, 0, 1, -1], [1, 0, 0, 5]] {
+        let plane = Plane::from_integers(c.map(Integer::from)).unwrap();
+        check_clip(&hull, &plane);
+    }
+}
