@@ -16,7 +16,11 @@ fn main() {
             let t = Instant::now();
             let _ = m.principal(Precision(256));
             let t3 = t.elapsed();
-            println!("compute {t1:?} mass {t2:?} principal {t3:?} V={} vol bits {}", p.vertices().len(), m.volume.denom().significant_bits());
+            println!(
+                "compute {t1:?} mass {t2:?} principal {t3:?} V={} vol bits {}",
+                p.vertices().len(),
+                m.volume.denom().significant_bits()
+            );
         }
     }
 }

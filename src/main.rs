@@ -54,7 +54,8 @@ enum Command {
 const DEMO_CASES: &str = include_str!("../golden/cases/demo.json");
 
 fn read_cases(path: &Path) -> Result<Vec<Case>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
     parse_cases(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
@@ -65,7 +66,12 @@ fn eval_text(cases: &[Case], prec: Precision) -> String {
 
 fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
     match cli.command {
-        Command::Eval { cases, output, precision, time_repeats } => {
+        Command::Eval {
+            cases,
+            output,
+            precision,
+            time_repeats,
+        } => {
             let cases = read_cases(&cases).map_err(|e| (2, e))?;
             let prec = Precision(precision);
             if let Some(n) = time_repeats {
@@ -81,7 +87,8 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             }
             let text = eval_text(&cases, prec);
             match output {
-                Some(path) => write_atomically(&path, &text).map_err(|e| (1, format!("{}: {e}", path.display())))?,
+                Some(path) => write_atomically(&path, &text)
+                    .map_err(|e| (1, format!("{}: {e}", path.display())))?,
                 None => print!("{text}"),
             }
             Ok(ExitCode::SUCCESS)
@@ -101,7 +108,8 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 parsed.push((p.clone(), read_cases(p).map_err(|e| (2, e))?));
             }
             if !check {
-                std::fs::create_dir_all(&exact_dir).map_err(|e| (1, format!("{}: {e}", exact_dir.display())))?;
+                std::fs::create_dir_all(&exact_dir)
+                    .map_err(|e| (1, format!("{}: {e}", exact_dir.display())))?;
             }
             let mut changed = 0;
             for (p, cases) in parsed {
@@ -116,7 +124,8 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 if state != "unchanged" {
                     changed += 1;
                     if !check {
-                        write_atomically(&out, &text).map_err(|e| (1, format!("{}: {e}", out.display())))?;
+                        write_atomically(&out, &text)
+                            .map_err(|e| (1, format!("{}: {e}", out.display())))?;
                     }
                 }
                 println!("{state:>9}  {}  ({} cases)", out.display(), cases.len());
@@ -128,16 +137,25 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Demo { output } => {
-            let cases = parse_cases(DEMO_CASES).map_err(|e| (1, format!("embedded demo cases: {e}")))?;
+            let cases =
+                parse_cases(DEMO_CASES).map_err(|e| (1, format!("embedded demo cases: {e}")))?;
             let prec = Precision::default();
             let results: Vec<_> = cases.iter().map(|c| evaluate(c, prec)).collect();
-            println!("{:<28} {:<11} {:<10} {:>3} {:>3}  volume (exact = f64)", "case", "op", "status", "V", "F");
+            println!(
+                "{:<28} {:<11} {:<10} {:>3} {:>3}  volume (exact = f64)",
+                "case", "op", "status", "V", "F"
+            );
             for r in &results {
                 let pieces: Vec<&serde_json::Value> = ["polyhedron", "below", "above"]
                     .iter()
                     .filter_map(|k| r.get(*k))
                     .collect();
-                let head = format!("{:<28} {:<11} {:<10}", r["id"].as_str().unwrap_or(""), r["op"].as_str().unwrap_or(""), r["status"].as_str().unwrap_or(""));
+                let head = format!(
+                    "{:<28} {:<11} {:<10}",
+                    r["id"].as_str().unwrap_or(""),
+                    r["op"].as_str().unwrap_or(""),
+                    r["status"].as_str().unwrap_or("")
+                );
                 if pieces.is_empty() {
                     println!("{head}");
                 }
@@ -156,7 +174,8 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 }
             }
             if let Some(path) = output {
-                write_atomically(&path, &results_text(&results)).map_err(|e| (1, format!("{}: {e}", path.display())))?;
+                write_atomically(&path, &results_text(&results))
+                    .map_err(|e| (1, format!("{}: {e}", path.display())))?;
                 println!("results written to {}", path.display());
             }
             Ok(ExitCode::SUCCESS)

@@ -35,6 +35,10 @@ fn read_json(p: &Path) -> Value {
 fn there_are_at_least_200_cases_outside_the_benchmarks() {
     let mut n = 0;
     for f in case_files() {
+        let name = f.file_name().unwrap().to_string_lossy().into_owned();
+        if name == "bench.json" || name == "demo.json" {
+            continue;
+        }
         let cases = parse_cases(&std::fs::read_to_string(&f).unwrap()).unwrap();
         n += cases.len();
     }
@@ -49,12 +53,16 @@ fn exact_results_are_what_the_code_produces_and_validate() {
             if let Ok(pieces) = compute(c) {
                 for (key, p) in pieces {
                     if let Some(p) = p {
-                        p.validate().unwrap_or_else(|e| panic!("{} {}: {key}: {e}", f.display(), c.id));
+                        p.validate()
+                            .unwrap_or_else(|e| panic!("{} {}: {key}: {e}", f.display(), c.id));
                     }
                 }
             }
         }
-        let results: Vec<Value> = cases.iter().map(|c| evaluate(c, Precision::default())).collect();
+        let results: Vec<Value> = cases
+            .iter()
+            .map(|c| evaluate(c, Precision::default()))
+            .collect();
         let expected = golden_dir().join("exact").join(f.file_name().unwrap());
         let on_disk = std::fs::read_to_string(&expected)
             .unwrap_or_else(|e| panic!("{}: {e} (run `polyoracle golden`)", expected.display()));
@@ -67,7 +75,9 @@ fn exact_results_are_what_the_code_produces_and_validate() {
 }
 
 fn f64_bits(v: &Value) -> u64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}")).to_bits()
+    v.as_f64()
+        .unwrap_or_else(|| panic!("not a number: {v}"))
+        .to_bits()
 }
 
 /// Compares two JSON values where numbers must be equal as f64 bit patterns.
@@ -79,14 +89,21 @@ fn same_numbers(a: &Value, b: &Value, at: &str) {
                 same_numbers(p, q, &format!("{at}[{i}]"));
             }
         }
-        (Value::Number(_), Value::Number(_)) => assert_eq!(f64_bits(a), f64_bits(b), "{at}: {a} vs {b}"),
+        (Value::Number(_), Value::Number(_)) => {
+            assert_eq!(f64_bits(a), f64_bits(b), "{at}: {a} vs {b}")
+        }
         _ => assert_eq!(a, b, "{at}"),
     }
 }
 
 /// A face's loop rotated to start at its smallest index.
 fn canonical_loop(l: &Value) -> Vec<u64> {
-    let mut v: Vec<u64> = l.as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect();
+    let mut v: Vec<u64> = l
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_u64().unwrap())
+        .collect();
     if let Some(k) = (0..v.len()).min_by_key(|&i| v[i]) {
         v.rotate_left(k);
     }
@@ -95,7 +112,11 @@ fn canonical_loop(l: &Value) -> Vec<u64> {
 
 fn compare_block(ours: &Value, cgal: &Value, at: &str) {
     if ours.is_null() || cgal.is_null() {
-        assert_eq!(ours.is_null(), cgal.is_null(), "{at}: one piece is empty, the other not");
+        assert_eq!(
+            ours.is_null(),
+            cgal.is_null(),
+            "{at}: one piece is empty, the other not"
+        );
         return;
     }
     for key in ["vertices"] {
@@ -107,12 +128,21 @@ fn compare_block(ours: &Value, cgal: &Value, at: &str) {
         }
     }
     let faces = |v: &Value| -> BTreeMap<Vec<u64>, Value> {
-        v["faces"].as_array().unwrap().iter().map(|f| (canonical_loop(&f["loop"]), f["plane"].clone())).collect()
+        v["faces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| (canonical_loop(&f["loop"]), f["plane"].clone()))
+            .collect()
     };
     assert_eq!(faces(ours), faces(cgal), "{at}: faces differ");
     for key in ["volume", "centroid", "inertia"] {
         assert_eq!(ours[key]["exact"], cgal[key]["exact"], "{at}: {key} exact");
-        same_numbers(&ours[key]["f64"], &cgal[key]["f64"], &format!("{at}: {key} f64"));
+        same_numbers(
+            &ours[key]["f64"],
+            &cgal[key]["f64"],
+            &format!("{at}: {key} f64"),
+        );
     }
 }
 
@@ -123,18 +153,34 @@ fn exact_results_agree_with_cgal() {
         let name = f.file_name().unwrap();
         let ours = read_json(&golden_dir().join("exact").join(name));
         let cgal_path = golden_dir().join("cgal").join(name);
-        assert!(cgal_path.exists(), "{} missing: run scripts/cgal/run", cgal_path.display());
+        assert!(
+            cgal_path.exists(),
+            "{} missing: run scripts/cgal/run",
+            cgal_path.display()
+        );
         let cgal = read_json(&cgal_path);
         assert_eq!(cgal["format"], "polyoracle-results/1");
-        let (a, b) = (ours["results"].as_array().unwrap(), cgal["results"].as_array().unwrap());
-        assert_eq!(a.len(), b.len(), "{}: result counts differ", name.to_string_lossy());
+        let (a, b) = (
+            ours["results"].as_array().unwrap(),
+            cgal["results"].as_array().unwrap(),
+        );
+        assert_eq!(
+            a.len(),
+            b.len(),
+            "{}: result counts differ",
+            name.to_string_lossy()
+        );
         for (x, y) in a.iter().zip(b) {
             let at = format!("{} {}", name.to_string_lossy(), x["id"]);
             assert_eq!(x["id"], y["id"], "{at}: ids differ");
             assert_eq!(x["op"], y["op"], "{at}: ops differ");
             assert_eq!(x["status"], y["status"], "{at}: statuses differ");
             for key in ["polyhedron", "below", "above"] {
-                assert_eq!(x.get(key).is_some(), y.get(key).is_some(), "{at}: {key} present in one only");
+                assert_eq!(
+                    x.get(key).is_some(),
+                    y.get(key).is_some(),
+                    "{at}: {key} present in one only"
+                );
                 if let (Some(p), Some(q)) = (x.get(key), y.get(key)) {
                     compare_block(p, q, &format!("{at} {key}"));
                 }

@@ -1,6 +1,8 @@
 //! Property tests of the exact kernel's algebraic invariants (proptest). Every output is also
 //! checked with `validate()`. Failures found are frozen as named tests at the end.
 
+#![allow(clippy::needless_range_loop)] // parallel x, y, z arrays read better indexed
+
 use polyoracle::ConvexPolyhedron;
 use polyoracle::exact::{Plane, Point};
 use proptest::prelude::*;
@@ -13,17 +15,24 @@ fn point(c: &[i64; 3], den: i64) -> Point {
 /// Points on a small integer grid (so coplanar and collinear subsets are frequent) over a
 /// denominator, sometimes with large offsets.
 fn cloud() -> impl Strategy<Value = Vec<Point>> {
-    (prop::collection::vec(prop::array::uniform3(-6i64..=6), 4..40), 1i64..=7).prop_map(|(v, den)| {
-        v.iter().map(|c| point(c, den)).collect()
-    })
+    (
+        prop::collection::vec(prop::array::uniform3(-6i64..=6), 4..40),
+        1i64..=7,
+    )
+        .prop_map(|(v, den)| v.iter().map(|c| point(c, den)).collect())
 }
 
 fn plane_strategy() -> impl Strategy<Value = Plane> {
     (prop::array::uniform3(-5i64..=5), -30i64..=30)
         .prop_filter("non-zero normal", |(n, _)| n.iter().any(|x| *x != 0))
         .prop_map(|(n, d)| {
-            Plane::from_integers([Integer::from(n[0]), Integer::from(n[1]), Integer::from(n[2]), Integer::from(d)])
-                .unwrap()
+            Plane::from_integers([
+                Integer::from(n[0]),
+                Integer::from(n[1]),
+                Integer::from(n[2]),
+                Integer::from(d),
+            ])
+            .unwrap()
         })
 }
 
@@ -33,7 +42,9 @@ fn translate(p: &Point, t: &[Rational; 3]) -> Point {
 }
 
 fn planes_of(p: &ConvexPolyhedron) -> Vec<[Rational; 4]> {
-    p.planes().map(|pl| pl.coefficients().clone().map(Rational::from)).collect()
+    p.planes()
+        .map(|pl| pl.coefficients().clone().map(Rational::from))
+        .collect()
 }
 
 fn check_clip(hull: &ConvexPolyhedron, plane: &Plane) {
@@ -51,7 +62,10 @@ fn check_clip(hull: &ConvexPolyhedron, plane: &Plane) {
     }
     assert_eq!(volume, whole.volume);
     for i in 0..3 {
-        assert_eq!(moment[i], Rational::from(&whole.centroid[i] * &whole.volume));
+        assert_eq!(
+            moment[i],
+            Rational::from(&whole.centroid[i] * &whole.volume)
+        );
     }
 }
 
@@ -118,9 +132,17 @@ proptest! {
 
 #[test]
 fn frozen_clip_through_a_vertex_and_along_an_edge() {
-    let cube: Vec<Point> = (0..8).map(|i| point(&[i & 1, i >> 1 & 1, i >> 2 & 1], 1)).collect();
+    let cube: Vec<Point> = (0..8)
+        .map(|i| point(&[i & 1, i >> 1 & 1, i >> 2 & 1], 1))
+        .collect();
     let hull = ConvexPolyhedron::from_points(&cube).unwrap();
-    for c in [[1, 1, 0, -1], [1, -1, 0, 0], [1, 1, 1, -1], [0, 0, 1, -1], [1, 0, 0, 5]] {
+    for c in [
+        [1, 1, 0, -1],
+        [1, -1, 0, 0],
+        [1, 1, 1, -1],
+        [0, 0, 1, -1],
+        [1, 0, 0, 5],
+    ] {
         let plane = Plane::from_integers(c.map(Integer::from)).unwrap();
         check_clip(&hull, &plane);
     }

@@ -568,11 +568,16 @@ static ojson op_hull(const Case& c) {
   return r;
 }
 
+// The outcome of one exact LP, copied out while the program is alive (the solution object reads
+// the program's data lazily: using it after the Quadratic_program is destroyed crashes).
+struct LpResult {
+  enum Status { OPTIMAL, INFEASIBLE, UNBOUNDED } status;
+  std::vector<Q> x;  // the optimal point, when OPTIMAL
+};
+
 // Exact LP over x, y, z (and t when with_t) subject to a x + b y + c z + d (+ t) <= 0, t <= 1.
 // Minimises obj . (x, y, z, t).
-static CGAL::Quadratic_program_solution<CGAL::Gmpq> solve_lp(const std::vector<Pl>& planes,
-                                                             const std::array<int, 4>& obj,
-                                                             bool with_t) {
+static LpResult solve_lp(const std::vector<Pl>& planes, const std::array<int, 4>& obj, bool with_t) {
   typedef CGAL::Gmpq G;
   CGAL::Quadratic_program<G> lp(CGAL::SMALLER, false, G(0), false, G(0));  // free variables
   int nv = with_t ? 4 : 3;
@@ -585,9 +590,23 @@ static CGAL::Quadratic_program_solution<CGAL::Gmpq> solve_lp(const std::vector<P
   if (with_t) lp.set_u(3, true, G(1));
   CGAL::Quadratic_program_options options;
   options.set_auto_validation(true);
-  auto s = CGAL::solve_linear_program(lp, G(), options);
+  CGAL::Quadratic_program_solution<G> s = CGAL::solve_linear_program(lp, G(), options);
   if (!s.is_valid()) internal_fail("QP solver: solution failed its own validation");
-  return s;
+  LpResult r;
+  if (s.is_infeasible()) {
+    r.status = LpResult::INFEASIBLE;
+  } else if (s.is_unbounded()) {
+    r.status = LpResult::UNBOUNDED;
+  } else if (s.is_optimal()) {
+    r.status = LpResult::OPTIMAL;
+    Q den = from_gmpq(s.variables_common_denominator());
+    for (auto it = s.variable_numerators_begin(); it != s.variable_numerators_end(); ++it)
+      r.x.push_back(Q(from_gmpq(*it) / den));
+    if (int(r.x.size()) != nv) internal_fail("QP solver: unexpected number of variables");
+  } else {
+    internal_fail("QP solver: no status");
+  }
+  return r;
 }
 
 static ojson op_halfspaces(const Case& c) {
@@ -602,24 +621,21 @@ static ojson op_halfspaces(const Case& c) {
   if (planes.empty()) return result_head(c, "unbounded");  // all of space
 
   // (1) feasibility
-  if (solve_lp(planes, {0, 0, 0, 0}, false).is_infeasible()) return result_head(c, "empty");
+  if (solve_lp(planes, {0, 0, 0, 0}, false).status == LpResult::INFEASIBLE)
+    return result_head(c, "empty");
   // (2) boundedness: min and max of x, y, z
   for (int j = 0; j < 3; ++j)
     for (int sgn : {1, -1}) {
       std::array<int, 4> obj{0, 0, 0, 0};
       obj[j] = sgn;
-      auto s = solve_lp(planes, obj, false);
-      if (s.is_unbounded()) return result_head(c, "unbounded");
-      if (!s.is_optimal()) internal_fail("QP solver: bounded LP not optimal");
+      LpResult r = solve_lp(planes, obj, false);
+      if (r.status == LpResult::UNBOUNDED) return result_head(c, "unbounded");
+      if (r.status != LpResult::OPTIMAL) internal_fail("QP solver: a feasible LP is not optimal");
     }
   // (3) thickness: max t with a x + b y + c z + d + t <= 0, t <= 1
-  auto s = solve_lp(planes, {0, 0, 0, -1}, true);
-  if (!s.is_optimal()) internal_fail("QP solver: thickness LP not optimal");
-  std::vector<Q> xs;
-  Q den = from_gmpq(s.variables_common_denominator());
-  for (auto it = s.variable_numerators_begin(); it != s.variable_numerators_end(); ++it)
-    xs.push_back(Q(from_gmpq(*it) / den));
-  if (xs.size() != 4) internal_fail("QP solver: expected 4 variables");
+  LpResult thick = solve_lp(planes, {0, 0, 0, -1}, true);
+  if (thick.status != LpResult::OPTIMAL) internal_fail("QP solver: thickness LP not optimal");
+  const std::vector<Q>& xs = thick.x;
   if (xs[3] < 0) internal_fail("QP solver: negative thickness of a feasible set");
   if (xs[3] == 0) return result_head(c, "degenerate");
 

@@ -91,6 +91,17 @@ pub fn rational_to_f64(q: &Rational) -> f64 {
     f.to_f64()
 }
 
+/// Common-denominator form of rationals: `(n, l)` with `q[i] = n[i] / l`, `l > 0` the lcm of the
+/// denominators. Exact.
+pub fn over_common_denominator<const N: usize>(q: &[Rational; N]) -> ([Integer; N], Integer) {
+    let mut l = Integer::from(1);
+    for x in q {
+        l.lcm_mut(x.denom());
+    }
+    let n = std::array::from_fn(|i| q[i].numer() * Integer::from(&l / q[i].denom()));
+    (n, l)
+}
+
 /// Exact value of a finite f64.
 pub fn f64_to_rational(x: f64) -> Option<Rational> {
     Rational::from_f64(x)
@@ -126,9 +137,14 @@ mod tests {
 
     #[test]
     fn parse_forms() {
-        assert_eq!(parse_rational_string("-3/6").unwrap(), Rational::from((-1, 2)));
+        assert_eq!(
+            parse_rational_string("-3/6").unwrap(),
+            Rational::from((-1, 2))
+        );
         assert_eq!(parse_rational_string("7").unwrap(), Rational::from(7));
-        for bad in ["", "-", "1/", "/2", "+1", "1.5", "1/-2", " 1", "1/2/3", "0x1"] {
+        for bad in [
+            "", "-", "1/", "/2", "+1", "1.5", "1/-2", " 1", "1/2/3", "0x1",
+        ] {
             assert!(parse_rational_string(bad).is_err(), "{bad:?}");
         }
         assert_eq!(
@@ -164,19 +180,31 @@ mod tests {
         assert_eq!(rational_to_f64(&tie_up), 1.0 + 2.0 * f64::EPSILON);
         // Subnormal range: 3/2 of the smallest subnormal is a tie between 1 and 2 ulps -> 2.
         let tiny = Rational::from_f64(f64::from_bits(1)).unwrap();
-        assert_eq!(rational_to_f64(&(tiny.clone() * Rational::from((3, 2)))), f64::from_bits(2));
-        assert_eq!(rational_to_f64(&(tiny * Rational::from((5, 4)))), f64::from_bits(1));
+        assert_eq!(
+            rational_to_f64(&(tiny.clone() * Rational::from((3, 2)))),
+            f64::from_bits(2)
+        );
+        assert_eq!(
+            rational_to_f64(&(tiny * Rational::from((5, 4)))),
+            f64::from_bits(1)
+        );
         // Truncation differs from rounding here:
         let q = Rational::from((1, 10));
         assert_ne!(q.to_f64(), rational_to_f64(&q));
         // A pseudo-random sweep (fixed LCG: portable).
         let mut s: u64 = 0x9E3779B97F4A7C15;
         for _ in 0..2000 {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let n = (s >> 11) as i64 - (1 << 52);
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let d = (s >> 40) | 1;
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let shift = (s >> 58) as i32 * 20 - 600;
             let mut q = Rational::from((n, d));
             if shift >= 0 {

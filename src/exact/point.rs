@@ -6,7 +6,7 @@
 //! point is `a X + b Y + c Z + d W`, whose sign (W > 0) is the side. Every construction here is
 //! exact integer arithmetic: no division other than by a gcd, no rounding.
 
-use super::num::{f64_to_rational, rational_to_f64};
+use super::num::{f64_to_rational, over_common_denominator, rational_to_f64};
 use rug::{Integer, Rational};
 use std::cmp::Ordering;
 
@@ -64,18 +64,17 @@ impl Point {
 
     /// The exact point with the given rational coordinates.
     pub fn from_rationals(c: &[Rational; 3]) -> Point {
-        let mut w = Integer::from(1);
-        for q in c {
-            w.lcm_mut(q.denom());
-        }
-        let h = [0, 1, 2].map(|i| Integer::from(c[i].numer() * Integer::from(&w / c[i].denom())));
-        Point::from_homogeneous([h[0].clone(), h[1].clone(), h[2].clone(), w])
-            .expect("denominators are positive")
+        let ([x, y, z], w) = over_common_denominator(c);
+        Point::from_homogeneous([x, y, z, w]).expect("denominators are positive")
     }
 
     /// The exact point with the given finite f64 coordinates.
     pub fn from_f64(c: [f64; 3]) -> Option<Point> {
-        let q = [f64_to_rational(c[0])?, f64_to_rational(c[1])?, f64_to_rational(c[2])?];
+        let q = [
+            f64_to_rational(c[0])?,
+            f64_to_rational(c[1])?,
+            f64_to_rational(c[2])?,
+        ];
         Some(Point::from_rationals(&q))
     }
 
@@ -113,7 +112,7 @@ impl Point {
             return None;
         }
         let mut out = [0.0; 3];
-        for i in 0..3 {
+        for (i, slot) in out.iter_mut().enumerate() {
             let q = self.coord(i);
             let f = rational_to_f64(&q);
             let a = f.abs();
@@ -123,7 +122,7 @@ impl Point {
             if f64_to_rational(f)? != q {
                 return None;
             }
-            out[i] = f;
+            *slot = f;
         }
         Some(out)
     }
@@ -204,13 +203,7 @@ impl Plane {
 
     /// The primitive integer plane with the same positive side as the rational `(a, b, c, d)`.
     pub fn from_rationals(q: &[Rational; 4]) -> Option<Plane> {
-        let mut l = Integer::from(1);
-        for x in q {
-            l.lcm_mut(x.denom());
-        }
-        Plane::from_integers(
-            [0, 1, 2, 3].map(|i| Integer::from(q[i].numer() * Integer::from(&l / q[i].denom()))),
-        )
+        Plane::from_integers(over_common_denominator(q).0)
     }
 
     /// The plane through three points, oriented so that `p, q, r` appear counter-clockwise seen
@@ -259,7 +252,11 @@ impl Plane {
 
     /// Largest absolute coefficient.
     pub fn max_abs_coefficient(&self) -> Integer {
-        self.c.iter().map(|x| Integer::from(x.abs_ref())).max().unwrap()
+        self.c
+            .iter()
+            .map(|x| Integer::from(x.abs_ref()))
+            .max()
+            .unwrap()
     }
 }
 
@@ -278,7 +275,10 @@ mod tests {
             Rational::from((-1, 3)),
             Rational::from(0),
         ]);
-        assert_eq!(p.homogeneous().clone().map(|x| x.to_i64().unwrap()), [3, -2, 0, 6]);
+        assert_eq!(
+            p.homogeneous().clone().map(|x| x.to_i64().unwrap()),
+            [3, -2, 0, 6]
+        );
         let q = Point::from_homogeneous([6, -4, 0, 12].map(Integer::from)).unwrap();
         assert_eq!(p, q);
         let r = Point::from_homogeneous([-6, 4, 0, -12].map(Integer::from)).unwrap();
@@ -288,7 +288,10 @@ mod tests {
     #[test]
     fn plane_through_orientation_and_meet() {
         let pl = Plane::through(&pt(0, 0, 0), &pt(1, 0, 0), &pt(0, 1, 0)).unwrap();
-        assert_eq!(pl.coefficients().clone().map(|x| x.to_i64().unwrap()), [0, 0, 1, 0]);
+        assert_eq!(
+            pl.coefficients().clone().map(|x| x.to_i64().unwrap()),
+            [0, 0, 1, 0]
+        );
         assert_eq!(pl.side(&pt(0, 0, 5)), Ordering::Greater);
         assert!(Plane::through(&pt(0, 0, 0), &pt(1, 1, 1), &pt(2, 2, 2)).is_none());
         let x = Plane::from_integers([1, 0, 0, -2].map(Integer::from)).unwrap();
@@ -297,7 +300,11 @@ mod tests {
         let m = Point::meet(&x, &y, &z).unwrap();
         assert_eq!(
             m.coords(),
-            [Rational::from(2), Rational::from((1, 2)), Rational::from((1, 3))]
+            [
+                Rational::from(2),
+                Rational::from((1, 2)),
+                Rational::from((1, 3))
+            ]
         );
         assert!(Point::meet(&x, &x, &y).is_none());
     }
@@ -309,6 +316,13 @@ mod tests {
         let (sp, sq) = (pl.value(&p), pl.value(&q));
         let x = Point::crossing(&p, &sp, &q, &sq);
         assert_eq!(pl.side(&x), Ordering::Equal);
-        assert_eq!(x.coords(), [Rational::from((3, 4)), Rational::from((1, 4)), Rational::from(0)]);
+        assert_eq!(
+            x.coords(),
+            [
+                Rational::from((3, 4)),
+                Rational::from((1, 4)),
+                Rational::from(0)
+            ]
+        );
     }
 }

@@ -14,9 +14,12 @@ use std::cmp::Ordering;
 
 /// Exact orientation of four points (see the module's sign convention).
 pub fn orient3d(a: &Point, b: &Point, c: &Point, d: &Point) -> Ordering {
-    if let (Some(fa), Some(fb), Some(fc), Some(fd)) =
-        (a.filter_f64(), b.filter_f64(), c.filter_f64(), d.filter_f64())
-    {
+    if let (Some(fa), Some(fb), Some(fc), Some(fd)) = (
+        a.filter_f64(),
+        b.filter_f64(),
+        c.filter_f64(),
+        d.filter_f64(),
+    ) {
         let r = robust::orient3d(coord(fa), coord(fb), coord(fc), coord(fd));
         return r.partial_cmp(&0.0).expect("robust returns a finite value");
     }
@@ -49,7 +52,9 @@ mod tests {
         // Near-degenerate f64 configurations: points on a plane perturbed by one ulp.
         let mut s: u64 = 12345;
         let mut next = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
         let mut checked = 0;
@@ -82,7 +87,13 @@ mod tests {
         let p = |x: f64, y: f64, z: f64| Point::from_f64([x, y, z]).unwrap();
         let (a, b, c) = (p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0), p(0.0, 1.0, 0.0));
         assert_eq!(orient3d(&a, &b, &c, &p(0.0, 0.0, -1.0)), Ordering::Greater);
-        assert_eq!(orient3d_exact(&a, &b, &c, &p(0.0, 0.0, -1.0)), Ordering::Greater);
-        assert_eq!(orient3d_exact(&a, &b, &c, &p(3.0, 7.0, 0.0)), Ordering::Equal);
+        assert_eq!(
+            orient3d_exact(&a, &b, &c, &p(0.0, 0.0, -1.0)),
+            Ordering::Greater
+        );
+        assert_eq!(
+            orient3d_exact(&a, &b, &c, &p(3.0, 7.0, 0.0)),
+            Ordering::Equal
+        );
     }
 }

@@ -46,7 +46,7 @@ enum Cut {
     /// Every vertex is on the kept side (or on the plane).
     Unchanged,
     /// The plane passes through the interior.
-    Cut(Shape),
+    Through(Shape),
     /// Nothing of positive volume is kept: the vertices on the plane (possibly none).
     OnPlane(Vec<Point>),
 }
@@ -55,7 +55,11 @@ impl Shape {
     fn of(p: &ConvexPolyhedron) -> Shape {
         Shape {
             vertices: p.vertices().to_vec(),
-            faces: p.faces().iter().map(|f| (f.plane.clone(), f.corners.clone())).collect(),
+            faces: p
+                .faces()
+                .iter()
+                .map(|f| (f.plane.clone(), f.corners.clone()))
+                .collect(),
         }
     }
 
@@ -119,7 +123,7 @@ impl Shape {
         let order = convex_loop(plane, &refs);
         let cap_loop: Vec<usize> = order.into_iter().map(|k| cap[k]).collect();
         faces.push((plane.clone(), cap_loop));
-        Cut::Cut(Shape { vertices, faces })
+        Cut::Through(Shape { vertices, faces })
     }
 
     fn into_polyhedron(self) -> ConvexPolyhedron {
@@ -140,7 +144,10 @@ fn reduce_flat(mut pts: Vec<Point>) -> Vec<Point> {
         None => vec![pts[0].clone(), pts[pts.len() - 1].clone()],
         Some(plane) => {
             let refs: Vec<&Point> = pts.iter().collect();
-            convex_loop(&plane, &refs).into_iter().map(|k| pts[k].clone()).collect()
+            convex_loop(&plane, &refs)
+                .into_iter()
+                .map(|k| pts[k].clone())
+                .collect()
         }
     }
 }
@@ -168,7 +175,13 @@ fn cut_flat(pts: &[Point], plane: &Plane) -> Vec<Point> {
 fn cube(b: &Integer) -> (ConvexPolyhedron, Vec<Plane>) {
     let mut vertices = Vec::new();
     for i in 0..8 {
-        let s = |bit: usize| if i >> bit & 1 == 1 { b.clone() } else { Integer::from(-b) };
+        let s = |bit: usize| {
+            if i >> bit & 1 == 1 {
+                b.clone()
+            } else {
+                Integer::from(-b)
+            }
+        };
         vertices.push(Point::from_homogeneous([s(0), s(1), s(2), Integer::from(1)]).unwrap());
     }
     let mut planes = Vec::new();
@@ -177,12 +190,17 @@ fn cube(b: &Integer) -> (ConvexPolyhedron, Vec<Plane>) {
         for sign in [-1i32, 1] {
             let mut c = [0, 0, 0].map(Integer::from);
             c[axis] = Integer::from(sign);
-            let plane = Plane::from_integers([c[0].clone(), c[1].clone(), c[2].clone(), Integer::from(-b)])
-                .unwrap();
-            let on: Vec<usize> =
-                (0..8).filter(|&v| plane.side(&vertices[v]) == Ordering::Equal).collect();
+            let plane =
+                Plane::from_integers([c[0].clone(), c[1].clone(), c[2].clone(), Integer::from(-b)])
+                    .unwrap();
+            let on: Vec<usize> = (0..8)
+                .filter(|&v| plane.side(&vertices[v]) == Ordering::Equal)
+                .collect();
             let refs: Vec<&Point> = on.iter().map(|&i| &vertices[i]).collect();
-            let l = convex_loop(&plane, &refs).into_iter().map(|k| on[k]).collect();
+            let l = convex_loop(&plane, &refs)
+                .into_iter()
+                .map(|k| on[k])
+                .collect();
             faces.push((plane.clone(), l));
             planes.push(plane);
         }
@@ -205,7 +223,9 @@ impl ConvexPolyhedron {
     pub fn from_halfspaces(planes: &[[Rational; 4]]) -> Result<ConvexPolyhedron, HalfspaceError> {
         let mut kept: Vec<Plane> = Vec::new();
         for q in planes {
-            let Some(p) = Plane::from_rationals(q) else { continue };
+            let Some(p) = Plane::from_rationals(q) else {
+                continue;
+            };
             if p.normal_is_zero() {
                 if p.coefficients()[3] > 0 {
                     return Err(HalfspaceError::Empty);
@@ -214,8 +234,12 @@ impl ConvexPolyhedron {
             }
             kept.push(p);
         }
-        let m = kept.iter().map(|p| p.max_abs_coefficient()).max().unwrap_or(Integer::from(1));
-        let b = Integer::from(m.clone() * &m) * &m * 6u32 + 1u32;
+        let m = kept
+            .iter()
+            .map(|p| p.max_abs_coefficient())
+            .max()
+            .unwrap_or(Integer::from(1));
+        let b = Integer::from(&m * &m) * &m * 6u32 + 1u32;
         let (start, box_planes) = cube(&b);
         let mut shape = Shape::of(&start);
         let mut flat: Option<Vec<Point>> = None;
@@ -229,7 +253,7 @@ impl ConvexPolyhedron {
             }
             match shape.cut(p) {
                 Cut::Unchanged => {}
-                Cut::Cut(s) => shape = s,
+                Cut::Through(s) => shape = s,
                 Cut::OnPlane(pts) => {
                     if pts.is_empty() {
                         return Err(HalfspaceError::Empty);
@@ -243,7 +267,11 @@ impl ConvexPolyhedron {
                 let touches = pts
                     .iter()
                     .any(|v| box_planes.iter().any(|bp| bp.side(v) == Ordering::Equal));
-                Err(if touches { HalfspaceError::Unbounded } else { HalfspaceError::Flat })
+                Err(if touches {
+                    HalfspaceError::Unbounded
+                } else {
+                    HalfspaceError::Flat
+                })
             }
             None => {
                 if shape.faces.iter().any(|(fp, _)| box_planes.contains(fp)) {
@@ -262,7 +290,7 @@ impl ConvexPolyhedron {
         let shape = Shape::of(self);
         let piece = |p: &Plane| match shape.cut(p) {
             Cut::Unchanged => Some(self.clone()),
-            Cut::Cut(s) => Some(s.into_polyhedron()),
+            Cut::Through(s) => Some(s.into_polyhedron()),
             Cut::OnPlane(_) => None,
         };
         (piece(plane), piece(&plane.flipped()))
@@ -285,24 +313,47 @@ mod tests {
 
     #[test]
     fn statuses() {
-        let tet = [q([-1, 0, 0, 0]), q([0, -1, 0, 0]), q([0, 0, -1, 0]), q([1, 1, 1, -1])];
+        let tet = [
+            q([-1, 0, 0, 0]),
+            q([0, -1, 0, 0]),
+            q([0, 0, -1, 0]),
+            q([1, 1, 1, -1]),
+        ];
         let t = ConvexPolyhedron::from_halfspaces(&tet).unwrap();
         t.validate().unwrap();
         assert_eq!(t.vertices().len(), 4);
-        assert_eq!(ConvexPolyhedron::from_halfspaces(&tet[..3]), Err(HalfspaceError::Unbounded));
-        assert_eq!(ConvexPolyhedron::from_halfspaces(&[]), Err(HalfspaceError::Unbounded));
+        assert_eq!(
+            ConvexPolyhedron::from_halfspaces(&tet[..3]),
+            Err(HalfspaceError::Unbounded)
+        );
+        assert_eq!(
+            ConvexPolyhedron::from_halfspaces(&[]),
+            Err(HalfspaceError::Unbounded)
+        );
         let mut empty = tet.to_vec();
         empty.push(q([-1, -1, -1, 2]));
-        assert_eq!(ConvexPolyhedron::from_halfspaces(&empty), Err(HalfspaceError::Empty));
+        assert_eq!(
+            ConvexPolyhedron::from_halfspaces(&empty),
+            Err(HalfspaceError::Empty)
+        );
         let mut flat = tet.to_vec();
         flat.push(q([-1, -1, -1, 1]));
-        assert_eq!(ConvexPolyhedron::from_halfspaces(&flat), Err(HalfspaceError::Flat));
+        assert_eq!(
+            ConvexPolyhedron::from_halfspaces(&flat),
+            Err(HalfspaceError::Flat)
+        );
         let mut point = tet.to_vec();
         point.push(q([1, 0, 0, 0]));
         point.push(q([0, 1, 0, 0]));
-        assert_eq!(ConvexPolyhedron::from_halfspaces(&point), Err(HalfspaceError::Flat));
+        assert_eq!(
+            ConvexPolyhedron::from_halfspaces(&point),
+            Err(HalfspaceError::Flat)
+        );
         let slab = [q([1, 0, 0, 0]), q([-1, 0, 0, 0])];
-        assert_eq!(ConvexPolyhedron::from_halfspaces(&slab), Err(HalfspaceError::Unbounded));
+        assert_eq!(
+            ConvexPolyhedron::from_halfspaces(&slab),
+            Err(HalfspaceError::Unbounded)
+        );
         let mut redundant = tet.to_vec();
         redundant.push(q([2, 2, 2, -2]));
         redundant.push(q([1, 0, 0, -5]));
@@ -310,12 +361,20 @@ mod tests {
         assert_eq!(ConvexPolyhedron::from_halfspaces(&redundant).unwrap(), t);
         let mut nothing = tet.to_vec();
         nothing.push(q([0, 0, 0, 1]));
-        assert_eq!(ConvexPolyhedron::from_halfspaces(&nothing), Err(HalfspaceError::Empty));
+        assert_eq!(
+            ConvexPolyhedron::from_halfspaces(&nothing),
+            Err(HalfspaceError::Empty)
+        );
     }
 
     #[test]
     fn clip_cases() {
-        let tet = [q([-1, 0, 0, 0]), q([0, -1, 0, 0]), q([0, 0, -1, 0]), q([1, 1, 1, -1])];
+        let tet = [
+            q([-1, 0, 0, 0]),
+            q([0, -1, 0, 0]),
+            q([0, 0, -1, 0]),
+            q([1, 1, 1, -1]),
+        ];
         let t = ConvexPolyhedron::from_halfspaces(&tet).unwrap();
         let p = |c: [i64; 4]| Plane::from_integers(c.map(Integer::from)).unwrap();
         // Through a vertex and the opposite edge's midpoint.

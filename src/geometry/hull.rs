@@ -15,7 +15,9 @@ pub enum HullError {
 impl std::fmt::Display for HullError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            HullError::Degenerate => write!(f, "degenerate: fewer than 4 affinely independent points"),
+            HullError::Degenerate => {
+                write!(f, "degenerate: fewer than 4 affinely independent points")
+            }
         }
     }
 }
@@ -66,9 +68,7 @@ impl ConvexPolyhedron {
                 continue;
             }
             let visible: Vec<usize> = (0..tris.len())
-                .filter(|&t| {
-                    tris[t].as_ref().is_some_and(|tri| sees(&pts, tri, p))
-                })
+                .filter(|&t| tris[t].as_ref().is_some_and(|tri| sees(&pts, tri, p)))
                 .collect();
             if visible.is_empty() {
                 continue;
@@ -80,8 +80,11 @@ impl ConvexPolyhedron {
                     edges.insert((v[k], v[(k + 1) % 3]));
                 }
             }
-            let horizon: Vec<(usize, usize)> =
-                edges.iter().copied().filter(|&(x, y)| !edges.contains(&(y, x))).collect();
+            let horizon: Vec<(usize, usize)> = edges
+                .iter()
+                .copied()
+                .filter(|&(x, y)| !edges.contains(&(y, x)))
+                .collect();
             for &t in &visible {
                 tris[t] = None;
             }
@@ -100,8 +103,9 @@ impl ConvexPolyhedron {
         let faces = planes
             .into_iter()
             .map(|plane| {
-                let on: Vec<usize> =
-                    (0..pts.len()).filter(|&i| plane.side(&pts[i]) == Ordering::Equal).collect();
+                let on: Vec<usize> = (0..pts.len())
+                    .filter(|&i| plane.side(&pts[i]) == Ordering::Equal)
+                    .collect();
                 let refs: Vec<&Point> = on.iter().map(|&i| &pts[i]).collect();
                 let l = convex_loop(&plane, &refs);
                 (plane, l.into_iter().map(|k| on[k]).collect())
@@ -165,19 +169,43 @@ mod tests {
         assert_eq!((cube.vertices().len(), cube.faces().len()), (8, 6));
         assert!(cube.faces().iter().all(|f| f.corners.len() == 4));
         let flat: Vec<Point> = (0..10).map(|i| pt(i, i * i, 0)).collect();
-        assert_eq!(ConvexPolyhedron::from_points(&flat), Err(HullError::Degenerate));
-        assert_eq!(ConvexPolyhedron::from_points(&[]), Err(HullError::Degenerate));
+        assert_eq!(
+            ConvexPolyhedron::from_points(&flat),
+            Err(HullError::Degenerate)
+        );
+        assert_eq!(
+            ConvexPolyhedron::from_points(&[]),
+            Err(HullError::Degenerate)
+        );
         let line: Vec<Point> = (0..10).map(|i| pt(i, 2 * i, 3 * i)).collect();
-        assert_eq!(ConvexPolyhedron::from_points(&line), Err(HullError::Degenerate));
-        assert_eq!(ConvexPolyhedron::from_points(&vec![pt(1, 1, 1); 9]), Err(HullError::Degenerate));
+        assert_eq!(
+            ConvexPolyhedron::from_points(&line),
+            Err(HullError::Degenerate)
+        );
+        assert_eq!(
+            ConvexPolyhedron::from_points(&vec![pt(1, 1, 1); 9]),
+            Err(HullError::Degenerate)
+        );
     }
 
     #[test]
     fn octahedron_with_rational_points() {
         let h = |x: i64, y: i64, z: i64| {
-            Point::from_rationals(&[Rational::from((x, 3)), Rational::from((y, 3)), Rational::from((z, 3))])
+            Point::from_rationals(&[
+                Rational::from((x, 3)),
+                Rational::from((y, 3)),
+                Rational::from((z, 3)),
+            ])
         };
-        let pts = vec![h(1, 0, 0), h(-1, 0, 0), h(0, 1, 0), h(0, -1, 0), h(0, 0, 1), h(0, 0, -1), h(0, 0, 0)];
+        let pts = vec![
+            h(1, 0, 0),
+            h(-1, 0, 0),
+            h(0, 1, 0),
+            h(0, -1, 0),
+            h(0, 0, 1),
+            h(0, 0, -1),
+            h(0, 0, 0),
+        ];
         let o = ConvexPolyhedron::from_points(&pts).unwrap();
         o.validate().unwrap();
         assert_eq!((o.vertices().len(), o.faces().len()), (6, 8));

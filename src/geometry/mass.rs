@@ -2,6 +2,7 @@
 //! moments (correctly rounded f64) and principal axes (MPFR).
 
 use super::polyhedron::ConvexPolyhedron;
+use crate::exact::num::over_common_denominator;
 use crate::exact::{Precision, rational_to_f64};
 use rug::{Float, Integer, Rational};
 use std::cmp::Ordering;
@@ -35,8 +36,13 @@ impl ConvexPolyhedron {
     pub fn mass_properties(&self) -> MassProperties {
         let v = self.vertices();
         let r = v[0].coords();
-        let rel: Vec<[Rational; 3]> =
-            v.iter().map(|p| { let c = p.coords(); [0, 1, 2].map(|i| Rational::from(&c[i] - &r[i])) }).collect();
+        let rel: Vec<[Rational; 3]> = v
+            .iter()
+            .map(|p| {
+                let c = p.coords();
+                [0, 1, 2].map(|i| Rational::from(&c[i] - &r[i]))
+            })
+            .collect();
         // Ten accumulators (6V, 24 x first moment, 120 x second moments), each summed as a
         // balanced tree: exact sums of many rationals with different denominators cost far
         // less that way than left to right.
@@ -67,7 +73,11 @@ impl ConvexPolyhedron {
         }
         let [six_v, f0, f1, f2, s00, s01, s02, s11, s12, s22] = terms.map(tree_sum);
         let first = [f0, f1, f2];
-        let second = [[s00, s01, s02], [Rational::new(), s11, s12], [Rational::new(), Rational::new(), s22]];
+        let second = [
+            [s00, s01, s02],
+            [Rational::new(), s11, s12],
+            [Rational::new(), Rational::new(), s22],
+        ];
         let volume = Rational::from(&six_v / 6u32);
         // centroid offset = first / 24 / V = first / (4 * six_v)
         let off: [Rational; 3] = [0, 1, 2].map(|i| Rational::from(&first[i] / &six_v) / 4u32);
@@ -89,7 +99,11 @@ impl ConvexPolyhedron {
             inertia[i][i] += &trace;
         }
         let centroid = [0, 1, 2].map(|i| Rational::from(&r[i] + &off[i]));
-        MassProperties { volume, centroid, inertia }
+        MassProperties {
+            volume,
+            centroid,
+            inertia,
+        }
     }
 }
 
@@ -137,7 +151,10 @@ impl Dyadic {
     fn of_f64(x: f64) -> Dyadic {
         let q = Rational::from_f64(x).expect("finite");
         let k = q.denom().significant_bits() as i32 - 1; // denominator is 2^k
-        Dyadic { m: q.numer().clone(), e: -k }
+        Dyadic {
+            m: q.numer().clone(),
+            e: -k,
+        }
     }
     /// The midpoint of two dyadics.
     fn midpoint(a: &Dyadic, b: &Dyadic) -> Dyadic {
@@ -158,8 +175,14 @@ impl IntPoly {
         self.0.len() == 1 && self.0[0] == 0
     }
     fn derivative(&self) -> IntPoly {
-        let d: Vec<Integer> = (1..self.0.len()).map(|i| Integer::from(&self.0[i] * i as u32)).collect();
-        if d.is_empty() { IntPoly(vec![Integer::new()]) } else { IntPoly(d).trim() }
+        let d: Vec<Integer> = (1..self.0.len())
+            .map(|i| Integer::from(&self.0[i] * i as u32))
+            .collect();
+        if d.is_empty() {
+            IntPoly(vec![Integer::new()])
+        } else {
+            IntPoly(d).trim()
+        }
     }
     /// A positive multiple of the remainder of `self` divided by `b` (pseudo-division with the
     /// multiplier |lc(b)| at each step, so signs are kept), divided by its content.
@@ -270,15 +293,29 @@ impl RootCounter {
     fn new(chain: Vec<IntPoly>, scale: Integer) -> RootCounter {
         let at_minus_inf = sign_changes(chain.iter().map(|p| {
             let lead = p.0[p.degree()].cmp0();
-            if p.degree() % 2 == 1 { lead.reverse() } else { lead }
+            if p.degree() % 2 == 1 {
+                lead.reverse()
+            } else {
+                lead
+            }
         }));
-        RootCounter { chain, at_minus_inf, scale }
+        RootCounter {
+            chain,
+            at_minus_inf,
+            scale,
+        }
     }
     /// (number of distinct roots <= x, whether x is a root).
     fn at_most(&self, x: &Dyadic) -> (usize, bool) {
-        let x = Dyadic { m: Integer::from(&x.m * &self.scale), e: x.e };
+        let x = Dyadic {
+            m: Integer::from(&x.m * &self.scale),
+            e: x.e,
+        };
         let signs: Vec<Ordering> = self.chain.iter().map(|p| p.sign_at(&x)).collect();
-        (self.at_minus_inf - sign_changes(signs.iter().copied()), signs[0] == Ordering::Equal)
+        (
+            self.at_minus_inf - sign_changes(signs.iter().copied()),
+            signs[0] == Ordering::Equal,
+        )
     }
     /// Number of distinct roots < x.
     fn below(&self, x: &Dyadic) -> usize {
@@ -297,8 +334,16 @@ impl RootCounter {
         let lo = Dyadic::midpoint(&Dyadic::of_f64(f.next_down()), &d);
         let hi = Dyadic::midpoint(&d, &Dyadic::of_f64(f.next_up()));
         let even = f.to_bits() & 1 == 0;
-        let above_lo = if even { self.below(&lo) <= k } else { self.at_most(&lo).0 <= k };
-        let below_hi = if even { self.at_most(&hi).0 > k } else { self.below(&hi) > k };
+        let above_lo = if even {
+            self.below(&lo) <= k
+        } else {
+            self.at_most(&lo).0 <= k
+        };
+        let below_hi = if even {
+            self.at_most(&hi).0 > k
+        } else {
+            self.below(&hi) > k
+        };
         above_lo && below_hi
     }
 
@@ -328,7 +373,11 @@ impl RootCounter {
         }
         // The root is in (value(lo), value(hi)]; one of the two is its rounding.
         let f = f64::from_bits(hi);
-        if self.rounds_to(k, f) { f } else { f64::from_bits(lo) }
+        if self.rounds_to(k, f) {
+            f
+        } else {
+            f64::from_bits(lo)
+        }
     }
 }
 
@@ -341,23 +390,19 @@ impl RootCounter {
 /// is certified by exact sign evaluations.
 pub fn eigenvalues_rounded(m: &[[Rational; 3]; 3]) -> [f64; 3] {
     // Scale to an integer matrix A = L m; its eigenvalues are L times those of m.
-    let mut l = Integer::from(1);
-    for row in m {
-        for x in row {
-            l.lcm_mut(x.denom());
-        }
-    }
+    let flat: [Rational; 9] = std::array::from_fn(|k| m[k / 3][k % 3].clone());
+    let (n, l) = over_common_denominator(&flat);
     let a: [[Integer; 3]; 3] =
-        std::array::from_fn(|i| std::array::from_fn(|j| Integer::from(m[i][j].numer() * Integer::from(&l / m[i][j].denom()))));
+        std::array::from_fn(|i| std::array::from_fn(|j| n[3 * i + j].clone()));
     let mul = |x: &Integer, y: &Integer| Integer::from(x * y);
     let tr = Integer::from(&a[0][0] + &a[1][1]) + &a[2][2];
     let minors = mul(&a[0][0], &a[1][1]) - mul(&a[0][1], &a[1][0]) + mul(&a[0][0], &a[2][2])
         - mul(&a[0][2], &a[2][0])
         + mul(&a[1][1], &a[2][2])
         - mul(&a[1][2], &a[2][1]);
-    let det = Integer::from(&a[0][0] * (mul(&a[1][1], &a[2][2]) - mul(&a[1][2], &a[2][1])))
-        - Integer::from(&a[0][1] * (mul(&a[1][0], &a[2][2]) - mul(&a[1][2], &a[2][0])))
-        + Integer::from(&a[0][2] * (mul(&a[1][0], &a[2][1]) - mul(&a[1][1], &a[2][0])));
+    let det = (&a[0][0] * (mul(&a[1][1], &a[2][2]) - mul(&a[1][2], &a[2][1])))
+        - (&a[0][1] * (mul(&a[1][0], &a[2][2]) - mul(&a[1][2], &a[2][0])))
+        + (&a[0][2] * (mul(&a[1][0], &a[2][1]) - mul(&a[1][1], &a[2][0])));
     // p(x) = x^3 - tr x^2 + minors x - det
     let p = IntPoly(vec![-det, minors, -tr.clone(), Integer::from(1)]);
     let chain = sturm_chain(&p);
@@ -397,7 +442,8 @@ fn approximate_eigenvalues(m: &[[Rational; 3]; 3]) -> [f64; 3] {
 /// Returns (approximate eigenvalues, columns = unit eigenvectors).
 pub fn jacobi_mpfr(m: &[[Rational; 3]; 3], prec: Precision) -> ([Float; 3], [[Float; 3]; 3]) {
     let p = prec.bits();
-    let mut a: [[Float; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| Float::with_val(p, &m[i][j])));
+    let mut a: [[Float; 3]; 3] =
+        std::array::from_fn(|i| std::array::from_fn(|j| Float::with_val(p, &m[i][j])));
     let mut v: [[Float; 3]; 3] =
         std::array::from_fn(|i| std::array::from_fn(|j| Float::with_val(p, u32::from(i == j))));
     for _ in 0..JACOBI_MAX_SWEEPS {
@@ -409,7 +455,8 @@ pub fn jacobi_mpfr(m: &[[Rational; 3]; 3], prec: Precision) -> ([Float; 3], [[Fl
                 continue;
             }
             // theta = (a_jj - a_ii) / (2 a_ij); t = sign(theta) / (|theta| + sqrt(theta^2 + 1))
-            let theta = Float::with_val(p, &a[j][j] - &a[i][i]) / Float::with_val(p, &a[i][j] * 2u32);
+            let theta =
+                Float::with_val(p, &a[j][j] - &a[i][i]) / Float::with_val(p, &a[i][j] * 2u32);
             let root = Float::with_val(p, theta.clone().square() + 1u32).sqrt();
             let mut t = Float::with_val(p, 1u32) / (Float::with_val(p, theta.abs_ref()) + root);
             if theta.is_sign_negative() {
@@ -417,27 +464,22 @@ pub fn jacobi_mpfr(m: &[[Rational; 3]; 3], prec: Precision) -> ([Float; 3], [[Fl
             }
             let c = Float::with_val(p, 1u32) / Float::with_val(p, t.clone().square() + 1u32).sqrt();
             let s = Float::with_val(p, &t * &c);
-            // A <- J^T A J with J the rotation in the (i, j) plane.
-            for k in 0..3 {
-                let aki = a[k][i].clone();
-                let akj = a[k][j].clone();
-                a[k][i] = Float::with_val(p, &c * &aki) - Float::with_val(p, &s * &akj);
-                a[k][j] = Float::with_val(p, &s * &aki) + Float::with_val(p, &c * &akj);
+            // A <- J^T A J with J the rotation in the (i, j) plane; V <- V J.
+            let rotate = |x: &mut Float, y: &mut Float| {
+                let (x0, y0) = (x.clone(), y.clone());
+                *x = Float::with_val(p, &c * &x0) - Float::with_val(p, &s * &y0);
+                *y = Float::with_val(p, &s * &x0) + Float::with_val(p, &c * &y0);
+            };
+            for row in a.iter_mut().chain(v.iter_mut()) {
+                let (left, right) = row.split_at_mut(j);
+                rotate(&mut left[i], &mut right[0]);
             }
-            for k in 0..3 {
-                let aik = a[i][k].clone();
-                let ajk = a[j][k].clone();
-                a[i][k] = Float::with_val(p, &c * &aik) - Float::with_val(p, &s * &ajk);
-                a[j][k] = Float::with_val(p, &s * &aik) + Float::with_val(p, &c * &ajk);
+            let (top, bottom) = a.split_at_mut(j);
+            for (x, y) in top[i].iter_mut().zip(bottom[0].iter_mut()) {
+                rotate(x, y);
             }
             a[i][j] = Float::with_val(p, 0u32);
             a[j][i] = Float::with_val(p, 0u32);
-            for k in 0..3 {
-                let vki = v[k][i].clone();
-                let vkj = v[k][j].clone();
-                v[k][i] = Float::with_val(p, &c * &vki) - Float::with_val(p, &s * &vkj);
-                v[k][j] = Float::with_val(p, &s * &vki) + Float::with_val(p, &c * &vkj);
-            }
         }
     }
     let vals = [a[0][0].clone(), a[1][1].clone(), a[2][2].clone()];
@@ -456,7 +498,12 @@ impl MassProperties {
         let moments = eigenvalues_rounded(&self.inertia);
         let (vals, vecs) = jacobi_mpfr(&self.inertia, prec);
         let mut order = [0usize, 1, 2];
-        order.sort_by(|&x, &y| vals[x].partial_cmp(&vals[y]).unwrap_or(Ordering::Equal).then(x.cmp(&y)));
+        order.sort_by(|&x, &y| {
+            vals[x]
+                .partial_cmp(&vals[y])
+                .unwrap_or(Ordering::Equal)
+                .then(x.cmp(&y))
+        });
         let axes = order.map(|col| {
             let mut ax = [0, 1, 2].map(|row| vecs[row][col].to_f64());
             if ax.iter().find(|x| **x != 0.0).is_some_and(|x| *x < 0.0) {
@@ -464,7 +511,11 @@ impl MassProperties {
             }
             ax.map(|x| if x == 0.0 { 0.0 } else { x })
         });
-        Principal { moments, axes, precision: prec }
+        Principal {
+            moments,
+            axes,
+            precision: prec,
+        }
     }
 }
 
@@ -482,7 +533,11 @@ mod tests {
     fn boxp(a: i64, b: i64, c: i64) -> ConvexPolyhedron {
         let mut pts = Vec::new();
         for i in 0..8 {
-            let x = [(i & 1) as i64 * a, (i >> 1 & 1) as i64 * b, (i >> 2 & 1) as i64 * c];
+            let x = [
+                (i & 1) as i64 * a,
+                (i >> 1 & 1) as i64 * b,
+                (i >> 2 & 1) as i64 * c,
+            ];
             pts.push(Point::from_rationals(&x.map(Rational::from)));
         }
         ConvexPolyhedron::from_points(&pts).unwrap()
@@ -512,7 +567,9 @@ mod tests {
             .iter()
             .map(|c| Point::from_rationals(&c.map(Rational::from)))
             .collect();
-        let m = ConvexPolyhedron::from_points(&pts).unwrap().mass_properties();
+        let m = ConvexPolyhedron::from_points(&pts)
+            .unwrap()
+            .mass_properties();
         assert_eq!(m.volume, r(1, 6));
         assert_eq!(m.centroid, [r(1, 4), r(1, 4), r(1, 4)]);
         // Known: I_xx about the centroid = 1/80, products = 1/480 (sign: -(-integral xy)).
@@ -526,7 +583,11 @@ mod tests {
     #[test]
     fn distinct_irrational_eigenvalues_are_correctly_rounded() {
         // [[2,1,0],[1,3,1],[0,1,5]]: char. poly has three simple irrational roots.
-        let m = [[r(2, 1), r(1, 1), r(0, 1)], [r(1, 1), r(3, 1), r(1, 1)], [r(0, 1), r(1, 1), r(5, 1)]];
+        let m = [
+            [r(2, 1), r(1, 1), r(0, 1)],
+            [r(1, 1), r(3, 1), r(1, 1)],
+            [r(0, 1), r(1, 1), r(5, 1)],
+        ];
         let e = eigenvalues_rounded(&m);
         let (vals, _) = jacobi_mpfr(&m, Precision(512));
         let mut approx: Vec<f64> = vals.iter().map(|v| v.to_f64()).collect();
@@ -536,9 +597,9 @@ mod tests {
         // The bisection path (a wrong guess) finds the same roundings.
         let p = IntPoly([-23, 29, -10, 1].map(Integer::from).to_vec());
         let counter = RootCounter::new(sturm_chain(&p), Integer::from(1));
-        for k in 0..3 {
+        for (k, &expect) in e.iter().enumerate() {
             assert!(!counter.rounds_to(k, 1.0));
-            assert_eq!(counter.rounded_root(k, 1.0), e[k]);
+            assert_eq!(counter.rounded_root(k, 1.0), expect);
         }
     }
 }

@@ -53,7 +53,10 @@ impl ConvexPolyhedron {
             remap[old] = new;
         }
         let mut vertices = vertices;
-        let sorted: Vec<Point> = used.iter().map(|&i| std::mem::replace(&mut vertices[i], dummy())).collect();
+        let sorted: Vec<Point> = used
+            .iter()
+            .map(|&i| std::mem::replace(&mut vertices[i], dummy()))
+            .collect();
         let mut faces: Vec<Face> = faces
             .into_iter()
             .map(|(plane, corners)| {
@@ -64,7 +67,10 @@ impl ConvexPolyhedron {
             })
             .collect();
         faces.sort_by(|a, b| a.corners.cmp(&b.corners));
-        ConvexPolyhedron { vertices: sorted, faces }
+        ConvexPolyhedron {
+            vertices: sorted,
+            faces,
+        }
     }
 
     /// Checks every invariant exactly; `Err` names the first violation.
@@ -77,7 +83,10 @@ impl ConvexPolyhedron {
     pub fn validate(&self) -> Result<(), String> {
         let nv = self.vertices.len();
         if nv < 4 || self.faces.len() < 4 {
-            return Err(format!("too few vertices ({nv}) or faces ({})", self.faces.len()));
+            return Err(format!(
+                "too few vertices ({nv}) or faces ({})",
+                self.faces.len()
+            ));
         }
         for w in self.vertices.windows(2) {
             if w[0].cmp_lex(&w[1]) != Ordering::Less {
@@ -96,7 +105,9 @@ impl ConvexPolyhedron {
                 return Err(format!("face {fi} has an out-of-range corner"));
             }
             if c.iter().enumerate().any(|(k, &i)| k > 0 && i <= c[0]) {
-                return Err(format!("face {fi} loop does not start at its smallest index"));
+                return Err(format!(
+                    "face {fi} loop does not start at its smallest index"
+                ));
             }
             if fi > 0 && self.faces[fi - 1].corners >= f.corners {
                 return Err(format!("faces {} and {fi} not sorted by loop", fi - 1));
@@ -108,15 +119,13 @@ impl ConvexPolyhedron {
                 return Err(format!("face {fi} has a zero normal"));
             }
             let on: Vec<usize> = (0..nv)
-                .filter(|&v| match f.plane.side(&self.vertices[v]) {
-                    Ordering::Less => false,
-                    _ => true,
-                })
+                .filter(|&v| f.plane.side(&self.vertices[v]) != Ordering::Less)
                 .collect();
-            for &v in &on {
-                if f.plane.side(&self.vertices[v]) == Ordering::Greater {
-                    return Err(format!("vertex {v} lies outside face {fi}'s plane"));
-                }
+            if let Some(&v) = on
+                .iter()
+                .find(|&&v| f.plane.side(&self.vertices[v]) == Ordering::Greater)
+            {
+                return Err(format!("vertex {v} lies outside face {fi}'s plane"));
             }
             let mut sorted_corners = c.clone();
             sorted_corners.sort_unstable();
@@ -132,10 +141,16 @@ impl ConvexPolyhedron {
             let n = c.len();
             for k in 0..n {
                 let (a, b, d) = (c[k], c[(k + 1) % n], c[(k + 2) % n]);
-                if face_turn(&f.plane, &self.vertices[a], &self.vertices[b], &self.vertices[d])
-                    != Ordering::Greater
+                if face_turn(
+                    &f.plane,
+                    &self.vertices[a],
+                    &self.vertices[b],
+                    &self.vertices[d],
+                ) != Ordering::Greater
                 {
-                    return Err(format!("face {fi} is not strictly convex counter-clockwise at corner {b}"));
+                    return Err(format!(
+                        "face {fi} is not strictly convex counter-clockwise at corner {b}"
+                    ));
                 }
                 if directed.insert((a, b), fi).is_some() {
                     return Err(format!("directed edge {a}->{b} appears twice"));
@@ -154,7 +169,10 @@ impl ConvexPolyhedron {
         let e = directed.len() / 2;
         let chi = nv as i64 - e as i64 + self.faces.len() as i64;
         if chi != 2 {
-            return Err(format!("Euler characteristic {chi} (V={nv}, E={e}, F={})", self.faces.len()));
+            return Err(format!(
+                "Euler characteristic {chi} (V={nv}, E={e}, F={})",
+                self.faces.len()
+            ));
         }
         Ok(())
     }
@@ -167,7 +185,9 @@ fn dummy() -> Point {
 /// The axis of largest absolute normal component, and whether that component is positive.
 fn projection_axis(plane: &Plane) -> (usize, bool) {
     let c = plane.coefficients();
-    let k = (0..3).max_by(|&i, &j| c[i].cmp_abs(&c[j]).then(j.cmp(&i))).unwrap();
+    let k = (0..3)
+        .max_by(|&i, &j| c[i].cmp_abs(&c[j]).then(j.cmp(&i)))
+        .unwrap();
     (k, c[k] > 0)
 }
 
@@ -199,7 +219,11 @@ pub(crate) fn convex_loop(plane: &Plane, pts: &[&Point]) -> Vec<usize> {
     let (k, positive) = projection_axis(plane);
     let (u, v) = ((k + 1) % 3, (k + 2) % 3);
     let mut idx: Vec<usize> = (0..pts.len()).collect();
-    idx.sort_by(|&a, &b| pts[a].cmp_coord(pts[b], u).then_with(|| pts[a].cmp_coord(pts[b], v)));
+    idx.sort_by(|&a, &b| {
+        pts[a]
+            .cmp_coord(pts[b], u)
+            .then_with(|| pts[a].cmp_coord(pts[b], v))
+    });
     if idx.len() < 3 {
         return idx;
     }
@@ -207,12 +231,19 @@ pub(crate) fn convex_loop(plane: &Plane, pts: &[&Point]) -> Vec<usize> {
     let mut hull: Vec<usize> = Vec::with_capacity(idx.len() + 1);
     for pass in 0..2 {
         let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &usize>> =
-            if pass == 0 { Box::new(idx.iter()) } else { Box::new(idx.iter().rev()) };
+        let iter: Box<dyn Iterator<Item = &usize>> = if pass == 0 {
+            Box::new(idx.iter())
+        } else {
+            Box::new(idx.iter().rev())
+        };
         for &i in iter {
             while hull.len() >= start + 2
-                && orient2d_projected(k, pts[hull[hull.len() - 2]], pts[hull[hull.len() - 1]], pts[i])
-                    != Ordering::Greater
+                && orient2d_projected(
+                    k,
+                    pts[hull[hull.len() - 2]],
+                    pts[hull[hull.len() - 1]],
+                    pts[i],
+                ) != Ordering::Greater
             {
                 hull.pop();
             }
@@ -238,14 +269,26 @@ mod tests {
     #[test]
     fn convex_loop_drops_inner_and_collinear_points() {
         let plane = Plane::from_integers([0, 0, -1, 0].map(Integer::from)).unwrap();
-        let pts = [pt(0, 0, 0), pt(2, 0, 0), pt(1, 0, 0), pt(2, 2, 0), pt(0, 2, 0), pt(1, 1, 0)];
+        let pts = [
+            pt(0, 0, 0),
+            pt(2, 0, 0),
+            pt(1, 0, 0),
+            pt(2, 2, 0),
+            pt(0, 2, 0),
+            pt(1, 1, 0),
+        ];
         let refs: Vec<&Point> = pts.iter().collect();
         let l = convex_loop(&plane, &refs);
         // Seen from -z (outside), counter-clockwise is clockwise in (x, y).
         assert_eq!(l.len(), 4);
         for k in 0..4 {
             assert_eq!(
-                face_turn(&plane, refs[l[k]], refs[l[(k + 1) % 4]], refs[l[(k + 2) % 4]]),
+                face_turn(
+                    &plane,
+                    refs[l[k]],
+                    refs[l[(k + 1) % 4]],
+                    refs[l[(k + 2) % 4]]
+                ),
                 Ordering::Greater
             );
         }

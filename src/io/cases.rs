@@ -86,7 +86,11 @@ struct Ctx<'a> {
 
 impl Ctx<'_> {
     fn err(&self, field: &str, message: impl Into<String>) -> InputError {
-        InputError { case: Some(self.case.to_string()), field: field.to_string(), message: message.into() }
+        InputError {
+            case: Some(self.case.to_string()),
+            field: field.to_string(),
+            message: message.into(),
+        }
     }
 
     fn number(&self, v: &Value, field: &str) -> Result<Rational, InputError> {
@@ -112,10 +116,19 @@ impl Ctx<'_> {
         Ok(out)
     }
 
-    fn list<const N: usize>(&self, obj: &Value, key: &str) -> Result<Vec<[Rational; N]>, InputError> {
+    fn list<const N: usize>(
+        &self,
+        obj: &Value,
+        key: &str,
+    ) -> Result<Vec<[Rational; N]>, InputError> {
         let v = obj.get(key).ok_or_else(|| self.err(key, "missing"))?;
-        let a = v.as_array().ok_or_else(|| self.err(key, "expected an array"))?;
-        a.iter().enumerate().map(|(i, x)| self.tuple::<N>(x, &format!("{key}[{i}]"))).collect()
+        let a = v
+            .as_array()
+            .ok_or_else(|| self.err(key, "expected an array"))?;
+        a.iter()
+            .enumerate()
+            .map(|(i, x)| self.tuple::<N>(x, &format!("{key}[{i}]")))
+            .collect()
     }
 
     fn single<const N: usize>(&self, obj: &Value, key: &str) -> Result<[Rational; N], InputError> {
@@ -126,12 +139,27 @@ impl Ctx<'_> {
 
 /// Parses a whole case file. The first problem found is returned.
 pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
-    let file_err = |field: &str, message: String| InputError { case: None, field: field.into(), message };
-    let root: Value = serde_json::from_str(text).map_err(|e| file_err("(file)", format!("malformed JSON: {e}")))?;
+    let file_err = |field: &str, message: String| InputError {
+        case: None,
+        field: field.into(),
+        message,
+    };
+    let root: Value = serde_json::from_str(text)
+        .map_err(|e| file_err("(file)", format!("malformed JSON: {e}")))?;
     match root.get("format").and_then(Value::as_str) {
         Some(CASES_FORMAT) => {}
-        Some(other) => return Err(file_err("format", format!("expected \"{CASES_FORMAT}\", found \"{other}\""))),
-        None => return Err(file_err("format", format!("missing; expected \"{CASES_FORMAT}\""))),
+        Some(other) => {
+            return Err(file_err(
+                "format",
+                format!("expected \"{CASES_FORMAT}\", found \"{other}\""),
+            ));
+        }
+        None => {
+            return Err(file_err(
+                "format",
+                format!("missing; expected \"{CASES_FORMAT}\""),
+            ));
+        }
     }
     let cases = root
         .get("cases")
@@ -142,14 +170,28 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
     for (i, c) in cases.iter().enumerate() {
         let pos = format!("#{i}");
         if !c.is_object() {
-            return Err(InputError { case: Some(pos), field: "(case)".into(), message: "expected an object".into() });
+            return Err(InputError {
+                case: Some(pos),
+                field: "(case)".into(),
+                message: "expected an object".into(),
+            });
         }
         let id = match c.get("id") {
             Some(Value::String(s)) if !s.is_empty() => s.clone(),
             Some(_) => {
-                return Err(InputError { case: Some(pos), field: "id".into(), message: "expected a non-empty string".into() });
+                return Err(InputError {
+                    case: Some(pos),
+                    field: "id".into(),
+                    message: "expected a non-empty string".into(),
+                });
             }
-            None => return Err(InputError { case: Some(pos), field: "id".into(), message: "missing".into() }),
+            None => {
+                return Err(InputError {
+                    case: Some(pos),
+                    field: "id".into(),
+                    message: "missing".into(),
+                });
+            }
         };
         let ctx = Ctx { case: &id };
         if !seen.insert(id.clone()) {
@@ -161,9 +203,15 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
             Some(_) => return Err(ctx.err("op", "expected a string")),
         };
         let op = match op {
-            "hull" => Op::Hull { points: ctx.list::<3>(c, "points")? },
-            "halfspaces" => Op::Halfspaces { planes: ctx.list::<4>(c, "planes")? },
-            "mass" => Op::Mass { vertices: ctx.list::<3>(c, "vertices")? },
+            "hull" => Op::Hull {
+                points: ctx.list::<3>(c, "points")?,
+            },
+            "halfspaces" => Op::Halfspaces {
+                planes: ctx.list::<4>(c, "planes")?,
+            },
+            "mass" => Op::Mass {
+                vertices: ctx.list::<3>(c, "vertices")?,
+            },
             "clip" => {
                 let vertices = ctx.list::<3>(c, "vertices")?;
                 let plane = ctx.single::<4>(c, "plane")?;
@@ -173,7 +221,10 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
                 Op::Clip { vertices, plane }
             }
             other => {
-                return Err(ctx.err("op", format!("unknown op \"{other}\" (known: hull, halfspaces, mass, clip)")));
+                return Err(ctx.err(
+                    "op",
+                    format!("unknown op \"{other}\" (known: hull, halfspaces, mass, clip)"),
+                ));
             }
         };
         out.push(Case { id, op });
@@ -193,37 +244,57 @@ mod tests {
     fn errors_name_case_and_field() {
         let head = r#"{"format":"polyoracle-cases/1","cases":["#;
         assert_eq!(
-            err(&format!(r#"{head}{{"id":"a","op":"hull","points":[[1,2]]}}]}}"#)),
+            err(&format!(
+                r#"{head}{{"id":"a","op":"hull","points":[[1,2]]}}]}}"#
+            )),
             "case a: field points[0]: expected 3 numbers, found 2"
         );
         assert_eq!(
-            err(&format!(r#"{head}{{"id":"a","op":"hull","points":[[1,2,1e400]]}}]}}"#)),
+            err(&format!(
+                r#"{head}{{"id":"a","op":"hull","points":[[1,2,1e400]]}}]}}"#
+            )),
             "case a: field points[0][2]: number 1e+400 is not a finite f64"
         );
         assert_eq!(
-            err(&format!(r#"{head}{{"id":"b","op":"clip","vertices":[]}}]}}"#)),
+            err(&format!(
+                r#"{head}{{"id":"b","op":"clip","vertices":[]}}]}}"#
+            )),
             "case b: field plane: missing"
         );
         assert_eq!(
-            err(&format!(r#"{head}{{"id":"b","op":"halfspaces","planes":[[1,0,0,"1/0"]]}}]}}"#)),
+            err(&format!(
+                r#"{head}{{"id":"b","op":"halfspaces","planes":[[1,0,0,"1/0"]]}}]}}"#
+            )),
             "case b: field planes[0][3]: rational \"1/0\" has a zero denominator"
         );
-        assert_eq!(err(&format!(r#"{head}{{"op":"hull"}}]}}"#)), "case #0: field id: missing");
         assert_eq!(
-            err(&format!(r#"{head}{{"id":"x","op":"hull","points":[]}},{{"id":"x","op":"hull","points":[]}}]}}"#)),
+            err(&format!(r#"{head}{{"op":"hull"}}]}}"#)),
+            "case #0: field id: missing"
+        );
+        assert_eq!(
+            err(&format!(
+                r#"{head}{{"id":"x","op":"hull","points":[]}},{{"id":"x","op":"hull","points":[]}}]}}"#
+            )),
             "case x: field id: duplicate id"
         );
         assert!(err("{").starts_with("field (file): malformed JSON"));
         assert!(err(r#"{"format":"x","cases":[]}"#).starts_with("field format"));
         assert!(err(&format!(r#"{head}{{"id":"q","op":"voronoi"}}]}}"#)).contains("unknown op"));
-        assert!(err(&format!(r#"{head}{{"id":"q","op":"hull","points":[[true,0,0]]}}]}}"#)).contains("points[0][0]"));
+        assert!(
+            err(&format!(
+                r#"{head}{{"id":"q","op":"hull","points":[[true,0,0]]}}]}}"#
+            ))
+            .contains("points[0][0]")
+        );
     }
 
     #[test]
     fn numbers_are_exact() {
         let c = parse_cases(r#"{"format":"polyoracle-cases/1","cases":[{"id":"a","op":"hull","points":[[0.1,"-2/4",3]]}]}"#)
             .unwrap();
-        let Op::Hull { points } = &c[0].op else { panic!() };
+        let Op::Hull { points } = &c[0].op else {
+            panic!()
+        };
         assert_eq!(points[0][0], Rational::from_f64(0.1).unwrap());
         assert_eq!(points[0][1], Rational::from((-1, 2)));
         assert_eq!(points[0][2], Rational::from(3));

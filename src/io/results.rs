@@ -30,13 +30,21 @@ fn exact_and_f64(q: &Rational) -> Result<Value, Overflow> {
 }
 
 fn triple(qs: &[Rational; 3]) -> Result<Value, Overflow> {
-    let exact: Vec<Value> = qs.iter().map(|q| Value::String(rational_string(q))).collect();
+    let exact: Vec<Value> = qs
+        .iter()
+        .map(|q| Value::String(rational_string(q)))
+        .collect();
     let f: Result<Vec<Value>, Overflow> = qs.iter().map(f64_value).collect();
     Ok(json!({"exact": exact, "f64": f?}))
 }
 
 fn plane_strings(p: &Plane) -> Value {
-    Value::Array(p.coefficients().iter().map(|c| Value::String(c.to_string())).collect())
+    Value::Array(
+        p.coefficients()
+            .iter()
+            .map(|c| Value::String(c.to_string()))
+            .collect(),
+    )
 }
 
 fn vertex(p: &Point) -> Result<Value, Overflow> {
@@ -55,15 +63,30 @@ fn block(p: &ConvexPolyhedron, prec: Precision) -> Result<Value, Overflow> {
     let mut inertia_exact = Vec::new();
     let mut inertia_f64 = Vec::new();
     for row in &m.inertia {
-        inertia_exact.push(Value::Array(row.iter().map(|q| Value::String(rational_string(q))).collect()));
-        inertia_f64.push(Value::Array(row.iter().map(f64_value).collect::<Result<_, _>>()?));
+        inertia_exact.push(Value::Array(
+            row.iter()
+                .map(|q| Value::String(rational_string(q)))
+                .collect(),
+        ));
+        inertia_f64.push(Value::Array(
+            row.iter().map(f64_value).collect::<Result<_, _>>()?,
+        ));
     }
     let pr = m.principal(prec);
-    let moments: Vec<Value> = pr.moments.iter().map(|&x| f64_json(x)).collect::<Result<_, _>>()?;
+    let moments: Vec<Value> = pr
+        .moments
+        .iter()
+        .map(|&x| f64_json(x))
+        .collect::<Result<_, _>>()?;
     let axes: Vec<Value> = pr
         .axes
         .iter()
-        .map(|a| a.iter().map(|&x| f64_json(x)).collect::<Result<Vec<_>, _>>().map(Value::Array))
+        .map(|a| {
+            a.iter()
+                .map(|&x| f64_json(x))
+                .collect::<Result<Vec<_>, _>>()
+                .map(Value::Array)
+        })
         .collect::<Result<_, _>>()?;
     Ok(json!({
         "vertices": vertices?,
@@ -83,10 +106,12 @@ fn points(qs: &[[Rational; 3]]) -> Vec<Point> {
 /// `above`; `None` for an empty piece), or the non-`ok` status.
 pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron>)>, &'static str> {
     match &case.op {
-        Op::Hull { points: pts } | Op::Mass { vertices: pts } => match ConvexPolyhedron::from_points(&points(pts)) {
-            Ok(p) => Ok(vec![("polyhedron", Some(p))]),
-            Err(HullError::Degenerate) => Err("degenerate"),
-        },
+        Op::Hull { points: pts } | Op::Mass { vertices: pts } => {
+            match ConvexPolyhedron::from_points(&points(pts)) {
+                Ok(p) => Ok(vec![("polyhedron", Some(p))]),
+                Err(HullError::Degenerate) => Err("degenerate"),
+            }
+        }
         Op::Halfspaces { planes } => match ConvexPolyhedron::from_halfspaces(planes) {
             Ok(p) => Ok(vec![("polyhedron", Some(p))]),
             Err(HalfspaceError::Empty) => Err("empty"),
@@ -126,7 +151,12 @@ pub fn evaluate(case: &Case, prec: Precision) -> Value {
                     Ok(b) => blocks.push((key, b)),
                     Err(Overflow) => {
                         status(&mut out, "error");
-                        out.insert("error".into(), Value::String("a value's f64 rounding overflows (beyond f64::MAX)".into()));
+                        out.insert(
+                            "error".into(),
+                            Value::String(
+                                "a value's f64 rounding overflows (beyond f64::MAX)".into(),
+                            ),
+                        );
                         return Value::Object(out);
                     }
                 }
@@ -154,8 +184,14 @@ pub fn results_text(results: &[Value]) -> String {
 /// Writes `text` to `path` atomically: a temporary file in the same directory, then a rename, so
 /// a reader never sees a half-written file and an old file is replaced only by a complete one.
 pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;

@@ -1,0 +1,135 @@
+//! The command line: bad input gives one line naming case and field, exit status 2, and leaves
+//! any existing output file untouched; good input gives results on stdout or in the file.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_polyoracle"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("polyoracle-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().unwrap()
+}
+
+const HEAD: &str = r#"{"format": "polyoracle-cases/1", "cases": ["#;
+
+#[test]
+fn bad_inputs_exit_2_with_one_line_and_write_nothing() {
+    let dir = scratch("bad");
+    let out = dir.join("out.json");
+    std::fs::write(&out, "previous content").unwrap();
+    let bad = [
+        (
+            format!("{HEAD}{{\"id\": \"c1\", \"op\": \"hull\", \"points\": [[0, 0]]}}]}}"),
+            "case c1: field points[0]",
+        ),
+        (
+            format!("{HEAD}{{\"id\": \"c2\", \"op\": \"clip\", \"vertices\": []}}]}}"),
+            "case c2: field plane: missing",
+        ),
+        (
+            format!("{HEAD}{{\"id\": \"c3\", \"op\": \"hull\", \"points\": [[0, 0, 1e999]]}}]}}"),
+            "case c3: field points[0][2]: number",
+        ),
+        (
+            format!(
+                "{HEAD}{{\"id\": \"c4\", \"op\": \"halfspaces\", \"planes\": [[1, 0, 0, \"x\"]]}}]}}"
+            ),
+            "case c4: field planes[0][3]",
+        ),
+        (
+            format!(
+                "{HEAD}{{\"id\": \"c5\", \"op\": \"clip\", \"vertices\": [], \"plane\": [0, 0, 0, 1]}}]}}"
+            ),
+            "case c5: field plane",
+        ),
+        (
+            "{\"format\": \"polyoracle-cases/1\", \"cases\": [".to_string(),
+            "malformed JSON",
+        ),
+    ];
+    for (i, (text, expect)) in bad.iter().enumerate() {
+        let input = dir.join(format!("bad{i}.json"));
+        std::fs::write(&input, text).unwrap();
+        let o = run(&["eval", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{text}");
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(expect), "{err} lacks {expect}");
+        assert!(o.stdout.is_empty());
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "previous content");
+    }
+    let missing = run(&["eval", dir.join("nope.json").to_str().unwrap()]);
+    assert_eq!(missing.status.code(), Some(2));
+}
+
+#[test]
+fn eval_writes_results_to_stdout_and_file() {
+    let dir = scratch("good");
+    let input = dir.join("cases.json");
+    std::fs::write(
+        &input,
+        format!("{HEAD}{{\"id\": \"t\", \"op\": \"mass\", \"vertices\": [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]}}, {{\"id\": \"f\", \"op\": \"hull\", \"points\": [[0,0,0],[1,0,0],[0,1,0]]}}]}}"),
+    )
+    .unwrap();
+    let o = run(&["eval", input.to_str().unwrap()]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["format"], "polyoracle-results/1");
+    assert_eq!(v["results"][0]["polyhedron"]["volume"]["exact"], "1/6");
+    assert_eq!(v["results"][1]["status"], "degenerate");
+    let out = dir.join("r.json");
+    let o = run(&["eval", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(o.status.success() && o.stdout.is_empty());
+    assert_eq!(
+        std::fs::read(&out).unwrap(),
+        run(&["eval", input.to_str().unwrap()]).stdout
+    );
+    // No temporary file is left behind.
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 2, "{left:?}");
+}
+
+#[test]
+fn every_subcommand_has_help() {
+    for sub in ["eval", "golden", "demo"] {
+        let o = run(&[sub, "--help"]);
+        assert!(o.status.success());
+        assert!(String::from_utf8(o.stdout).unwrap().contains("Usage"));
+    }
+}
+
+#[test]
+fn golden_check_reports_a_stale_file() {
+    let dir = scratch("golden");
+    std::fs::create_dir_all(dir.join("cases")).unwrap();
+    std::fs::write(
+        dir.join("cases/a.json"),
+        format!("{HEAD}{{\"id\": \"t\", \"op\": \"hull\", \"points\": [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]}}]}}"),
+    )
+    .unwrap();
+    let d = dir.to_str().unwrap();
+    assert_eq!(
+        run(&["golden", "--dir", d, "--check"]).status.code(),
+        Some(1)
+    );
+    let o = run(&["golden", "--dir", d]);
+    assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("new"));
+    let o = run(&["golden", "--dir", d, "--check"]);
+    assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("unchanged"));
+    std::fs::write(dir.join("exact/a.json"), "{}").unwrap();
+    assert_eq!(
+        run(&["golden", "--dir", d, "--check"]).status.code(),
+        Some(1)
+    );
+}
