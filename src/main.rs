@@ -142,30 +142,30 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             let prec = Precision::default();
             let results: Vec<_> = cases.iter().map(|c| evaluate(c, prec)).collect();
             println!(
-                "{:<28} {:<11} {:<10} {:>3} {:>3}  volume (exact = f64)",
-                "case", "op", "status", "V", "F"
+                "{:<28} {:<11} {:<10} {:<10} {:>3} {:>3}  volume: exact = f64 (correctly rounded)",
+                "case", "op", "status", "piece", "V", "F"
             );
             for r in &results {
-                let pieces: Vec<&serde_json::Value> = ["polyhedron", "below", "above"]
-                    .iter()
-                    .filter_map(|k| r.get(*k))
-                    .collect();
                 let head = format!(
                     "{:<28} {:<11} {:<10}",
                     r["id"].as_str().unwrap_or(""),
                     r["op"].as_str().unwrap_or(""),
                     r["status"].as_str().unwrap_or("")
                 );
+                let pieces: Vec<(&str, &serde_json::Value)> = ["polyhedron", "below", "above"]
+                    .into_iter()
+                    .filter_map(|k| r.get(k).map(|b| (k, b)))
+                    .collect();
                 if pieces.is_empty() {
                     println!("{head}");
                 }
-                for b in pieces {
+                for (key, b) in pieces {
                     if b.is_null() {
-                        println!("{head} {:>3} {:>3}  (empty piece)", "-", "-");
+                        println!("{head} {key:<10} {:>3} {:>3}  (empty)", "-", "-");
                         continue;
                     }
                     println!(
-                        "{head} {:>3} {:>3}  {} = {}",
+                        "{head} {key:<10} {:>3} {:>3}  {} = {}",
                         b["vertices"].as_array().map_or(0, |v| v.len()),
                         b["faces"].as_array().map_or(0, |v| v.len()),
                         b["volume"]["exact"].as_str().unwrap_or(""),

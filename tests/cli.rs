@@ -76,7 +76,7 @@ fn eval_writes_results_to_stdout_and_file() {
     let input = dir.join("cases.json");
     std::fs::write(
         &input,
-        format!("{HEAD}{{\"id\": \"t\", \"op\": \"mass\", \"vertices\": [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]}}, {{\"id\": \"f\", \"op\": \"hull\", \"points\": [[0,0,0],[1,0,0],[0,1,0]]}}]}}"),
+        format!("{HEAD}{{\"id\": \"t\", \"op\": \"mass\", \"vertices\": [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]}}, {{\"id\": \"f\", \"op\": \"hull\", \"points\": [[0,0,0],[1,0,0],[0,1,0]]}}, {{\"id\": \"big\", \"op\": \"hull\", \"points\": [[0,0,0],[1e300,0,0],[0,1e300,0],[0,0,1e300]]}}]}}"),
     )
     .unwrap();
     let o = run(&["eval", input.to_str().unwrap()]);
@@ -85,6 +85,10 @@ fn eval_writes_results_to_stdout_and_file() {
     assert_eq!(v["format"], "polyoracle-results/1");
     assert_eq!(v["results"][0]["polyhedron"]["volume"]["exact"], "1/6");
     assert_eq!(v["results"][1]["status"], "degenerate");
+    // The volume 1e900/6 has no f64: status error with a message, no block.
+    assert_eq!(v["results"][2]["status"], "error");
+    assert!(v["results"][2]["error"].as_str().unwrap().contains("overflows"));
+    assert!(v["results"][2].get("polyhedron").is_none());
     let out = dir.join("r.json");
     let o = run(&["eval", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert!(o.status.success() && o.stdout.is_empty());
