@@ -87,7 +87,12 @@ fn eval_writes_results_to_stdout_and_file() {
     assert_eq!(v["results"][1]["status"], "degenerate");
     // The volume 1e900/6 has no f64: status error with a message, no block.
     assert_eq!(v["results"][2]["status"], "error");
-    assert!(v["results"][2]["error"].as_str().unwrap().contains("overflows"));
+    assert!(
+        v["results"][2]["error"]
+            .as_str()
+            .unwrap()
+            .contains("overflows")
+    );
     assert!(v["results"][2].get("polyhedron").is_none());
     let out = dir.join("r.json");
     let o = run(&["eval", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
