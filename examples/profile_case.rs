@@ -16,6 +16,13 @@ fn main() {
             let t = Instant::now();
             let _ = m.principal(Precision(256));
             let t3 = t.elapsed();
+            let t = Instant::now();
+            let vc = p.volume_centroid();
+            println!(
+                "volume_centroid {:?} same {}",
+                t.elapsed(),
+                vc.0 == m.volume
+            );
             println!(
                 "compute {t1:?} mass {t2:?} principal {t3:?} V={} vol bits {}",
                 p.vertices().len(),

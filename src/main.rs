@@ -2,7 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use polyoracle::exact::Precision;
-use polyoracle::io::{Case, evaluate, parse_cases, results_text, write_atomically};
+use polyoracle::io::{Case, evaluate, evaluate_all, parse_cases, results_text, write_atomically};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -59,33 +59,34 @@ fn read_cases(path: &Path) -> Result<Vec<Case>, String> {
     parse_cases(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn eval_text(cases: &[Case], prec: Precision) -> String {
-    let results: Vec<_> = cases.iter().map(|c| evaluate(c, prec)).collect();
-    results_text(&results)
+fn eval_text(path: &Path, cases: &[Case], prec: Precision) -> Result<String, (u8, String)> {
+    let results = evaluate_all(cases, prec).map_err(|e| (2, format!("{}: {e}", path.display())))?;
+    Ok(results_text(&results))
 }
 
 fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
     match cli.command {
         Command::Eval {
-            cases,
+            cases: path,
             output,
             precision,
             time_repeats,
         } => {
-            let cases = read_cases(&cases).map_err(|e| (2, e))?;
+            let cases = read_cases(&path).map_err(|e| (2, e))?;
             let prec = Precision(precision);
             if let Some(n) = time_repeats {
+                eval_text(&path, &cases, prec)?; // input errors first, as without timing
                 let n = n.max(1);
                 for c in &cases {
                     let t = Instant::now();
                     for _ in 0..n {
-                        std::hint::black_box(evaluate(c, prec));
+                        let _ = std::hint::black_box(evaluate(c, prec));
                     }
                     println!("{}\t{:.9}", c.id, t.elapsed().as_secs_f64() / n as f64);
                 }
                 return Ok(ExitCode::SUCCESS);
             }
-            let text = eval_text(&cases, prec);
+            let text = eval_text(&path, &cases, prec)?;
             match output {
                 Some(path) => write_atomically(&path, &text)
                     .map_err(|e| (1, format!("{}: {e}", path.display())))?,
@@ -102,19 +103,20 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 .filter(|p| p.extension().is_some_and(|x| x == "json"))
                 .collect();
             names.sort();
-            // Read and check every input before writing anything.
-            let mut parsed = Vec::new();
+            // Read, check and evaluate every input before writing anything.
+            let mut evaluated = Vec::new();
             for p in &names {
-                parsed.push((p.clone(), read_cases(p).map_err(|e| (2, e))?));
+                let cases = read_cases(p).map_err(|e| (2, e))?;
+                let text = eval_text(p, &cases, Precision::default())?;
+                evaluated.push((p.clone(), cases.len(), text));
             }
             if !check {
                 std::fs::create_dir_all(&exact_dir)
                     .map_err(|e| (1, format!("{}: {e}", exact_dir.display())))?;
             }
             let mut changed = 0;
-            for (p, cases) in parsed {
+            for (p, n_cases, text) in evaluated {
                 let out = exact_dir.join(p.file_name().unwrap());
-                let text = eval_text(&cases, Precision::default());
                 let old = std::fs::read_to_string(&out).ok();
                 let state = match &old {
                     None => "new",
@@ -128,7 +130,7 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                             .map_err(|e| (1, format!("{}: {e}", out.display())))?;
                     }
                 }
-                println!("{state:>9}  {}  ({} cases)", out.display(), cases.len());
+                println!("{state:>9}  {}  ({n_cases} cases)", out.display());
             }
             if check && changed > 0 {
                 eprintln!("{changed} golden result file(s) differ from what the code produces");
@@ -140,7 +142,8 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             let cases =
                 parse_cases(DEMO_CASES).map_err(|e| (1, format!("embedded demo cases: {e}")))?;
             let prec = Precision::default();
-            let results: Vec<_> = cases.iter().map(|c| evaluate(c, prec)).collect();
+            let results =
+                evaluate_all(&cases, prec).map_err(|e| (1, format!("embedded demo cases: {e}")))?;
             println!(
                 "{:<28} {:<11} {:<10} {:<10} {:>3} {:>3}  volume: exact = f64 (correctly rounded)",
                 "case", "op", "status", "piece", "V", "F"

@@ -7,7 +7,7 @@
 //! comparison is never skipped.
 
 use polyoracle::exact::Precision;
-use polyoracle::io::{compute, evaluate, parse_cases, results_text};
+use polyoracle::io::{compute, evaluate_all, parse_cases, results_text};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -59,10 +59,8 @@ fn exact_results_are_what_the_code_produces_and_validate() {
                 }
             }
         }
-        let results: Vec<Value> = cases
-            .iter()
-            .map(|c| evaluate(c, Precision::default()))
-            .collect();
+        let results: Vec<Value> = evaluate_all(&cases, Precision::default())
+            .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let expected = golden_dir().join("exact").join(f.file_name().unwrap());
         let on_disk = std::fs::read_to_string(&expected)
             .unwrap_or_else(|e| panic!("{}: {e} (run `polyoracle golden`)", expected.display()));

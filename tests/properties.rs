@@ -49,6 +49,10 @@ fn planes_of(p: &ConvexPolyhedron) -> Vec<[Rational; 4]> {
 
 fn check_clip(hull: &ConvexPolyhedron, plane: &Plane) {
     let whole = hull.mass_properties();
+    assert_eq!(
+        hull.volume_centroid(),
+        (whole.volume.clone(), whole.centroid.clone())
+    );
     let (below, above) = hull.clip(plane);
     let mut volume = Rational::new();
     let mut moment = [Rational::new(), Rational::new(), Rational::new()];

@@ -171,6 +171,43 @@ fn cut_flat(pts: &[Point], plane: &Plane) -> Vec<Point> {
     reduce_flat(out)
 }
 
+/// Cuts `shape` by every plane in turn (keeping `plane <= 0`), continuing in the flat (point-set)
+/// representation once nothing of positive volume is left. Returns `Through` (a solid),
+/// or `OnPlane` with the extreme points of the flat remainder (empty: nothing is left); never
+/// `Unchanged`.
+fn cut_all<'a>(mut shape: Shape, planes: impl IntoIterator<Item = &'a Plane>) -> Cut {
+    let mut planes = planes.into_iter();
+    for p in planes.by_ref() {
+        match shape.cut(p) {
+            Cut::Unchanged => {}
+            Cut::Through(s) => shape = s,
+            Cut::OnPlane(pts) => {
+                let mut pts = reduce_flat(pts);
+                for p in planes.by_ref() {
+                    if pts.is_empty() {
+                        break;
+                    }
+                    pts = cut_flat(&pts, p);
+                }
+                return Cut::OnPlane(pts);
+            }
+        }
+    }
+    Cut::Through(shape)
+}
+
+/// The intersection of two convex polyhedra.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Intersection {
+    /// A polyhedron of positive volume.
+    Solid(ConvexPolyhedron),
+    /// A set of zero volume, by its extreme points (1: a point, 2: a segment, more: a polygon),
+    /// sorted lexicographically.
+    Flat(Vec<Point>),
+    /// No common point.
+    Empty,
+}
+
 /// The axis-aligned cube `[-b, b]^3`.
 fn cube(b: &Integer) -> (ConvexPolyhedron, Vec<Plane>) {
     let mut vertices = Vec::new();
@@ -241,45 +278,26 @@ impl ConvexPolyhedron {
             .unwrap_or(Integer::from(1));
         let b = Integer::from(&m * &m) * &m * 6u32 + 1u32;
         let (start, box_planes) = cube(&b);
-        let mut shape = Shape::of(&start);
-        let mut flat: Option<Vec<Point>> = None;
-        for p in &kept {
-            if let Some(pts) = &mut flat {
-                *pts = cut_flat(pts, p);
-                if pts.is_empty() {
-                    return Err(HalfspaceError::Empty);
-                }
-                continue;
+        let touches_box = |v: &Point| box_planes.iter().any(|bp| bp.side(v) == Ordering::Equal);
+        match cut_all(Shape::of(&start), &kept) {
+            Cut::OnPlane(pts) if pts.is_empty() => Err(HalfspaceError::Empty),
+            Cut::OnPlane(pts) if pts.iter().any(touches_box) => Err(HalfspaceError::Unbounded),
+            Cut::OnPlane(_) => Err(HalfspaceError::Flat),
+            Cut::Through(shape) if shape.faces.iter().any(|(fp, _)| box_planes.contains(fp)) => {
+                Err(HalfspaceError::Unbounded)
             }
-            match shape.cut(p) {
-                Cut::Unchanged => {}
-                Cut::Through(s) => shape = s,
-                Cut::OnPlane(pts) => {
-                    if pts.is_empty() {
-                        return Err(HalfspaceError::Empty);
-                    }
-                    flat = Some(reduce_flat(pts));
-                }
-            }
+            Cut::Through(shape) => Ok(shape.into_polyhedron()),
+            Cut::Unchanged => unreachable!("cut_all never returns Unchanged"),
         }
-        match flat {
-            Some(pts) => {
-                let touches = pts
-                    .iter()
-                    .any(|v| box_planes.iter().any(|bp| bp.side(v) == Ordering::Equal));
-                Err(if touches {
-                    HalfspaceError::Unbounded
-                } else {
-                    HalfspaceError::Flat
-                })
-            }
-            None => {
-                if shape.faces.iter().any(|(fp, _)| box_planes.contains(fp)) {
-                    Err(HalfspaceError::Unbounded)
-                } else {
-                    Ok(shape.into_polyhedron())
-                }
-            }
+    }
+
+    /// The exact intersection `self ∩ other`: `self` cut by every face plane of `other`.
+    pub fn intersection(&self, other: &ConvexPolyhedron) -> Intersection {
+        match cut_all(Shape::of(self), other.planes()) {
+            Cut::Through(shape) => Intersection::Solid(shape.into_polyhedron()),
+            Cut::OnPlane(pts) if pts.is_empty() => Intersection::Empty,
+            Cut::OnPlane(pts) => Intersection::Flat(pts),
+            Cut::Unchanged => unreachable!("cut_all never returns Unchanged"),
         }
     }
 

@@ -30,6 +30,56 @@ pub struct Principal {
 }
 
 impl ConvexPolyhedron {
+    /// Exact volume and centroid only: the contact quantities, much cheaper than
+    /// [`Self::mass_properties`].
+    ///
+    /// All vertices are put over one common denominator L (the lcm of their homogeneous W), so that
+    /// a fan of tetrahedra from vertex 0 is summed in integers: 6 V L^3 = sum det[a; b; c] and
+    /// 24 V L^4 (centroid - v_0) = sum det[a; b; c] (a + b + c), with a, b, c the integer vectors
+    /// of the tetrahedron's other vertices relative to vertex 0. Two divisions at the end; exact.
+    pub fn volume_centroid(&self) -> (Rational, [Rational; 3]) {
+        let v = self.vertices();
+        let mut l = Integer::from(1);
+        for p in v {
+            l.lcm_mut(&p.homogeneous()[3]);
+        }
+        let scaled: Vec<[Integer; 3]> = v
+            .iter()
+            .map(|p| {
+                let h = p.homogeneous();
+                let f = Integer::from(&l / &h[3]);
+                [0, 1, 2].map(|i| Integer::from(&h[i] * &f))
+            })
+            .collect();
+        let rel: Vec<[Integer; 3]> = scaled
+            .iter()
+            .map(|q| [0, 1, 2].map(|i| Integer::from(&q[i] - &scaled[0][i])))
+            .collect();
+        let mut six_v = Integer::new();
+        let mut first = [Integer::new(), Integer::new(), Integer::new()];
+        for f in self.faces() {
+            let c = &f.corners;
+            if c.contains(&0) {
+                continue; // tetrahedra with the apex on their base have no volume
+            }
+            for k in 1..c.len() - 1 {
+                let (a, b, d) = (&rel[c[0]], &rel[c[k]], &rel[c[k + 1]]);
+                let det = det3_int(a, b, d);
+                for i in 0..3 {
+                    let s = Integer::from(&a[i] + &b[i]) + &d[i];
+                    first[i] += s * &det;
+                }
+                six_v += det;
+            }
+        }
+        let l3 = Integer::from(&l * &l) * &l;
+        let volume = Rational::from((six_v.clone(), Integer::from(&l3 * 6u32)));
+        let den = six_v * l * 4u32;
+        let centroid = [0, 1, 2]
+            .map(|i| Rational::from((std::mem::take(&mut first[i]), den.clone())) + v[0].coord(i));
+        (volume, centroid)
+    }
+
     /// Exact volume, centroid and inertia by decomposition into tetrahedra (a fan over each face
     /// from the first vertex). Integral of x x^T over a tetrahedron with vertices 0, a, b, c:
     /// V/20 (a a^T + b b^T + c c^T + s s^T), s = a + b + c.
@@ -105,6 +155,14 @@ impl ConvexPolyhedron {
             inertia,
         }
     }
+}
+
+fn det3_int(a: &[Integer; 3], b: &[Integer; 3], c: &[Integer; 3]) -> Integer {
+    let m = |x: &Integer, y: &Integer| Integer::from(x * y);
+    let t1 = m(&b[1], &c[2]) - m(&b[2], &c[1]);
+    let t2 = m(&b[0], &c[2]) - m(&b[2], &c[0]);
+    let t3 = m(&b[0], &c[1]) - m(&b[1], &c[0]);
+    m(&a[0], &t1) - m(&a[1], &t2) + m(&a[2], &t3)
 }
 
 /// The exact sum of `v`, added pairwise (a balanced tree).
@@ -442,8 +500,18 @@ fn approximate_eigenvalues(m: &[[Rational; 3]; 3]) -> [f64; 3] {
 /// Returns (approximate eigenvalues, columns = unit eigenvectors).
 pub fn jacobi_mpfr(m: &[[Rational; 3]; 3], prec: Precision) -> ([Float; 3], [[Float; 3]; 3]) {
     let p = prec.bits();
-    let mut a: [[Float; 3]; 3] =
-        std::array::from_fn(|i| std::array::from_fn(|j| Float::with_val(p, &m[i][j])));
+    jacobi_mpfr_floats(
+        std::array::from_fn(|i| std::array::from_fn(|j| Float::with_val(p, &m[i][j]))),
+        prec,
+    )
+}
+
+/// [`jacobi_mpfr`] on a symmetric matrix already in MPFR.
+pub fn jacobi_mpfr_floats(
+    mut a: [[Float; 3]; 3],
+    prec: Precision,
+) -> ([Float; 3], [[Float; 3]; 3]) {
+    let p = prec.bits();
     let mut v: [[Float; 3]; 3] =
         std::array::from_fn(|i| std::array::from_fn(|j| Float::with_val(p, u32::from(i == j))));
     for _ in 0..JACOBI_MAX_SWEEPS {
@@ -553,6 +621,10 @@ mod tests {
         assert_eq!(m.inertia[1][1], r(6 * 10, 12));
         assert_eq!(m.inertia[2][2], r(6 * 5, 12));
         assert_eq!(m.inertia[0][1], 0);
+        assert_eq!(
+            boxp(1, 2, 3).volume_centroid(),
+            (m.volume.clone(), m.centroid.clone())
+        );
         let p = m.principal(Precision(256));
         assert_eq!(p.moments, [2.5, 5.0, 6.5]);
         assert_eq!(p.axes, [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]);

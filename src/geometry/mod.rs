@@ -1,12 +1,14 @@
 //! Exact geometry on convex polyhedra: the hull, half-space intersection, clipping, mass
 //! properties. Built only on [`crate::exact`].
 
+pub mod contact;
 pub mod halfspace;
 pub mod hull;
 pub mod mass;
 pub mod polyhedron;
 
-pub use halfspace::HalfspaceError;
+pub use contact::{Contact, ContactError, ContactOutcome, contact};
+pub use halfspace::{HalfspaceError, Intersection};
 pub use hull::HullError;
 pub use mass::{MassProperties, Principal};
 pub use polyhedron::{ConvexPolyhedron, Face};

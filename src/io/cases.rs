@@ -3,6 +3,7 @@
 //! Every problem is reported as an [`InputError`] naming the case and the field; nothing panics.
 
 use crate::exact::num::{NumberError, parse_json_number, parse_rational_string};
+use crate::geometry::contact::Candidate;
 use rug::Rational;
 use serde_json::Value;
 use std::collections::HashSet;
@@ -35,6 +36,17 @@ pub enum Op {
         /// The cutting plane `[a, b, c, d]`, non-zero normal.
         plane: [Rational; 4],
     },
+    /// The contact of two grains (hulls of their vertices).
+    Contact {
+        /// Vertices of grain A.
+        a: Vec<[Rational; 3]>,
+        /// Vertices of grain B.
+        b: Vec<[Rational; 3]>,
+        /// Volumetric normal stiffness k_n, N/m^3, if the normal force is wanted.
+        k_n: Option<Rational>,
+        /// A separating-plane candidate to try first.
+        hint: Option<Candidate>,
+    },
 }
 
 impl Op {
@@ -45,6 +57,7 @@ impl Op {
             Op::Halfspaces { .. } => "halfspaces",
             Op::Mass { .. } => "mass",
             Op::Clip { .. } => "clip",
+            Op::Contact { .. } => "contact",
         }
     }
 }
@@ -121,14 +134,72 @@ impl Ctx<'_> {
         obj: &Value,
         key: &str,
     ) -> Result<Vec<[Rational; N]>, InputError> {
-        let v = obj.get(key).ok_or_else(|| self.err(key, "missing"))?;
+        self.list_at(obj, key, key)
+    }
+
+    /// `obj[key]` as a list of N-tuples; `path` names the field in messages.
+    fn list_at<const N: usize>(
+        &self,
+        obj: &Value,
+        key: &str,
+        path: &str,
+    ) -> Result<Vec<[Rational; N]>, InputError> {
+        let v = obj.get(key).ok_or_else(|| self.err(path, "missing"))?;
         let a = v
             .as_array()
-            .ok_or_else(|| self.err(key, "expected an array"))?;
+            .ok_or_else(|| self.err(path, "expected an array"))?;
         a.iter()
             .enumerate()
-            .map(|(i, x)| self.tuple::<N>(x, &format!("{key}[{i}]")))
+            .map(|(i, x)| self.tuple::<N>(x, &format!("{path}[{i}]")))
             .collect()
+    }
+
+    /// A grain: `obj[key]` = `{"vertices": [...]}`.
+    fn grain(&self, obj: &Value, key: &str) -> Result<Vec<[Rational; 3]>, InputError> {
+        let g = obj.get(key).ok_or_else(|| self.err(key, "missing"))?;
+        if !g.is_object() {
+            return Err(self.err(key, "expected an object {\"vertices\": [...]}"));
+        }
+        self.list_at(g, "vertices", &format!("{key}.vertices"))
+    }
+
+    fn index(&self, v: Option<&Value>, path: &str) -> Result<usize, InputError> {
+        let v = v.ok_or_else(|| self.err(path, "missing"))?;
+        v.as_u64()
+            .and_then(|x| usize::try_from(x).ok())
+            .ok_or_else(|| self.err(path, "expected a non-negative integer"))
+    }
+
+    fn pair(&self, v: Option<&Value>, path: &str) -> Result<(usize, usize), InputError> {
+        let a = v
+            .and_then(Value::as_array)
+            .ok_or_else(|| self.err(path, "expected [i, j]"))?;
+        if a.len() != 2 {
+            return Err(self.err(path, format!("expected 2 indices, found {}", a.len())));
+        }
+        Ok((
+            self.index(a.first(), &format!("{path}[0]"))?,
+            self.index(a.get(1), &format!("{path}[1]"))?,
+        ))
+    }
+
+    fn hint(&self, obj: &Value) -> Result<Option<Candidate>, InputError> {
+        let Some(h) = obj.get("hint") else {
+            return Ok(None);
+        };
+        let kind = h
+            .get("kind")
+            .and_then(Value::as_str)
+            .ok_or_else(|| self.err("hint.kind", "expected \"face_a\", \"face_b\" or \"edges\""))?;
+        Ok(Some(match kind {
+            "face_a" => Candidate::FaceA(self.index(h.get("face"), "hint.face")?),
+            "face_b" => Candidate::FaceB(self.index(h.get("face"), "hint.face")?),
+            "edges" => Candidate::Edges {
+                a: self.pair(h.get("edge_a"), "hint.edge_a")?,
+                b: self.pair(h.get("edge_b"), "hint.edge_b")?,
+            },
+            other => return Err(self.err("hint.kind", format!("unknown kind \"{other}\""))),
+        }))
     }
 
     fn single<const N: usize>(&self, obj: &Value, key: &str) -> Result<[Rational; N], InputError> {
@@ -220,10 +291,24 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
                 }
                 Op::Clip { vertices, plane }
             }
+            "contact" => {
+                let k_n = match c.get("k_n") {
+                    None => None,
+                    Some(v) => Some(ctx.number(v, "k_n")?),
+                };
+                Op::Contact {
+                    a: ctx.grain(c, "a")?,
+                    b: ctx.grain(c, "b")?,
+                    k_n,
+                    hint: ctx.hint(c)?,
+                }
+            }
             other => {
                 return Err(ctx.err(
                     "op",
-                    format!("unknown op \"{other}\" (known: hull, halfspaces, mass, clip)"),
+                    format!(
+                        "unknown op \"{other}\" (known: hull, halfspaces, mass, clip, contact)"
+                    ),
                 ));
             }
         };

@@ -4,4 +4,6 @@ pub mod cases;
 pub mod results;
 
 pub use cases::{CASES_FORMAT, Case, InputError, Op, parse_cases};
-pub use results::{RESULTS_FORMAT, compute, evaluate, results_text, write_atomically};
+pub use results::{
+    RESULTS_FORMAT, compute, evaluate, evaluate_all, results_text, write_atomically,
+};

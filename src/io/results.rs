@@ -1,9 +1,14 @@
 //! Evaluating cases and writing result files (`polyoracle-results/1`, see `golden/README.md`).
 
-use super::cases::{Case, Op};
+use super::cases::{Case, InputError, Op};
 use crate::exact::num::rational_string;
 use crate::exact::{Plane, Point, Precision, rational_to_f64};
+use crate::geometry::contact::{
+    Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind,
+};
+use crate::geometry::{ContactError, Intersection, contact};
 use crate::geometry::{ConvexPolyhedron, HalfspaceError, HullError};
+use rug::Float;
 use rug::Rational;
 use serde_json::{Map, Number, Value, json};
 use std::io::Write;
@@ -51,14 +56,25 @@ fn vertex(p: &Point) -> Result<Value, Overflow> {
     triple(&p.coords())
 }
 
+/// The faces of `p` as JSON, with their origin labels when given.
+fn faces_json(p: &ConvexPolyhedron, origins: Option<&[FaceOrigin]>) -> Vec<Value> {
+    p.faces()
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let mut o = json!({"plane": plane_strings(&f.plane), "loop": f.corners});
+            if let Some(origins) = origins {
+                o["origin"] = Value::String(origins[i].label().into());
+            }
+            o
+        })
+        .collect()
+}
+
 /// The polyhedron block of `p`: vertices, faces, volume, centroid, inertia, principal.
 fn block(p: &ConvexPolyhedron, prec: Precision) -> Result<Value, Overflow> {
     let vertices: Result<Vec<Value>, Overflow> = p.vertices().iter().map(vertex).collect();
-    let faces: Vec<Value> = p
-        .faces()
-        .iter()
-        .map(|f| json!({"plane": plane_strings(&f.plane), "loop": f.corners}))
-        .collect();
+    let faces = faces_json(p, None);
     let m = p.mass_properties();
     let mut inertia_exact = Vec::new();
     let mut inertia_f64 = Vec::new();
@@ -102,15 +118,12 @@ fn points(qs: &[[Rational; 3]]) -> Vec<Point> {
     qs.iter().map(Point::from_rationals).collect()
 }
 
-/// The polyhedra a case produces, each under its result key (`polyhedron`, or `below` and
-/// `above`; `None` for an empty piece), or the non-`ok` status.
+/// The polyhedra a case produces, each under its result key (`polyhedron`; `below` and `above`;
+/// `intersection` for a contact), `None` for an empty piece, or the non-`ok` status.
 pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron>)>, &'static str> {
     match &case.op {
         Op::Hull { points: pts } | Op::Mass { vertices: pts } => {
-            match ConvexPolyhedron::from_points(&points(pts)) {
-                Ok(p) => Ok(vec![("polyhedron", Some(p))]),
-                Err(HullError::Degenerate) => Err("degenerate"),
-            }
+            Ok(vec![("polyhedron", Some(hull(pts)?))])
         }
         Op::Halfspaces { planes } => match ConvexPolyhedron::from_halfspaces(planes) {
             Ok(p) => Ok(vec![("polyhedron", Some(p))]),
@@ -118,56 +131,187 @@ pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron
             Err(HalfspaceError::Unbounded) => Err("unbounded"),
             Err(HalfspaceError::Flat) => Err("degenerate"),
         },
-        Op::Clip { vertices, plane } => match ConvexPolyhedron::from_points(&points(vertices)) {
-            Ok(p) => {
-                let plane = Plane::from_rationals(plane).expect("parser rejects a zero normal");
-                let (below, above) = p.clip(&plane);
-                Ok(vec![("below", below), ("above", above)])
-            }
-            Err(HullError::Degenerate) => Err("degenerate"),
+        Op::Clip { vertices, plane } => {
+            let p = hull(vertices)?;
+            let plane = Plane::from_rationals(plane).expect("parser rejects a zero normal");
+            let (below, above) = p.clip(&plane);
+            Ok(vec![("below", below), ("above", above)])
+        }
+        Op::Contact { a, b, .. } => match hull(a)?.intersection(&hull(b)?) {
+            Intersection::Solid(p) => Ok(vec![("intersection", Some(p))]),
+            _ => Ok(vec![("intersection", None)]),
         },
     }
 }
 
-/// The result of one case as a JSON object (keys in the documented order).
-pub fn evaluate(case: &Case, prec: Precision) -> Value {
+fn hull(pts: &[[Rational; 3]]) -> Result<ConvexPolyhedron, &'static str> {
+    ConvexPolyhedron::from_points(&points(pts)).map_err(|HullError::Degenerate| "degenerate")
+}
+
+fn status_only(case: &Case, status: &str) -> Map<String, Value> {
     let mut out = Map::new();
     out.insert("id".into(), Value::String(case.id.clone()));
     out.insert("op".into(), Value::String(case.op.name().into()));
-    let status = |out: &mut Map<String, Value>, s: &str| {
-        out.insert("status".into(), Value::String(s.into()));
-    };
-    let produced = compute(case);
-    match produced {
-        Err(s) => status(&mut out, s),
-        Ok(pieces) => {
-            let mut blocks = Vec::new();
-            for (key, piece) in pieces {
-                let b = match piece {
-                    None => Ok(Value::Null),
-                    Some(p) => block(&p, prec),
-                };
-                match b {
-                    Ok(b) => blocks.push((key, b)),
-                    Err(Overflow) => {
-                        status(&mut out, "error");
-                        out.insert(
-                            "error".into(),
-                            Value::String(
-                                "a value's f64 rounding overflows (beyond f64::MAX)".into(),
-                            ),
-                        );
-                        return Value::Object(out);
-                    }
-                }
-            }
-            status(&mut out, "ok");
-            for (k, b) in blocks {
-                out.insert(k.into(), b);
-            }
-        }
-    }
+    out.insert("status".into(), Value::String(status.into()));
+    out
+}
+
+fn overflow_result(case: &Case) -> Value {
+    let mut out = status_only(case, "error");
+    out.insert(
+        "error".into(),
+        Value::String("a value's f64 rounding overflows (beyond f64::MAX)".into()),
+    );
     Value::Object(out)
+}
+
+/// The result of one case as a JSON object (keys in the documented order). `Err` for an input
+/// that is only found invalid once evaluated (a contact hint naming no candidate).
+pub fn evaluate(case: &Case, prec: Precision) -> Result<Value, InputError> {
+    if let Op::Contact { a, b, k_n, hint } = &case.op {
+        let (a, b) = match (hull(a), hull(b)) {
+            (Ok(a), Ok(b)) => (a, b),
+            _ => return Ok(Value::Object(status_only(case, "degenerate"))),
+        };
+        let c = contact(&a, &b, hint.clone(), prec).map_err(|e| InputError {
+            case: Some(case.id.clone()),
+            field: match e {
+                ContactError::InvalidHint(_) => "hint".into(),
+                ContactError::Internal(_) => "(computation)".into(),
+            },
+            message: e.to_string(),
+        })?;
+        return Ok(contact_json(case, &c, k_n.as_ref(), prec)
+            .unwrap_or_else(|Overflow| overflow_result(case)));
+    }
+    let pieces = match compute(case) {
+        Err(s) => return Ok(Value::Object(status_only(case, s))),
+        Ok(pieces) => pieces,
+    };
+    let mut out = status_only(case, "ok");
+    for (key, piece) in pieces {
+        let b = match piece {
+            None => Value::Null,
+            Some(p) => match block(&p, prec) {
+                Ok(b) => b,
+                Err(Overflow) => return Ok(overflow_result(case)),
+            },
+        };
+        out.insert(key.into(), b);
+    }
+    Ok(Value::Object(out))
+}
+
+fn candidate_json(sp: &SeparatingPlane) -> Value {
+    let mut o = match &sp.candidate {
+        Candidate::FaceA(i) => json!({"kind": "face_a", "face": i}),
+        Candidate::FaceB(j) => json!({"kind": "face_b", "face": j}),
+        Candidate::Edges { a, b } => {
+            json!({"kind": "edges", "edge_a": [a.0, a.1], "edge_b": [b.0, b.1]})
+        }
+    };
+    o["plane"] = plane_strings(&sp.plane);
+    o
+}
+
+fn float_f64s(xs: &[Float]) -> Result<Value, Overflow> {
+    Ok(Value::Array(
+        xs.iter()
+            .map(|x| f64_json(x.to_f64()))
+            .collect::<Result<_, _>>()?,
+    ))
+}
+
+fn contact_json(
+    case: &Case,
+    c: &Contact,
+    k_n: Option<&Rational>,
+    prec: Precision,
+) -> Result<Value, Overflow> {
+    let tested = json!(c.candidates_tested);
+    let out = match &c.outcome {
+        ContactOutcome::Separated(sp) => {
+            let mut out = status_only(case, "separated");
+            out.insert("separating_plane".into(), candidate_json(sp));
+            out.insert("candidates_tested".into(), tested);
+            out
+        }
+        ContactOutcome::Touching {
+            plane,
+            kind,
+            points,
+        } => {
+            let mut out = status_only(case, "touching");
+            out.insert("separating_plane".into(), candidate_json(plane));
+            let kind = match kind {
+                TouchKind::Vertex => "vertex",
+                TouchKind::Edge => "edge",
+                TouchKind::Face => "face",
+            };
+            let pts: Vec<Value> = points.iter().map(vertex).collect::<Result<_, _>>()?;
+            out.insert("touching".into(), json!({"kind": kind, "points": pts}));
+            out.insert("candidates_tested".into(), tested);
+            out
+        }
+        ContactOutcome::Overlap(o) => {
+            let mut out = status_only(case, "overlap");
+            out.insert("candidates_tested".into(), tested);
+            let p = &o.intersection;
+            let vertices: Vec<Value> = p.vertices().iter().map(vertex).collect::<Result<_, _>>()?;
+            out.insert(
+                "intersection".into(),
+                json!({
+                    "vertices": vertices,
+                    "faces": faces_json(p, Some(&o.origins)),
+                    "volume": exact_and_f64(&o.volume)?,
+                    "centroid": triple(&o.contact_point)?,
+                }),
+            );
+            out.insert("contact_point".into(), triple(&o.contact_point)?);
+            let segments: Vec<Value> = o.shell_curve.iter().map(|&(i, j)| json!([i, j])).collect();
+            let l2: Vec<Value> = o
+                .length_squared
+                .iter()
+                .map(|q| Value::String(rational_string(q)))
+                .collect();
+            out.insert(
+                "shell_curve".into(),
+                json!({"segments": segments, "length_squared": l2}),
+            );
+            let cov: Vec<Value> = o
+                .covariance
+                .iter()
+                .map(|row| float_f64s(row))
+                .collect::<Result<_, _>>()?;
+            out.insert(
+                "covariance".into(),
+                json!({"precision_bits": prec.bits(), "f64": cov}),
+            );
+            out.insert(
+                "normal".into(),
+                json!({"status": o.normal_status.label(), "precision_bits": prec.bits(), "f64": float_f64s(&o.normal)?}),
+            );
+            if let Some(k) = k_n {
+                let kv = Rational::from(k * &o.volume);
+                let f: Vec<Float> = o
+                    .normal
+                    .iter()
+                    .map(|n| Float::with_val(prec.bits(), n * &kv))
+                    .collect();
+                out.insert(
+                    "normal_force".into(),
+                    json!({"precision_bits": prec.bits(), "f64": float_f64s(&f)?}),
+                );
+            }
+            out
+        }
+    };
+    Ok(Value::Object(out))
+}
+
+/// Evaluates every case in order; the first input error found stops it.
+pub fn evaluate_all(cases: &[Case], prec: Precision) -> Result<Vec<Value>, InputError> {
+    cases.iter().map(|c| evaluate(c, prec)).collect()
 }
 
 /// The text of a result file: one result per line (diff-friendly), then a final newline.

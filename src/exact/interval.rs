@@ -1,0 +1,148 @@
+//! Closed intervals of MPFR numbers with outward (directed) rounding: rigorous enclosures of
+//! irrational quantities (square roots and what is built from them).
+//!
+//! Every operation rounds its lower end down and its upper end up, so the true value of any
+//! expression evaluated with these operations lies in the resulting interval. Used to *certify*
+//! decisions about irrational values (e.g. that an eigenvalue is simple); where an interval is too
+//! wide to decide, callers report that, never guess.
+
+use super::mpfr::Precision;
+use rug::float::Round;
+use rug::{Float, Rational};
+use std::cmp::Ordering;
+
+/// `[lo, hi]`, `lo <= hi`, both at the same precision.
+#[derive(Clone, Debug)]
+pub struct Interval {
+    /// Lower end.
+    pub lo: Float,
+    /// Upper end.
+    pub hi: Float,
+}
+
+impl Interval {
+    /// The tightest interval at precision `p` containing the rational `q`.
+    pub fn from_rational(q: &Rational, p: Precision) -> Interval {
+        let (lo, _) = Float::with_val_round(p.bits(), q, Round::Down);
+        let (hi, _) = Float::with_val_round(p.bits(), q, Round::Up);
+        Interval { lo, hi }
+    }
+
+    /// The degenerate interval of an exact float.
+    pub fn point(x: &Float) -> Interval {
+        Interval {
+            lo: x.clone(),
+            hi: x.clone(),
+        }
+    }
+
+    fn prec(&self) -> u32 {
+        self.lo.prec()
+    }
+
+    /// Enclosure of the square root (the interval must be non-negative; a negative lower end, which
+    /// cannot come from an exact non-negative value, is clamped to 0).
+    pub fn sqrt(&self) -> Interval {
+        let p = self.prec();
+        let lo = if self.lo.is_sign_negative() {
+            Float::with_val(p, 0)
+        } else {
+            self.lo.clone()
+        };
+        let (lo, _) = Float::with_val_round(p, lo.sqrt_ref(), Round::Down);
+        let (hi, _) = Float::with_val_round(p, self.hi.sqrt_ref(), Round::Up);
+        Interval { lo, hi }
+    }
+
+    /// Sum.
+    pub fn add(&self, o: &Interval) -> Interval {
+        let p = self.prec();
+        let (lo, _) = Float::with_val_round(p, &self.lo + &o.lo, Round::Down);
+        let (hi, _) = Float::with_val_round(p, &self.hi + &o.hi, Round::Up);
+        Interval { lo, hi }
+    }
+
+    /// Difference.
+    pub fn sub(&self, o: &Interval) -> Interval {
+        let p = self.prec();
+        let (lo, _) = Float::with_val_round(p, &self.lo - &o.hi, Round::Down);
+        let (hi, _) = Float::with_val_round(p, &self.hi - &o.lo, Round::Up);
+        Interval { lo, hi }
+    }
+
+    /// Product (the extremes of the four end products).
+    pub fn mul(&self, o: &Interval) -> Interval {
+        let p = self.prec();
+        let ends = [
+            (&self.lo, &o.lo),
+            (&self.lo, &o.hi),
+            (&self.hi, &o.lo),
+            (&self.hi, &o.hi),
+        ];
+        let lo = ends
+            .iter()
+            .map(|(a, b)| Float::with_val_round(p, *a * *b, Round::Down).0)
+            .min_by(|a, b| a.partial_cmp(b).unwrap_or(Ordering::Equal))
+            .unwrap();
+        let hi = ends
+            .iter()
+            .map(|(a, b)| Float::with_val_round(p, *a * *b, Round::Up).0)
+            .max_by(|a, b| a.partial_cmp(b).unwrap_or(Ordering::Equal))
+            .unwrap();
+        Interval { lo, hi }
+    }
+
+    /// Quotient by an interval that is strictly positive (`None` otherwise).
+    pub fn div_positive(&self, o: &Interval) -> Option<Interval> {
+        if o.lo.cmp0() != Some(Ordering::Greater) {
+            return None;
+        }
+        let p = self.prec();
+        let ends = [
+            (&self.lo, &o.lo),
+            (&self.lo, &o.hi),
+            (&self.hi, &o.lo),
+            (&self.hi, &o.hi),
+        ];
+        let lo = ends
+            .iter()
+            .map(|(a, b)| Float::with_val_round(p, *a / *b, Round::Down).0)
+            .min_by(|a, b| a.partial_cmp(b).unwrap_or(Ordering::Equal))
+            .unwrap();
+        let hi = ends
+            .iter()
+            .map(|(a, b)| Float::with_val_round(p, *a / *b, Round::Up).0)
+            .max_by(|a, b| a.partial_cmp(b).unwrap_or(Ordering::Equal))
+            .unwrap();
+        Some(Interval { lo, hi })
+    }
+
+    /// The midpoint (rounded to nearest).
+    pub fn mid(&self) -> Float {
+        Float::with_val(self.prec(), &self.lo + &self.hi) / 2u32
+    }
+
+    /// Certainly positive.
+    pub fn is_positive(&self) -> bool {
+        self.lo.cmp0() == Some(Ordering::Greater)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sqrt2_enclosure() {
+        let two = Interval::from_rational(&Rational::from(2), Precision(64));
+        let r = two.sqrt();
+        let sq = r.mul(&r);
+        assert!(sq.lo <= 2 && sq.hi >= 2);
+        assert!(r.lo < r.hi);
+        let third = Interval::from_rational(&Rational::from((1, 3)), Precision(64));
+        assert!(third.lo < third.hi);
+        let back = third.mul(&Interval::from_rational(&Rational::from(3), Precision(64)));
+        assert!(back.lo <= 1 && back.hi >= 1);
+        assert!(third.div_positive(&third.sub(&third)).is_none());
+    }
+}
