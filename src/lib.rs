@@ -17,4 +17,7 @@ pub mod exact;
 pub mod geometry;
 pub mod io;
 
-pub use geometry::{ConvexPolyhedron, Face, HalfspaceError, HullError, MassProperties, Principal};
+pub use geometry::{
+    Contact, ContactOutcome, ConvexPolyhedron, Face, HalfspaceError, HullError, Intersection,
+    MassProperties, Principal, contact,
+};

@@ -125,22 +125,54 @@ fn compare_block(ours: &Value, cgal: &Value, at: &str) {
             same_numbers(&x["f64"], &y["f64"], &format!("{at}: vertex {i} f64"));
         }
     }
-    let faces = |v: &Value| -> BTreeMap<Vec<u64>, Value> {
+    let faces = |v: &Value| -> BTreeMap<Vec<u64>, (Value, Value)> {
         v["faces"]
             .as_array()
             .unwrap()
             .iter()
-            .map(|f| (canonical_loop(&f["loop"]), f["plane"].clone()))
+            .map(|f| {
+                let origin = f.get("origin").cloned().unwrap_or(Value::Null);
+                (canonical_loop(&f["loop"]), (f["plane"].clone(), origin))
+            })
             .collect()
     };
     assert_eq!(faces(ours), faces(cgal), "{at}: faces differ");
-    for key in ["volume", "centroid", "inertia"] {
+    // Contact intersections carry no inertia.
+    let keys: &[&str] = if ours.get("inertia").is_some() {
+        &["volume", "centroid", "inertia"]
+    } else {
+        &["volume", "centroid"]
+    };
+    for &key in keys {
         assert_eq!(ours[key]["exact"], cgal[key]["exact"], "{at}: {key} exact");
         same_numbers(
             &ours[key]["f64"],
             &cgal[key]["f64"],
             &format!("{at}: {key} f64"),
         );
+    }
+}
+
+/// Compares values holding `{"exact", "f64"}` points: exact strings equal, f64 bits equal.
+fn compare_points(a: &Value, b: &Value, at: &str) {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) if x.contains_key("exact") => {
+            assert_eq!(x["exact"], y["exact"], "{at}: exact");
+            same_numbers(&x["f64"], &y["f64"], &format!("{at}: f64"));
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}: keys differ");
+            for (k, v) in x {
+                compare_points(v, &y[k], &format!("{at}.{k}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}: lengths differ");
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                compare_points(p, q, &format!("{at}[{i}]"));
+            }
+        }
+        _ => assert_eq!(a, b, "{at}"),
     }
 }
 
@@ -173,7 +205,7 @@ fn exact_results_agree_with_cgal() {
             assert_eq!(x["id"], y["id"], "{at}: ids differ");
             assert_eq!(x["op"], y["op"], "{at}: ops differ");
             assert_eq!(x["status"], y["status"], "{at}: statuses differ");
-            for key in ["polyhedron", "below", "above"] {
+            for key in ["polyhedron", "below", "above", "intersection"] {
                 assert_eq!(
                     x.get(key).is_some(),
                     y.get(key).is_some(),
@@ -181,6 +213,17 @@ fn exact_results_agree_with_cgal() {
                 );
                 if let (Some(p), Some(q)) = (x.get(key), y.get(key)) {
                     compare_block(p, q, &format!("{at} {key}"));
+                }
+            }
+            // Contact: the touching set and the contact point.
+            for key in ["touching", "contact_point"] {
+                assert_eq!(
+                    x.get(key).is_some(),
+                    y.get(key).is_some(),
+                    "{at}: {key} present in one only"
+                );
+                if let (Some(p), Some(q)) = (x.get(key), y.get(key)) {
+                    compare_points(p, q, &format!("{at} {key}"));
                 }
             }
             compared += 1;

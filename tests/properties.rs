@@ -151,3 +151,117 @@ fn frozen_clip_through_a_vertex_and_along_an_edge() {
         check_clip(&hull, &plane);
     }
 }
+
+mod contact_properties {
+    use super::*;
+    use polyoracle::Intersection;
+    use polyoracle::exact::Precision;
+    use polyoracle::geometry::contact::{ContactOutcome, contact, find_separating_plane};
+
+    fn grain_pair() -> impl Strategy<Value = (Vec<Point>, Vec<Point>)> {
+        (
+            prop::collection::vec(prop::array::uniform3(0i64..=4), 4..14),
+            prop::collection::vec(prop::array::uniform3(0i64..=4), 4..14),
+            prop::array::uniform3(-4i64..=4),
+        )
+            .prop_map(|(a, b, off)| {
+                let a = a.iter().map(|c| point(c, 1)).collect();
+                let b = b
+                    .iter()
+                    .map(|c| point(&[c[0] + off[0], c[1] + off[1], c[2] + off[2]], 1))
+                    .collect();
+                (a, b)
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 160, ..ProptestConfig::default() })]
+
+        /// The paper's search finds a (weakly) separating plane exactly when the exact
+        /// intersection has no volume; a strict one exactly when it is empty.
+        #[test]
+        fn a_plane_is_found_exactly_when_not_overlapping((pa, pb) in grain_pair()) {
+            let (Ok(a), Ok(b)) = (ConvexPolyhedron::from_points(&pa), ConvexPolyhedron::from_points(&pb)) else {
+                return Ok(());
+            };
+            let (found, _) = find_separating_plane(&a, &b, None);
+            match a.intersection(&b) {
+                Intersection::Solid(p) => { p.validate().unwrap(); prop_assert!(found.is_none()); }
+                Intersection::Flat(_) => prop_assert!(matches!(found, Some((_, false)))),
+                Intersection::Empty => prop_assert!(matches!(found, Some((_, true)))),
+            }
+            prop_assert_eq!(a.intersection(&b), b.intersection(&a));
+        }
+
+        /// Swapping A and B keeps the classification, the intersection and the contact point, and
+        /// flips the normal.
+        #[test]
+        fn contact_is_symmetric((pa, pb) in grain_pair()) {
+            let (Ok(a), Ok(b)) = (ConvexPolyhedron::from_points(&pa), ConvexPolyhedron::from_points(&pb)) else {
+                return Ok(());
+            };
+            let p = Precision(128);
+            let ab = contact(&a, &b, None, p).unwrap();
+            let ba = contact(&b, &a, None, p).unwrap();
+            match (&ab.outcome, &ba.outcome) {
+                (ContactOutcome::Overlap(x), ContactOutcome::Overlap(y)) => {
+                    prop_assert_eq!(&x.volume, &y.volume);
+                    prop_assert_eq!(&x.contact_point, &y.contact_point);
+                    prop_assert_eq!(&x.shell_curve, &y.shell_curve);
+                    prop_assert_eq!(x.normal_status, y.normal_status);
+                    for k in 0..3 {
+                        prop_assert!(x.normal[k].is_finite());
+                        if x.normal_status == polyoracle::geometry::contact::NormalStatus::Ok {
+                            prop_assert_eq!(x.normal[k].clone(), -y.normal[k].clone());
+                        }
+                    }
+                    let n2: f64 = x.normal.iter().map(|c| c.to_f64() * c.to_f64()).sum();
+                    prop_assert!((n2 - 1.0).abs() < 1e-12, "normal not unit: {}", n2);
+                }
+                (ContactOutcome::Touching { points: x, kind: k1, .. }, ContactOutcome::Touching { points: y, kind: k2, .. }) => {
+                    prop_assert_eq!(x, y);
+                    prop_assert_eq!(k1, k2);
+                }
+                (ContactOutcome::Separated(_), ContactOutcome::Separated(_)) => {}
+                (x, y) => prop_assert!(false, "asymmetric: {:?} vs {:?}", x, y),
+            }
+        }
+    }
+}
+
+mod broad_phase_properties {
+    use super::*;
+    use polyoracle::Intersection;
+    use polyoracle::geometry::broad_phase::{Aabb, candidate_pairs};
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+        /// Sort and sweep never misses a pair of grains with a common point (checked against the
+        /// exact intersection of every pair).
+        #[test]
+        fn no_touching_or_overlapping_pair_is_missed(
+            clouds in prop::collection::vec(
+                (prop::collection::vec(prop::array::uniform3(0i64..=3), 4..8), prop::array::uniform3(0i64..=9), 1i64..=3),
+                2..9,
+            )
+        ) {
+            let grains: Vec<ConvexPolyhedron> = clouds
+                .iter()
+                .filter_map(|(pts, off, den)| {
+                    let pts: Vec<Point> = pts.iter().map(|c| point(&[c[0] + off[0], c[1] + off[1], c[2] + off[2]], *den)).collect();
+                    ConvexPolyhedron::from_points(&pts).ok()
+                })
+                .collect();
+            let boxes: Vec<Aabb> = grains.iter().map(Aabb::of).collect();
+            let pairs = candidate_pairs(&boxes);
+            for i in 0..grains.len() {
+                for j in i + 1..grains.len() {
+                    if grains[i].intersection(&grains[j]) != Intersection::Empty {
+                        prop_assert!(pairs.binary_search(&(i, j)).is_ok(), "missed pair ({}, {})", i, j);
+                    }
+                }
+            }
+        }
+    }
+}

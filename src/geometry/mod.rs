@@ -1,6 +1,7 @@
 //! Exact geometry on convex polyhedra: the hull, half-space intersection, clipping, mass
 //! properties. Built only on [`crate::exact`].
 
+pub mod broad_phase;
 pub mod contact;
 pub mod halfspace;
 pub mod hull;
