@@ -8,7 +8,7 @@
 
 use super::mpfr::Precision;
 use rug::float::Round;
-use rug::{Float, Rational};
+use rug::{Float, Integer, Rational};
 use std::cmp::Ordering;
 
 /// `[lo, hi]`, `lo <= hi`, both at the same precision.
@@ -26,6 +26,23 @@ impl Interval {
         let (lo, _) = Float::with_val_round(p.bits(), q, Round::Down);
         let (hi, _) = Float::with_val_round(p.bits(), q, Round::Up);
         Interval { lo, hi }
+    }
+
+    /// The tightest interval at precision `p` containing `num / den` (`den > 0`), without forming
+    /// the rational: the numerator is converted exactly, then one directed division each way.
+    pub fn from_ratio(num: &Integer, den: &Integer, p: Precision) -> Interval {
+        let exact = Float::with_val(num.significant_bits().max(1), num);
+        let (lo, _) = Float::with_val_round(p.bits(), &exact / den, Round::Down);
+        let (hi, _) = Float::with_val_round(p.bits(), &exact / den, Round::Up);
+        Interval { lo, hi }
+    }
+
+    /// `[-inf, +inf]`: knows nothing.
+    pub fn everything(p: Precision) -> Interval {
+        Interval {
+            lo: Float::with_val(p.bits(), rug::float::Special::NegInfinity),
+            hi: Float::with_val(p.bits(), rug::float::Special::Infinity),
+        }
     }
 
     /// The degenerate interval of an exact float.
@@ -144,5 +161,8 @@ mod tests {
         let back = third.mul(&Interval::from_rational(&Rational::from(3), Precision(64)));
         assert!(back.lo <= 1 && back.hi >= 1);
         assert!(third.div_positive(&third.sub(&third)).is_none());
+        let r = Interval::from_ratio(&Integer::from(-1), &Integer::from(3), Precision(64));
+        assert!(r.lo < r.hi && r.hi < 0);
+        assert!(r.lo <= Rational::from((-1, 3)) && r.hi >= Rational::from((-1, 3)));
     }
 }

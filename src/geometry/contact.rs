@@ -487,41 +487,44 @@ fn overlap_quantities(
         .collect();
     let (volume, contact_point) = p.volume_centroid();
     let v = p.vertices();
-    // Segment endpoints relative to the contact point (the covariance is translation invariant;
-    // this keeps the MPFR sums well scaled).
-    let rel = |i: usize| -> [Rational; 3] {
-        let c = v[i].coords();
-        [0, 1, 2].map(|k| Rational::from(&c[k] - &contact_point[k]))
-    };
-    let segments: Vec<([Rational; 3], [Rational; 3])> =
-        shell_curve.iter().map(|&(i, j)| (rel(i), rel(j))).collect();
-    let length_squared: Vec<Rational> = segments
+    // Segment endpoints relative to the first vertex of P_I (the covariance is translation
+    // invariant; a vertex has a small denominator, unlike the contact point), as integer vectors
+    // over integer denominators.
+    let segments: Vec<Segment> = shell_curve
         .iter()
-        .map(|(x, y)| {
-            (0..3).fold(Rational::new(), |acc, k| {
-                let d = Rational::from(&y[k] - &x[k]);
-                acc + Rational::from(&d * &d)
-            })
-        })
+        .map(|&(i, j)| Segment::new(&v[0], &v[i], &v[j]))
         .collect();
-    let cov = covariance_enclosure(&segments, &length_squared, prec);
-    let covariance: [[Float; 3]; 3] =
-        std::array::from_fn(|i| std::array::from_fn(|j| cov[i][j].mid()));
+    let length_squared: Vec<Rational> = segments.iter().map(Segment::length_squared).collect();
     let (ca, cb) = (a.volume_centroid().1, b.volume_centroid().1);
     let towards_b: [Rational; 3] = [0, 1, 2].map(|k| Rational::from(&cb[k] - &ca[k]));
-    let collinear = curve_is_collinear(&shell_curve, v);
-    let (normal, normal_status) = if collinear {
+    let zero = || Float::with_val(prec.bits(), 0);
+    let (covariance, normal, normal_status) = if segments.is_empty() {
+        // No curve, no covariance: zeros, and the fallback normal.
+        let z: [[Float; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| zero()));
         (
+            z,
             fallback_normal(&towards_b, a, prec),
             NormalStatus::DegenerateCurve,
         )
     } else {
-        match certified_smallest_eigenvector(&cov, &covariance, prec) {
-            Some(n) => (orient(n, &towards_b), NormalStatus::Ok),
-            None => (
+        let cov = covariance_enclosure(&segments, prec);
+        let mid: [[Float; 3]; 3] =
+            std::array::from_fn(|i| std::array::from_fn(|j| cov[i][j].mid()));
+        if curve_is_collinear(&shell_curve, v) {
+            (
+                mid,
                 fallback_normal(&towards_b, a, prec),
-                NormalStatus::RepeatedEigenvalue,
-            ),
+                NormalStatus::DegenerateCurve,
+            )
+        } else {
+            match certified_smallest_eigenvector(&cov, &mid, prec) {
+                Some(n) => (mid, orient(n, &towards_b), NormalStatus::Ok),
+                None => (
+                    mid,
+                    fallback_normal(&towards_b, a, prec),
+                    NormalStatus::RepeatedEigenvalue,
+                ),
+            }
         }
     };
     Ok(Overlap {
@@ -551,37 +554,80 @@ fn curve_is_collinear(curve: &[(usize, usize)], v: &[Point]) -> bool {
         .all(|&r| Plane::through(p, q, &v[r]).is_none())
 }
 
+/// A shell-curve segment `a -> b` relative to an origin o, in integers: a = ea / wa, b = eb / wb.
+struct Segment {
+    ea: [Integer; 3],
+    wa: Integer,
+    eb: [Integer; 3],
+    wb: Integer,
+}
+
+impl Segment {
+    fn new(o: &Point, p: &Point, q: &Point) -> Segment {
+        let rel = |x: &Point| -> ([Integer; 3], Integer) {
+            let (hx, ho) = (x.homogeneous(), o.homogeneous());
+            let e =
+                [0, 1, 2].map(|k| Integer::from(&hx[k] * &ho[3]) - Integer::from(&ho[k] * &hx[3]));
+            (e, Integer::from(&hx[3] * &ho[3]))
+        };
+        let ((ea, wa), (eb, wb)) = (rel(p), rel(q));
+        Segment { ea, wa, eb, wb }
+    }
+
+    /// |b - a|^2, exact.
+    fn length_squared(&self) -> Rational {
+        let mut n = Integer::new();
+        for k in 0..3 {
+            let d = Integer::from(&self.eb[k] * &self.wa) - Integer::from(&self.ea[k] * &self.wb);
+            n += Integer::from(&d * &d);
+        }
+        let w = Integer::from(&self.wa * &self.wb);
+        Rational::from((n, w.square()))
+    }
+}
+
 /// Rigorous enclosure of YADE's length-weighted segment covariance:
 /// sum L [(a a^T + b b^T)/3 + (a b^T + b a^T)/6] - (sum L) c c^T, c = sum L (a + b)/2 / sum L.
-fn covariance_enclosure(
-    segments: &[([Rational; 3], [Rational; 3])],
-    length_squared: &[Rational],
-    prec: Precision,
-) -> [[Interval; 3]; 3] {
+/// The rational parts are exact integers over integer denominators; each becomes an interval by
+/// one directed division; the square roots are directed too.
+fn covariance_enclosure(segments: &[Segment], prec: Precision) -> [[Interval; 3]; 3] {
     let zero = || Interval::from_rational(&Rational::new(), prec);
     let mut sum_l = zero();
     let mut sum_lm: [Interval; 3] = std::array::from_fn(|_| zero());
     let mut sum_lq: [[Interval; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| zero()));
-    for ((a, b), l2) in segments.iter().zip(length_squared) {
-        let l = Interval::from_rational(l2, prec).sqrt();
+    for s in segments {
+        let l = Interval::from_rational(&s.length_squared(), prec).sqrt();
         sum_l = sum_l.add(&l);
+        let (ea, wa, eb, wb) = (&s.ea, &s.wa, &s.eb, &s.wb);
+        let wab = Integer::from(wa * wb);
+        let (wa2, wb2) = (Integer::from(wa * wa), Integer::from(wb * wb));
+        let m_den = Integer::from(&wab * 2u32);
+        let q_den = Integer::from(&wa2 * &wb2) * 6u32;
         for i in 0..3 {
-            let m = Rational::from(&a[i] + &b[i]) / 2u32;
-            sum_lm[i] = sum_lm[i].add(&l.mul(&Interval::from_rational(&m, prec)));
-            for j in 0..3 {
-                let q = (Rational::from(&a[i] * &a[j]) + Rational::from(&b[i] * &b[j])) / 3u32
-                    + (Rational::from(&a[i] * &b[j]) + Rational::from(&b[i] * &a[j])) / 6u32;
-                sum_lq[i][j] = sum_lq[i][j].add(&l.mul(&Interval::from_rational(&q, prec)));
+            // m_i = (ea_i wb + eb_i wa) / (2 wa wb)
+            let m_num = Integer::from(&ea[i] * wb) + Integer::from(&eb[i] * wa);
+            sum_lm[i] = sum_lm[i].add(&l.mul(&Interval::from_ratio(&m_num, &m_den, prec)));
+            for j in i..3 {
+                // q_ij = [2 (ea_i ea_j wb^2 + eb_i eb_j wa^2) + (ea_i eb_j + eb_i ea_j) wa wb] / (6 wa^2 wb^2)
+                let sq =
+                    Integer::from(&ea[i] * &ea[j]) * &wb2 + Integer::from(&eb[i] * &eb[j]) * &wa2;
+                let mixed =
+                    (Integer::from(&ea[i] * &eb[j]) + Integer::from(&eb[i] * &ea[j])) * &wab;
+                let q_num = sq * 2u32 + mixed;
+                sum_lq[i][j] =
+                    sum_lq[i][j].add(&l.mul(&Interval::from_ratio(&q_num, &q_den, prec)));
             }
         }
     }
     std::array::from_fn(|i| {
         std::array::from_fn(|j| {
-            let cc = sum_lm[i]
-                .mul(&sum_lm[j])
-                .div_positive(&sum_l)
-                .expect("a non-empty curve has positive length");
-            sum_lq[i][j].sub(&cc)
+            let (r, c) = (i.min(j), i.max(j));
+            // A non-empty curve has positive length, so the division is defined; an enclosure
+            // that cannot exclude 0 (impossible for exact positive lengths) widens to everything.
+            match sum_lm[i].mul(&sum_lm[j]).div_positive(&sum_l) {
+                Some(cc) => sum_lq[r][c].sub(&cc),
+                None => Interval::everything(prec),
+            }
         })
     })
 }
@@ -630,7 +676,7 @@ fn certified_smallest_eigenvector(
 /// if the product is zero, so that its first non-zero component is positive.
 fn orient(n: [Float; 3], towards_b: &[Rational; 3]) -> [Float; 3] {
     let dot = (0..3).fold(Rational::new(), |acc, k| {
-        acc + Rational::from(n[k].to_rational().expect("finite") * &towards_b[k])
+        acc + n[k].to_rational().unwrap_or_default() * &towards_b[k]
     });
     let flip = match dot.cmp0() {
         Ordering::Less => true,

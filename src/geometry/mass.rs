@@ -3,7 +3,7 @@
 
 use super::polyhedron::ConvexPolyhedron;
 use crate::exact::num::over_common_denominator;
-use crate::exact::{Precision, rational_to_f64};
+use crate::exact::{Point, Precision, rational_to_f64};
 use rug::{Float, Integer, Rational};
 use std::cmp::Ordering;
 
@@ -33,51 +33,70 @@ impl ConvexPolyhedron {
     /// Exact volume and centroid only: the contact quantities, much cheaper than
     /// [`Self::mass_properties`].
     ///
-    /// All vertices are put over one common denominator L (the lcm of their homogeneous W), so that
-    /// a fan of tetrahedra from vertex 0 is summed in integers: 6 V L^3 = sum det[a; b; c] and
-    /// 24 V L^4 (centroid - v_0) = sum det[a; b; c] (a + b + c), with a, b, c the integer vectors
-    /// of the tetrahedron's other vertices relative to vertex 0. Two divisions at the end; exact.
+    /// A fan of tetrahedra from vertex 0 over every face, summed face by face in integers: the
+    /// face's vertices and vertex 0 are put over their common denominator L_f (lcm of their
+    /// homogeneous W), so the face contributes 6 V_f = D_f / L_f^3 and 24 V_f x_f = F_f / L_f^4
+    /// (D_f, F_f integer sums of 3x3 determinants, relative to vertex 0). The face terms are then
+    /// added exactly as a balanced tree. Exact.
     pub fn volume_centroid(&self) -> (Rational, [Rational; 3]) {
         let v = self.vertices();
-        let mut l = Integer::from(1);
-        for p in v {
-            l.lcm_mut(&p.homogeneous()[3]);
-        }
-        let scaled: Vec<[Integer; 3]> = v
-            .iter()
-            .map(|p| {
-                let h = p.homogeneous();
-                let f = Integer::from(&l / &h[3]);
-                [0, 1, 2].map(|i| Integer::from(&h[i] * &f))
-            })
-            .collect();
-        let rel: Vec<[Integer; 3]> = scaled
-            .iter()
-            .map(|q| [0, 1, 2].map(|i| Integer::from(&q[i] - &scaled[0][i])))
-            .collect();
-        let mut six_v = Integer::new();
-        let mut first = [Integer::new(), Integer::new(), Integer::new()];
+        let mut terms: [Vec<Rational>; 4] = Default::default();
         for f in self.faces() {
             let c = &f.corners;
             if c.contains(&0) {
                 continue; // tetrahedra with the apex on their base have no volume
             }
-            for k in 1..c.len() - 1 {
-                let (a, b, d) = (&rel[c[0]], &rel[c[k]], &rel[c[k + 1]]);
+            let mut l = v[0].homogeneous()[3].clone();
+            for &i in c {
+                l.lcm_mut(&v[i].homogeneous()[3]);
+            }
+            let scale = |p: &Point| -> [Integer; 3] {
+                let h = p.homogeneous();
+                let f = Integer::from(&l / &h[3]);
+                [0, 1, 2].map(|k| Integer::from(&h[k] * &f))
+            };
+            let o = scale(&v[0]);
+            let rel: Vec<[Integer; 3]> = c
+                .iter()
+                .map(|&i| {
+                    let q = scale(&v[i]);
+                    [0, 1, 2].map(|k| Integer::from(&q[k] - &o[k]))
+                })
+                .collect();
+            let mut d_f = Integer::new();
+            let mut f_f = [Integer::new(), Integer::new(), Integer::new()];
+            for k in 1..rel.len() - 1 {
+                let (a, b, d) = (&rel[0], &rel[k], &rel[k + 1]);
                 let det = det3_int(a, b, d);
                 for i in 0..3 {
                     let s = Integer::from(&a[i] + &b[i]) + &d[i];
-                    first[i] += s * &det;
+                    f_f[i] += s * &det;
                 }
-                six_v += det;
+                d_f += det;
             }
+            let l3 = Integer::from(&l * &l) * &l;
+            let l4 = Integer::from(&l3 * &l);
+            for (i, x) in f_f.into_iter().enumerate() {
+                terms[1 + i].push(Rational::from((x, l4.clone())));
+            }
+            terms[0].push(Rational::from((d_f, l3)));
         }
-        let l3 = Integer::from(&l * &l) * &l;
-        let volume = Rational::from((six_v.clone(), Integer::from(&l3 * 6u32)));
-        let den = six_v * l * 4u32;
-        let centroid = [0, 1, 2]
-            .map(|i| Rational::from((std::mem::take(&mut first[i]), den.clone())) + v[0].coord(i));
-        (volume, centroid)
+        let [six_v, f0, f1, f2] = terms.map(tree_sum);
+        let volume = Rational::from(&six_v / 6u32);
+        let den = Rational::from(&six_v * 4u32);
+        let centroid = [f0, f1, f2]
+            .into_iter()
+            .enumerate()
+            .map(|(i, f)| f / &den + v[0].coord(i))
+            .collect::<Vec<_>>();
+        (
+            volume,
+            [
+                centroid[0].clone(),
+                centroid[1].clone(),
+                centroid[2].clone(),
+            ],
+        )
     }
 
     /// Exact volume, centroid and inertia by decomposition into tetrahedra (a fan over each face
