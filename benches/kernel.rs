@@ -6,8 +6,9 @@
 //! `scripts/bench_vs_cgal`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use polyoracle::exact::{Point, orient3d, orient3d_exact};
-use polyoracle::io::{Case, compute, parse_cases};
+use polyoracle::exact::{Point, Precision, orient3d, orient3d_exact};
+use polyoracle::io::{Case, Op, compute, parse_cases};
+use polyoracle::{ConvexPolyhedron, Intersection, contact};
 use std::hint::black_box;
 
 fn bench_cases() -> Vec<Case> {
@@ -53,5 +54,44 @@ fn predicates(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, kernel, predicates);
+/// Overlapping pairs of `golden/cases/contact.json` whose grains both have 15 to 25 faces (the
+/// issue's benchmark population), as hulls.
+pub fn overlap_pairs_15_25() -> Vec<(ConvexPolyhedron, ConvexPolyhedron)> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/golden/cases/contact.json");
+    let cases = parse_cases(&std::fs::read_to_string(path).expect("contact.json")).expect("valid");
+    let hull = |v: &[[rug::Rational; 3]]| {
+        ConvexPolyhedron::from_points(&v.iter().map(Point::from_rationals).collect::<Vec<_>>()).ok()
+    };
+    cases
+        .iter()
+        .filter_map(|c| match &c.op {
+            Op::Contact { a, b, .. } => Some((hull(a)?, hull(b)?)),
+            _ => None,
+        })
+        .filter(|(a, b)| (15..=25).contains(&a.faces().len()) && (15..=25).contains(&b.faces().len()))
+        .filter(|(a, b)| matches!(a.intersection(b), Intersection::Solid(_)))
+        .collect()
+}
+
+fn contacts(c: &mut Criterion) {
+    let pairs = overlap_pairs_15_25();
+    let mut g = c.benchmark_group("contact");
+    g.bench_function(format!("overlap-15-25-faces-all-{}-pairs", pairs.len()), |b| {
+        b.iter(|| {
+            for (x, y) in &pairs {
+                black_box(contact(x, y, None, Precision::default()).expect("valid"));
+            }
+        })
+    });
+    g.bench_function(format!("intersection-only-all-{}-pairs", pairs.len()), |b| {
+        b.iter(|| {
+            for (x, y) in &pairs {
+                black_box(x.intersection(y));
+            }
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, kernel, predicates, contacts);
 criterion_main!(benches);

@@ -131,7 +131,8 @@ impl Shape {
     }
 }
 
-/// The convex hull of a flat (dimension <= 2) point set, reduced to its extreme points.
+/// The convex hull of a flat (dimension <= 2) point set, reduced to its extreme points, sorted
+/// lexicographically.
 fn reduce_flat(mut pts: Vec<Point>) -> Vec<Point> {
     pts.sort_by(|a, b| a.cmp_lex(b));
     pts.dedup();
@@ -144,10 +145,12 @@ fn reduce_flat(mut pts: Vec<Point>) -> Vec<Point> {
         None => vec![pts[0].clone(), pts[pts.len() - 1].clone()],
         Some(plane) => {
             let refs: Vec<&Point> = pts.iter().collect();
-            convex_loop(&plane, &refs)
+            let mut corners: Vec<Point> = convex_loop(&plane, &refs)
                 .into_iter()
                 .map(|k| pts[k].clone())
-                .collect()
+                .collect();
+            corners.sort_by(|a, b| a.cmp_lex(b));
+            corners
         }
     }
 }
