@@ -1,11 +1,33 @@
 //! The `polyoracle` command line: `eval`, `golden`, `demo`.
 
 use clap::{Parser, Subcommand};
-use polyoracle::exact::Precision;
-use polyoracle::io::{Case, evaluate, evaluate_all, parse_cases, results_text, write_atomically};
+use polyoracle::exact::{Point, Precision};
+use polyoracle::io::{
+    Case, Op, evaluate, evaluate_all, parse_cases, results_text, write_atomically,
+};
+use polyoracle::{ContactOutcome, ConvexPolyhedron, contact};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+
+/// Writes to standard output; a closed pipe (`| head`) ends the program quietly instead of
+/// panicking.
+fn emit(text: &str) -> Result<(), (u8, String)> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => Err((1, format!("standard output: {e}"))),
+    }
+}
+
+/// `println!` through [`emit`].
+macro_rules! say {
+    ($($arg:tt)*) => {
+        emit(&format!("{}\n", format!($($arg)*)))?
+    };
+}
 
 /// Exact-geometry reference for polyhedral DEM (Eliáš 2014): evaluates case files exactly.
 #[derive(Parser)]
@@ -42,6 +64,15 @@ enum Command {
         /// Write nothing; exit 1 if any result file would change.
         #[arg(long)]
         check: bool,
+    },
+    /// Time the contact computation alone (hulls built beforehand, no I/O) for every `contact`
+    /// case of a file: prints `ID<TAB>status<TAB>mean seconds` (benchmarks; see scripts/bench_contact).
+    TimeContacts {
+        /// Case file with `contact` cases (other ops are skipped).
+        cases: PathBuf,
+        /// Repetitions per case.
+        #[arg(long, default_value_t = 10)]
+        repeats: u32,
     },
     /// Evaluate the embedded example cases and print a summary (the README's first command).
     Demo {
@@ -82,7 +113,7 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                     for _ in 0..n {
                         let _ = std::hint::black_box(evaluate(c, prec));
                     }
-                    println!("{}\t{:.9}", c.id, t.elapsed().as_secs_f64() / n as f64);
+                    say!("{}\t{:.9}", c.id, t.elapsed().as_secs_f64() / n as f64);
                 }
                 return Ok(ExitCode::SUCCESS);
             }
@@ -90,7 +121,7 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             match output {
                 Some(path) => write_atomically(&path, &text)
                     .map_err(|e| (1, format!("{}: {e}", path.display())))?,
-                None => print!("{text}"),
+                None => emit(&text)?,
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -130,11 +161,49 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                             .map_err(|e| (1, format!("{}: {e}", out.display())))?;
                     }
                 }
-                println!("{state:>9}  {}  ({n_cases} cases)", out.display());
+                say!("{state:>9}  {}  ({n_cases} cases)", out.display());
             }
             if check && changed > 0 {
                 eprintln!("{changed} golden result file(s) differ from what the code produces");
                 return Ok(ExitCode::from(1));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::TimeContacts {
+            cases: path,
+            repeats,
+        } => {
+            let cases = read_cases(&path).map_err(|e| (2, e))?;
+            let prec = Precision::default();
+            for c in &cases {
+                let Op::Contact { a, b, hint, .. } = &c.op else {
+                    continue;
+                };
+                let hull = |v: &[[rug::Rational; 3]]| {
+                    ConvexPolyhedron::from_points(
+                        &v.iter().map(Point::from_rationals).collect::<Vec<_>>(),
+                    )
+                };
+                let (Ok(a), Ok(b)) = (hull(a), hull(b)) else {
+                    continue;
+                };
+                let first = contact(&a, &b, hint.clone(), prec)
+                    .map_err(|e| (2, format!("{}: case {}: {e}", path.display(), c.id)))?;
+                let status = match first.outcome {
+                    ContactOutcome::Separated(_) => "separated",
+                    ContactOutcome::Touching { .. } => "touching",
+                    ContactOutcome::Overlap(_) => "overlap",
+                };
+                let n = repeats.max(1);
+                let t = Instant::now();
+                for _ in 0..n {
+                    let _ = std::hint::black_box(contact(&a, &b, hint.clone(), prec));
+                }
+                say!(
+                    "{}\t{status}\t{:.9}",
+                    c.id,
+                    t.elapsed().as_secs_f64() / n as f64
+                );
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -144,9 +213,14 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             let prec = Precision::default();
             let results =
                 evaluate_all(&cases, prec).map_err(|e| (1, format!("embedded demo cases: {e}")))?;
-            println!(
+            say!(
                 "{:<28} {:<11} {:<10} {:<10} {:>3} {:>3}  volume: exact = f64 (correctly rounded)",
-                "case", "op", "status", "piece", "V", "F"
+                "case",
+                "op",
+                "status",
+                "piece",
+                "V",
+                "F"
             );
             for r in &results {
                 let head = format!(
@@ -160,14 +234,14 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                     .filter_map(|k| r.get(k).map(|b| (k, b)))
                     .collect();
                 if pieces.is_empty() {
-                    println!("{head}");
+                    say!("{head}");
                 }
                 for (key, b) in pieces {
                     if b.is_null() {
-                        println!("{head} {key:<10} {:>3} {:>3}  (empty)", "-", "-");
+                        say!("{head} {key:<10} {:>3} {:>3}  (empty)", "-", "-");
                         continue;
                     }
-                    println!(
+                    say!(
                         "{head} {key:<10} {:>3} {:>3}  {} = {}",
                         b["vertices"].as_array().map_or(0, |v| v.len()),
                         b["faces"].as_array().map_or(0, |v| v.len()),
@@ -179,7 +253,7 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             if let Some(path) = output {
                 write_atomically(&path, &results_text(&results))
                     .map_err(|e| (1, format!("{}: {e}", path.display())))?;
-                println!("results written to {}", path.display());
+                say!("results written to {}", path.display());
             }
             Ok(ExitCode::SUCCESS)
         }
