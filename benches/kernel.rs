@@ -68,7 +68,9 @@ pub fn overlap_pairs_15_25() -> Vec<(ConvexPolyhedron, ConvexPolyhedron)> {
             Op::Contact { a, b, .. } => Some((hull(a)?, hull(b)?)),
             _ => None,
         })
-        .filter(|(a, b)| (15..=25).contains(&a.faces().len()) && (15..=25).contains(&b.faces().len()))
+        .filter(|(a, b)| {
+            (15..=25).contains(&a.faces().len()) && (15..=25).contains(&b.faces().len())
+        })
         .filter(|(a, b)| matches!(a.intersection(b), Intersection::Solid(_)))
         .collect()
 }
@@ -76,20 +78,26 @@ pub fn overlap_pairs_15_25() -> Vec<(ConvexPolyhedron, ConvexPolyhedron)> {
 fn contacts(c: &mut Criterion) {
     let pairs = overlap_pairs_15_25();
     let mut g = c.benchmark_group("contact");
-    g.bench_function(format!("overlap-15-25-faces-all-{}-pairs", pairs.len()), |b| {
-        b.iter(|| {
-            for (x, y) in &pairs {
-                black_box(contact(x, y, None, Precision::default()).expect("valid"));
-            }
-        })
-    });
-    g.bench_function(format!("intersection-only-all-{}-pairs", pairs.len()), |b| {
-        b.iter(|| {
-            for (x, y) in &pairs {
-                black_box(x.intersection(y));
-            }
-        })
-    });
+    g.bench_function(
+        format!("overlap-15-25-faces-all-{}-pairs", pairs.len()),
+        |b| {
+            b.iter(|| {
+                for (x, y) in &pairs {
+                    black_box(contact(x, y, None, Precision::default()).expect("valid"));
+                }
+            })
+        },
+    );
+    g.bench_function(
+        format!("intersection-only-all-{}-pairs", pairs.len()),
+        |b| {
+            b.iter(|| {
+                for (x, y) in &pairs {
+                    black_box(x.intersection(y));
+                }
+            })
+        },
+    );
     g.finish();
 }
 

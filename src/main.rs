@@ -66,7 +66,8 @@ enum Command {
         check: bool,
     },
     /// Time the contact computation alone (hulls built beforehand, no I/O) for every `contact`
-    /// case of a file: prints `ID<TAB>status<TAB>mean seconds` (benchmarks; see scripts/bench_contact).
+    /// case of a file: prints `ID<TAB>status<TAB>faces of A<TAB>faces of B<TAB>mean seconds` (benchmarks; see
+    /// scripts/bench_contact).
     TimeContacts {
         /// Case file with `contact` cases (other ops are skipped).
         cases: PathBuf,
@@ -200,8 +201,10 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                     let _ = std::hint::black_box(contact(&a, &b, hint.clone(), prec));
                 }
                 say!(
-                    "{}\t{status}\t{:.9}",
+                    "{}\t{status}\t{}\t{}\t{:.9}",
                     c.id,
+                    a.faces().len(),
+                    b.faces().len(),
                     t.elapsed().as_secs_f64() / n as f64
                 );
             }

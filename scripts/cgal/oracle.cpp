@@ -8,6 +8,7 @@
 // Usage:
 //   oracle CASES.json [-o RESULTS.json]      results to stdout, or written atomically to RESULTS.json
 //   oracle --time-repeats N CASES.json       one line per case: ID<TAB>mean seconds per evaluation
+//   oracle --contact-methods N CASES.json    per `contact` overlap case: ID<TAB>Nef s<TAB>corefine s
 //
 // Exit status: 0 ok, 2 bad input (one line on stderr naming the case and the field), 1 internal
 // failure (a CGAL precondition or one of the oracle's own cross-checks failed).
@@ -20,6 +21,9 @@
 #include <CGAL/Convex_hull_3/dual/halfspace_intersection_3.h>
 #include <CGAL/Polygon_mesh_processing/clip.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Nef_polyhedron_3.h>
+#include <CGAL/boost/graph/convert_nef_polyhedron_to_polygon_mesh.h>
 #include <CGAL/QP_models.h>
 #include <CGAL/QP_functions.h>
 #include <CGAL/Gmpq.h>
@@ -52,6 +56,7 @@ typedef K::FT FT;
 typedef K::Point_3 Point;
 typedef K::Plane_3 Plane;
 typedef CGAL::Surface_mesh<Point> Mesh;
+typedef CGAL::Nef_polyhedron_3<K> Nef;
 // The exact rational behind Epeck (boost::multiprecision over GMP's mpq_t, always canonical).
 typedef FT::Exact_type Q;
 typedef boost::multiprecision::mpz_int Z;
@@ -162,11 +167,24 @@ static Q from_gmpq(const CGAL::Gmpq& g) {
 // ---------------------------------------------------------------------------------------------
 // Input
 
+// A contact hint: a separating-plane candidate by canonical indices (validated against the hulls
+// in op_contact, where the canonical hulls exist; it never changes what the oracle writes).
+struct Hint {
+  bool present = false;
+  std::string kind;                 // "face_a", "face_b" or "edges"
+  long face = -1;                   // face_a, face_b
+  std::array<long, 2> ea{}, eb{};   // edges
+};
+
 struct Case {
   std::string id, op;
   std::vector<P3> points;  // hull: points; mass, clip: vertices
   std::vector<Pl> planes;  // halfspaces
   Pl plane;                // clip
+  std::vector<P3> a, b;    // contact: the grains' vertices
+  bool has_kn = false;     // contact: k_n given (validated, not used: no normal_force here)
+  Q kn;
+  Hint hint;               // contact
 };
 
 static std::string qid(const std::string& s) { return json(s).dump(); }
@@ -203,6 +221,59 @@ static std::vector<P3> parse_points(const json& c, const std::string& id, const 
   return out;
 }
 
+// A non-negative JSON integer (a float such as 2.0 is rejected).
+static long parse_index(const json& v, const std::string& id, const std::string& field) {
+  if (v.is_number_unsigned() && v.get<std::uint64_t>() <= std::uint64_t(1) << 40)
+    return long(v.get<std::uint64_t>());
+  if (v.is_number_integer() && !v.is_number_unsigned() && v.get<std::int64_t>() >= 0)
+    return long(v.get<std::int64_t>());
+  throw BadInput("case " + qid(id) + ": field " + field + ": expected a non-negative integer index");
+}
+
+static std::array<long, 2> parse_edge(const json& h, const std::string& id, const char* key) {
+  std::string field = std::string("hint.") + key;
+  if (!h.contains(key) || !h[key].is_array() || h[key].size() != 2)
+    throw BadInput("case " + qid(id) + ": field " + field + ": expected [i, i2]");
+  std::array<long, 2> e{parse_index(h[key][0], id, field + "[0]"), parse_index(h[key][1], id, field + "[1]")};
+  if (e[0] >= e[1])
+    throw BadInput("case " + qid(id) + ": field " + field + ": expected two vertex indices, smaller first");
+  return e;
+}
+
+static Hint parse_hint(const json& h, const std::string& id) {
+  Hint out;
+  out.present = true;
+  if (!h.is_object()) throw BadInput("case " + qid(id) + ": field hint: expected an object");
+  if (!h.contains("kind") || !h["kind"].is_string())
+    throw BadInput("case " + qid(id) + ": field hint.kind: expected \"face_a\", \"face_b\" or \"edges\"");
+  out.kind = h["kind"].get<std::string>();
+  if (out.kind == "face_a" || out.kind == "face_b") {
+    if (!h.contains("face")) throw BadInput("case " + qid(id) + ": field hint.face: missing");
+    out.face = parse_index(h["face"], id, "hint.face");
+  } else if (out.kind == "edges") {
+    out.ea = parse_edge(h, id, "edge_a");
+    out.eb = parse_edge(h, id, "edge_b");
+  } else {
+    throw BadInput("case " + qid(id) + ": field hint.kind: expected \"face_a\", \"face_b\" or \"edges\", got " +
+                   qid(out.kind));
+  }
+  return out;
+}
+
+static std::vector<P3> parse_grain(const json& c, const std::string& id, const char* key) {
+  if (!c.contains(key) || !c[key].is_object())
+    throw BadInput("case " + qid(id) + ": field " + key + ": expected {\"vertices\": [[x, y, z], ...]}");
+  const json& g = c[key];
+  std::string field = std::string(key) + ".vertices";
+  if (!g.contains("vertices") || !g["vertices"].is_array())
+    throw BadInput("case " + qid(id) + ": field " + field + ": expected an array of [x, y, z]");
+  std::vector<P3> out;
+  const json& a = g["vertices"];
+  for (size_t i = 0; i < a.size(); ++i)
+    out.push_back(parse_point(a[i], id, field + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
 static Case parse_case(const json& c, size_t index) {
   Case out;
   std::string where = "case #" + std::to_string(index);
@@ -231,6 +302,16 @@ static Case parse_case(const json& c, size_t index) {
     const json& a = c["planes"];
     for (size_t i = 0; i < a.size(); ++i)
       out.planes.push_back(parse_plane(a[i], out.id, "planes[" + std::to_string(i) + "]"));
+  } else if (out.op == "contact") {
+    out.a = parse_grain(c, out.id, "a");
+    out.b = parse_grain(c, out.id, "b");
+    if (c.contains("k_n")) {
+      out.has_kn = true;
+      if (!json_to_rational(c["k_n"], out.kn))
+        throw BadInput("case " + qid(out.id) +
+                       ": field k_n: expected a finite number or a \"p\" / \"p/q\" string");
+    }
+    if (c.contains("hint")) out.hint = parse_hint(c["hint"], out.id);
   } else {
     throw BadInput("case " + qid(out.id) + ": field op: unknown op " + qid(out.op));
   }
@@ -383,7 +464,8 @@ static std::vector<int> hull_2d(std::vector<std::pair<std::array<Q, 2>, int>> pt
 }
 
 // The block of the convex hull of distinct, full-dimensional points.
-static Block make_block(const std::vector<P3>& pts) {
+// When hull_out is given, the triangulated hull mesh is moved there.
+static Block make_block(const std::vector<P3>& pts, Mesh* hull_out = nullptr) {
   std::vector<Point> cp = to_points(pts);
   Mesh m;
   CGAL::convex_hull_3(cp.begin(), cp.end(), m);
@@ -481,6 +563,7 @@ static Block make_block(const std::vector<P3>& pts) {
   // Cross-check against CGAL's own exact measures on the triangulated hull.
   if (exact_q(PMP::volume(m)) != b.volume) internal_fail("PMP::volume disagrees with the tetrahedron sum");
   if (exact_p3(PMP::centroid(m)) != b.centroid) internal_fail("PMP::centroid disagrees with the tetrahedron sum");
+  if (hull_out) *hull_out = std::move(m);
   return b;
 }
 
@@ -717,11 +800,294 @@ static ojson op_clip(const Case& c) {
   return r;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Op contact
+//
+// Status by one exact LP (max t subject to every face inequality of A and of B with + t, t <= 1:
+// t* < 0 separated, t* = 0 touching, t* > 0 overlap), geometry by the Nef product A * B (exact,
+// keeps flat and point results), both cross-checked against a direct computation of A ∩ B's
+// corners and, for separated / touching, against a (weakly) separating plane among the face and
+// edge-pair candidates.
+
+struct Grain {
+  Block blk;                               // the canonical hull (as the hull op writes it)
+  Mesh hull;                               // its triangulated hull mesh (convex_hull_3)
+  std::vector<Pl> planes;                  // face planes, primitive outward, as rationals
+  std::set<std::array<Z, 4>> plane_set;    // the same, as primitive integer vectors
+  std::vector<std::pair<int, int>> edges;  // canonical vertex index pairs, smaller first, sorted
+};
+
+static Pl to_pl(const std::array<Z, 4>& z) { return Pl{Q(z[0]), Q(z[1]), Q(z[2]), Q(z[3])}; }
+
+static Grain make_grain(const std::vector<P3>& pts) {
+  Grain g;
+  g.blk = make_block(pts, &g.hull);
+  for (const auto& z : g.blk.face_planes) {
+    g.planes.push_back(to_pl(z));
+    g.plane_set.insert(z);
+  }
+  std::set<std::pair<int, int>> es;
+  for (const auto& loop : g.blk.loops)
+    for (size_t i = 0; i < loop.size(); ++i) {
+      int u = loop[i], w = loop[(i + 1) % loop.size()];
+      es.insert({std::min(u, w), std::max(u, w)});
+    }
+  g.edges.assign(es.begin(), es.end());
+  return g;
+}
+
+static P3 sub3(const P3& a, const P3& b) { return P3{Q(a[0] - b[0]), Q(a[1] - b[1]), Q(a[2] - b[2])}; }
+static P3 cross3(const P3& a, const P3& b) {
+  return P3{Q(a[1] * b[2] - a[2] * b[1]), Q(a[2] * b[0] - a[0] * b[2]), Q(a[0] * b[1] - a[1] * b[0])};
+}
+static Q dot3(const P3& a, const P3& b) { return Q(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]); }
+static bool is_zero3(const P3& a) { return a[0] == 0 && a[1] == 0 && a[2] == 0; }
+
+static bool inside_all(const std::vector<Pl>& planes, const P3& p) {
+  for (const Pl& pl : planes)
+    if (eval_plane(pl, p) > 0) return false;
+  return true;
+}
+
+// Hint indices refer to the canonical hulls: checked here, where they exist. Never changes output.
+static void check_hint(const Case& c, const Grain& A, const Grain& B) {
+  const Hint& h = c.hint;
+  if (!h.present) return;
+  auto bad = [&](const std::string& field, const std::string& msg) {
+    throw BadInput("case " + qid(c.id) + ": field hint." + field + ": " + msg);
+  };
+  if (h.kind == "face_a" || h.kind == "face_b") {
+    const Grain& g = h.kind == "face_a" ? A : B;
+    if (h.face >= long(g.blk.loops.size()))
+      bad("face", "index " + std::to_string(h.face) + " out of range (" + (h.kind == "face_a" ? "A" : "B") +
+                      " has " + std::to_string(g.blk.loops.size()) + " faces)");
+    return;
+  }
+  auto edge_dir = [&](const Grain& g, const std::array<long, 2>& e, const char* field, const char* name) {
+    long nv = long(g.blk.vertices.size());
+    if (e[1] >= nv)
+      bad(field, std::string("vertex index out of range (") + name + " has " + std::to_string(nv) + " vertices)");
+    if (!std::binary_search(g.edges.begin(), g.edges.end(), std::make_pair(int(e[0]), int(e[1]))))
+      bad(field, std::string("not an edge of ") + name + "'s canonical hull");
+    return sub3(g.blk.vertices[size_t(e[1])], g.blk.vertices[size_t(e[0])]);
+  };
+  P3 da = edge_dir(A, h.ea, "edge_a", "A"), db = edge_dir(B, h.eb, "edge_b", "B");
+  if (is_zero3(cross3(da, db))) bad("edge_b", "parallel to edge_a");
+}
+
+// A superset of the corners of A ∩ B, inside A ∩ B: vertices of each grain inside the other, and the
+// crossings of each grain's edges with the other's face planes that lie inside the other. (A corner
+// of A ∩ B is a vertex of A or B, or lies in the relative interior of an edge of one grain and on a
+// face plane of the other that the edge crosses transversally.)
+static std::vector<P3> direct_corner_candidates(const Grain& A, const Grain& B) {
+  std::vector<P3> out;
+  for (const P3& v : A.blk.vertices)
+    if (inside_all(B.planes, v)) out.push_back(v);
+  for (const P3& v : B.blk.vertices)
+    if (inside_all(A.planes, v)) out.push_back(v);
+  auto crossings = [&](const Grain& E, const Grain& F) {
+    for (const auto& [i, j] : E.edges) {
+      const P3 &p = E.blk.vertices[size_t(i)], &q = E.blk.vertices[size_t(j)];
+      for (const Pl& pl : F.planes) {
+        Q sp = eval_plane(pl, p), sq = eval_plane(pl, q);
+        if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) {
+          Q t = Q(sp / (sp - sq));
+          P3 x{Q(p[0] + t * (q[0] - p[0])), Q(p[1] + t * (q[1] - p[1])), Q(p[2] + t * (q[2] - p[2]))};
+          if (inside_all(F.planes, x)) out.push_back(x);
+        }
+      }
+    }
+  };
+  crossings(A, B);
+  crossings(B, A);
+  return distinct(out);
+}
+
+// The corners of a convex set of zero volume, given distinct sorted points that include its extreme
+// points and lie in it: one point (vertex), the two ends of a segment (edge: along a line the
+// lexicographic order is monotone, so they are the first and last point), or the strict 2D hull of
+// a planar set (face). Sorted lexicographically.
+static std::vector<P3> flat_corners(const std::vector<P3>& pts, std::string& kind) {
+  if (pts.empty()) internal_fail("flat_corners(): no points");
+  if (pts.size() == 1) {
+    kind = "vertex";
+    return pts;
+  }
+  const P3& p0 = pts[0];
+  P3 d1 = sub3(pts[1], p0);
+  P3 n{Q(0), Q(0), Q(0)};
+  for (size_t j = 2; j < pts.size() && is_zero3(n); ++j) n = cross3(d1, sub3(pts[j], p0));
+  if (is_zero3(n)) {
+    kind = "edge";
+    return {pts.front(), pts.back()};
+  }
+  for (const P3& p : pts)
+    if (dot3(n, sub3(p, p0)) != 0) internal_fail("flat_corners(): a zero-volume set that is not planar");
+  int k = n[0] != 0 ? 0 : n[1] != 0 ? 1 : 2;
+  std::vector<std::pair<std::array<Q, 2>, int>> proj;
+  for (size_t i = 0; i < pts.size(); ++i) proj.push_back({{pts[i][(k + 1) % 3], pts[i][(k + 2) % 3]}, int(i)});
+  std::vector<P3> out;
+  for (int i : hull_2d(proj)) out.push_back(pts[size_t(i)]);
+  std::sort(out.begin(), out.end());
+  kind = "face";
+  return out;
+}
+
+// Some plane among A's face planes, B's (opposite) face planes and the planes through an edge of A
+// with normal (A's edge) x (B's edge) that has A on its closed negative side and B on its closed
+// positive side (strict: and one grain strictly off it). Exists iff A, B have disjoint interiors
+// (disjoint, when strict): separating axis theorem on the facets of B - A.
+static bool find_separator(const Grain& A, const Grain& B, bool strict, Pl& out) {
+  auto test = [&](const Pl& pl) {
+    int amax = -1, bmin = 1;
+    for (const P3& v : A.blk.vertices) amax = std::max(amax, int(CGAL::sign(eval_plane(pl, v))));
+    if (amax > 0) return false;
+    for (const P3& v : B.blk.vertices) bmin = std::min(bmin, int(CGAL::sign(eval_plane(pl, v))));
+    if (bmin < 0) return false;
+    return !strict || amax < 0 || bmin > 0;
+  };
+  for (const Pl& pl : A.planes)
+    if (test(pl)) {
+      out = pl;
+      return true;
+    }
+  for (const Pl& pl : B.planes) {
+    Pl o{Q(-pl[0]), Q(-pl[1]), Q(-pl[2]), Q(-pl[3])};
+    if (test(o)) {
+      out = o;
+      return true;
+    }
+  }
+  for (const auto& [i, i2] : A.edges)
+    for (const auto& [j, j2] : B.edges) {
+      const P3& pa = A.blk.vertices[size_t(i)];
+      P3 n = cross3(sub3(A.blk.vertices[size_t(i2)], pa), sub3(B.blk.vertices[size_t(j2)], B.blk.vertices[size_t(j)]));
+      if (is_zero3(n)) continue;
+      Pl pl{n[0], n[1], n[2], Q(-dot3(n, pa))};
+      bool pos = false, neg = false;
+      for (const P3& v : A.blk.vertices) {
+        int s = CGAL::sign(eval_plane(pl, v));
+        pos = pos || s > 0;
+        neg = neg || s < 0;
+      }
+      if (pos && neg) continue;
+      if (pos)
+        for (Q& x : pl) x = Q(-x);
+      if (test(pl)) {
+        out = pl;
+        return true;
+      }
+    }
+  return false;
+}
+
+static ojson intersection_json(const Block& b, const std::vector<std::string>& origin) {
+  ojson o;
+  ojson vs = ojson::array();
+  for (const P3& p : b.vertices) vs.push_back(vec_json(p));
+  o["vertices"] = vs;
+  ojson fs = ojson::array();
+  for (size_t f = 0; f < b.loops.size(); ++f) {
+    ojson face;
+    face["plane"] = ojson::array();
+    for (const Z& z : b.face_planes[f]) face["plane"].push_back(z.str());
+    face["loop"] = b.loops[f];
+    face["origin"] = origin[f];
+    fs.push_back(face);
+  }
+  o["faces"] = fs;
+  o["volume"] = exact_f64(b.volume);
+  o["centroid"] = vec_json(b.centroid);
+  return o;
+}
+
+static ojson op_contact(const Case& c) {
+  std::vector<P3> pa = distinct(c.a), pb = distinct(c.b);
+  if (!full_dimensional(to_points(pa)) || !full_dimensional(to_points(pb))) return result_head(c, "degenerate");
+  Grain A = make_grain(pa), B = make_grain(pb);
+  check_hint(c, A, B);
+
+  // (1) Status: the exact LP. t is bounded by t <= 1 and always feasible (t -> -inf), so optimal.
+  std::vector<Pl> both = A.planes;
+  both.insert(both.end(), B.planes.begin(), B.planes.end());
+  LpResult lp = solve_lp(both, {0, 0, 0, -1}, true);
+  if (lp.status != LpResult::OPTIMAL) internal_fail("QP solver: contact LP not optimal");
+  int status = CGAL::sign(lp.x[3]);  // -1 separated, 0 touching, 1 overlap
+
+  // (2) Geometry: the Nef product (exact; a touching contact gives a flat, segment or point result).
+  Nef na(A.hull), nb(B.hull);
+  Nef ni = na * nb;
+  std::vector<P3> np;
+  for (auto v = ni.vertices_begin(); v != ni.vertices_end(); ++v) np.push_back(exact_p3(v->point()));
+  np = distinct(np);
+
+  // (3) Cross-check: the direct corner candidates.
+  std::vector<P3> cand = direct_corner_candidates(A, B);
+
+  if (status < 0) {
+    if (!ni.is_empty() || !np.empty()) internal_fail("Nef: a non-empty intersection where the LP says separated");
+    if (!cand.empty()) internal_fail("a common point of separated grains (direct computation)");
+    Pl sep;
+    if (!find_separator(A, B, true, sep)) internal_fail("separated by the LP, but no candidate plane separates strictly");
+    return result_head(c, "separated");
+  }
+  if (np.empty() || ni.is_empty()) internal_fail("Nef: an empty intersection where the LP says non-empty");
+  for (const P3& p : np)
+    if (!inside_all(A.planes, p) || !inside_all(B.planes, p)) internal_fail("Nef: a vertex of A * B outside A or B");
+  bool solid = full_dimensional(to_points(np));
+  if (solid != (status > 0)) internal_fail("Nef: the solidity of A * B disagrees with the LP");
+  if (full_dimensional(to_points(cand)) != solid)
+    internal_fail("direct computation: the solidity of A ∩ B disagrees with the LP");
+
+  if (status == 0) {
+    std::string kind, kind2;
+    std::vector<P3> corners = flat_corners(np, kind);
+    if (flat_corners(cand, kind2) != corners) internal_fail("touching set: Nef and the direct computation disagree");
+    Pl sep;
+    if (!find_separator(A, B, false, sep)) internal_fail("touching by the LP, but no candidate plane separates weakly");
+    for (const P3& p : corners)
+      if (eval_plane(sep, p) != 0) internal_fail("touching set: a corner off the supporting plane");
+    ojson r = result_head(c, "touching");
+    ojson pts = ojson::array();
+    for (const P3& p : corners) pts.push_back(vec_json(p));
+    r["touching"]["kind"] = kind;
+    r["touching"]["points"] = pts;
+    return r;
+  }
+
+  Block I = make_block(np);  // also checks volume and centroid against PMP on its own hull mesh
+  for (const P3& v : I.vertices)
+    if (!std::binary_search(cand.begin(), cand.end(), v))
+      internal_fail("intersection: a vertex that the direct computation does not produce");
+  std::vector<Pl> iplanes;
+  for (const auto& z : I.face_planes) iplanes.push_back(to_pl(z));
+  for (const P3& p : cand)
+    if (!inside_all(iplanes, p)) internal_fail("intersection: a direct corner candidate outside it");
+  P3 lp_point{lp.x[0], lp.x[1], lp.x[2]};
+  for (const Pl& pl : iplanes)
+    if (eval_plane(pl, lp_point) >= 0) internal_fail("intersection: the LP's interior point is not strictly inside");
+  Mesh nm;
+  CGAL::convert_nef_polyhedron_to_polygon_mesh(ni, nm, true);
+  if (exact_q(PMP::volume(nm)) != I.volume) internal_fail("intersection: PMP::volume of the Nef result disagrees");
+  if (exact_p3(PMP::centroid(nm)) != I.centroid) internal_fail("intersection: PMP::centroid of the Nef result disagrees");
+  std::vector<std::string> origin;
+  for (const auto& z : I.face_planes) {
+    bool ia = A.plane_set.count(z) > 0, ib = B.plane_set.count(z) > 0;
+    if (!ia && !ib) internal_fail("intersection: a face plane that is neither A's nor B's");
+    origin.push_back(ia && ib ? "AB" : ia ? "A" : "B");
+  }
+  ojson r = result_head(c, "overlap");
+  r["intersection"] = intersection_json(I, origin);
+  r["contact_point"] = vec_json(I.centroid);
+  return r;
+}
+
 static ojson evaluate(const Case& c) {
   try {
     if (c.op == "hull" || c.op == "mass") return op_hull(c);
     if (c.op == "halfspaces") return op_halfspaces(c);
     if (c.op == "clip") return op_clip(c);
+    if (c.op == "contact") return op_contact(c);
   } catch (const Internal& e) {
     throw Internal("case " + qid(c.id) + ": " + e.what());
   } catch (const CGAL::Failure_exception& e) {
@@ -766,15 +1132,52 @@ static void write_atomically(const std::string& path, const std::string& text) {
   }
 }
 
+// --contact-methods: for every `contact` case whose status is overlap, the mean time of (a) the Nef
+// product of the two hull meshes, converted back to a triangle mesh, and (b) PMP's corefinement of
+// copies of them (copied outside the timer), each including the exact PMP::volume of the result.
+// Both volumes must equal the oracle's intersection volume.
+static void contact_methods(const std::vector<Case>& cases, long repeats) {
+  for (const Case& c : cases) {
+    if (c.op != "contact") continue;
+    ojson r = evaluate(c);
+    if (r["status"] != "overlap") continue;
+    const std::string expected = r["intersection"]["volume"]["exact"].get<std::string>();
+    Grain A = make_grain(distinct(c.a)), B = make_grain(distinct(c.b));
+    double t_nef = 0, t_core = 0;
+    for (long k = 0; k < repeats; ++k) {
+      auto t0 = std::chrono::steady_clock::now();
+      Nef na(A.hull), nb(B.hull);
+      Nef ni = na * nb;
+      Mesh m;
+      CGAL::convert_nef_polyhedron_to_polygon_mesh(ni, m, true);
+      Q v_nef = exact_q(PMP::volume(m));
+      auto t1 = std::chrono::steady_clock::now();
+      Mesh ca = A.hull, cb = B.hull, out;
+      auto t2 = std::chrono::steady_clock::now();
+      bool ok = PMP::corefine_and_compute_intersection(ca, cb, out);
+      Q v_core = ok ? exact_q(PMP::volume(out)) : Q(-1);
+      auto t3 = std::chrono::steady_clock::now();
+      t_nef += std::chrono::duration<double>(t1 - t0).count();
+      t_core += std::chrono::duration<double>(t3 - t2).count();
+      if (!ok) internal_fail("case " + qid(c.id) + ": corefine_and_compute_intersection failed");
+      if (q_str(v_nef) != expected || q_str(v_core) != expected)
+        internal_fail("case " + qid(c.id) + ": Nef / corefinement volume differs from the oracle's");
+    }
+    std::printf("%s\t%.6e\t%.6e\n", c.id.c_str(), t_nef / double(repeats), t_core / double(repeats));
+    std::fflush(stdout);
+  }
+}
+
 static int usage() {
   std::cerr << "usage: oracle CASES.json [-o RESULTS.json]\n"
-               "       oracle --time-repeats N CASES.json\n";
+               "       oracle --time-repeats N CASES.json\n"
+               "       oracle --contact-methods N CASES.json\n";
   return 2;
 }
 
 int main(int argc, char** argv) {
   std::string cases_path, out_path;
-  long repeats = 0;
+  long repeats = 0, methods = 0;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "-o" && i + 1 < argc) {
@@ -783,13 +1186,18 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       repeats = std::strtol(argv[++i], &end, 10);
       if (*end != '\0' || repeats < 1) return usage();
+    } else if (a == "--contact-methods" && i + 1 < argc) {
+      char* end = nullptr;
+      methods = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || methods < 1) return usage();
     } else if (!a.empty() && a[0] != '-' && cases_path.empty()) {
       cases_path = a;
     } else {
       return usage();
     }
   }
-  if (cases_path.empty() || (repeats > 0 && !out_path.empty())) return usage();
+  if (cases_path.empty() || ((repeats > 0 || methods > 0) && !out_path.empty()) || (repeats > 0 && methods > 0))
+    return usage();
 
   try {
     json doc = read_cases_file(cases_path);
@@ -802,6 +1210,10 @@ int main(int argc, char** argv) {
         throw BadInput("case " + qid(cases.back().id) + ": field id: not unique in the file");
     }
 
+    if (methods > 0) {
+      contact_methods(cases, methods);
+      return 0;
+    }
     if (repeats > 0) {
       for (size_t i = 0; i < jc.size(); ++i) {
         auto t0 = std::chrono::steady_clock::now();

@@ -1,0 +1,462 @@
+# Evaluate the `contact` golden cases with YADE's Polyhedra module (the paper author's own code).
+#
+#     scripts/yade/run                                  # the normal way: pinned, reproducible
+#     yade -n -x -j1 -f2 scripts/yade/contact.py CASES.json OUT.json
+#     PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py OMP_NUM_THREADS=1 \
+#         /usr/bin/python3.11 scripts/yade/contact.py CASES.json OUT.json
+#
+# scripts/yade/run uses the last form: YADE imported as a Python module, without the launcher's
+# TCP and XML-RPC server threads, whose allocations at random moments change the heap layout and
+# with it CGAL's output order (golden/yade/README.md, "Reproducibility").
+#
+# For every case of op `contact` in CASES.json (format polyoracle-cases/1) it builds the two
+# grains as YADE polyhedra from the f64 values of the vertices, runs two time steps and records
+# what YADE holds for the pair after each step. Writes OUT.json (format polyoracle-yade-contact/1,
+# golden/yade/README.md) atomically (temporary file, then rename).
+#
+# The run is a measurement of YADE, not a simulation:
+#   - both bodies are fixed (blockedDOFs 'xyzXYZ'), velocities are zero and gravity is off, and
+#     their poses are restored after each step (NewtonIntegrator re-normalises quaternions), so
+#     step 2 sees bit-for-bit the configuration of step 1. The collider and the interaction loop
+#     still process a pair of fixed bodies (checked: the interaction becomes real on step 1). The
+#     only difference between the steps is YADE's own state: on step 1 the interaction is new and
+#     the interior point for the dual transform is searched from scratch; on step 2 it starts
+#     from the contact point of step 1 (golden/yade/README.md);
+#   - one material per case with `young` = 2 k_n, so that the pair stiffness
+#     k_n = Y1 Y2 / (Y1 + Y2) equals the case's k_n (1e8 N/m^3 when the case has none);
+#   - each case runs in a forked child of one YADE process, on a fresh scene (O.reset()). YADE
+#     crashes on some inputs (segmentation faults, heap corruption): a crash then costs only that
+#     case, which is recorded as such. Every case also starts from the same heap state, so its
+#     result does not depend on the cases before it;
+#   - grains with fewer than 4 affinely independent vertices are not given to YADE (its hull of
+#     such points crashes); that is decided exactly (Fractions), like polyoracle's `degenerate`.
+#
+# Input numbers follow golden/README.md: a JSON number is the nearest f64 of its text (Python's
+# json module rounds correctly; an integer goes through float(int), also round to nearest), a
+# "p/q" string goes through fractions.Fraction, then float() (correctly rounded).
+# Standard library only, besides YADE.
+
+import gc
+import json
+import math
+import os
+import shutil
+import signal
+import sys
+import traceback
+from fractions import Fraction
+
+# `from yade import *` rebinds __name__ (to "yade"): remember first whether this file was
+# imported as a module (tests, experiments) rather than run.
+_IMPORTED = __name__ == "contact"
+
+import yade.config  # noqa: E402
+import yade.log  # noqa: E402
+from yade import *  # noqa: F401,F403 -- O, PolyhedraMat, the engines (the launcher defines them too)
+from yade import libVersions, polyhedra_utils  # noqa: E402
+from yade.minieigenHP import Quaternion, Vector3  # noqa: E402
+
+# What the launcher's -f2 does: log errors only. Otherwise every new contact logs "Unhandled
+# switch case:0" (do_intersect has no previous separating plane yet) and the collider warns
+# that verletDist is 0 without spheres.
+yade.log.setLevel("Default", 2)
+
+FORMAT = "polyoracle-yade-contact/1"
+DEFAULT_KN = 1e8  # N/m^3; golden/README.md: k_n is optional
+# Law2_PolyhedraGeom_PolyhedraPhys_Volumetric applies no force unless the equivalent penetration
+# depth exceeds this (hard-coded in YADE).
+LAW2_DEPTH_MIN = 1e-18
+STEPS = 2
+NO_INTERACTION = {"interaction": False, "real": False, "active": False}
+# A blocked body whose quaternion moves by more than this is an error, not re-normalisation.
+MAX_ORIENTATION_DRIFT = 1e-12
+# polyhedra_utils.polyhedra seeds Python's random module (for a random colour) from os.urandom
+# unless given a seed and a colour: give both, so that no entropy enters the process.
+GREY = [0.5, 0.5, 0.5]
+
+
+class CaseError(Exception):
+    """An invalid case file (reported with the case and the field, exit status 2)."""
+
+
+# ---------------------------------------------------------------------------------------------
+# input
+
+
+def number(v, where):
+    """f64 of an input number (golden/README.md, "Input number")."""
+    if isinstance(v, bool):
+        raise CaseError("%s: expected a number, got %r" % (where, v))
+    if isinstance(v, int):
+        x = float(v)
+    elif isinstance(v, float):
+        x = v
+    elif isinstance(v, str):
+        try:
+            x = float(Fraction(v))
+        except (ValueError, ZeroDivisionError) as e:
+            raise CaseError("%s: bad rational %r (%s)" % (where, v, e))
+    else:
+        raise CaseError("%s: expected a number, got %r" % (where, v))
+    if not math.isfinite(x):
+        raise CaseError("%s: not finite" % where)
+    return x
+
+
+def vertices(case, key):
+    try:
+        raw = case[key]["vertices"]
+    except (KeyError, TypeError):
+        raise CaseError("case %s: field %s.vertices missing" % (case.get("id"), key))
+    out = []
+    for i, p in enumerate(raw):
+        if not isinstance(p, list) or len(p) != 3:
+            raise CaseError("case %s: field %s.vertices[%d]: expected [x,y,z]" % (case["id"], key, i))
+        out.append(tuple(number(c, "case %s: field %s.vertices[%d][%d]" % (case["id"], key, i, j))
+                         for j, c in enumerate(p)))
+    return out
+
+
+def affine_rank(points):
+    """Exact affine rank of f64 points (a Fraction holds an f64's binary value exactly)."""
+    if not points:
+        return -1
+    p0 = [Fraction(c) for c in points[0]]
+    rows = [[Fraction(c) - o for c, o in zip(p, p0)] for p in points[1:]]
+    rank = 0
+    for col in range(3):
+        i = next((i for i in range(rank, len(rows)) if rows[i][col] != 0), None)
+        if i is None:
+            continue
+        rows[rank], rows[i] = rows[i], rows[rank]
+        piv = rows[rank]
+        for r in rows[rank + 1:]:
+            if r[col] != 0:
+                k = r[col] / piv[col]
+                for j in range(3):
+                    r[j] -= k * piv[j]
+        rank += 1
+    return rank
+
+
+# ---------------------------------------------------------------------------------------------
+# output values
+
+
+def f(x):
+    """A YADE Real as a JSON-safe float (None for NaN/inf: JSON has no such numbers)."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def vec(v):
+    return [f(v[0]), f(v[1]), f(v[2])]
+
+
+def grain_info(body, given):
+    """What YADE made of a grain: its volume, its vertex count after its hull and face merge,
+    and the largest distance of a YADE world-frame vertex (position + orientation * local
+    vertex) from the nearest given vertex: the rounding of moving the centroid to the body
+    position and rotating to principal axes, or a vertex moved by the face merge."""
+    sh = body.shape
+    pos, ori = body.state.pos, body.state.ori
+    shift = 0.0
+    for vl in sh.v:
+        w = pos + ori * vl
+        shift = max(shift, min(math.sqrt((w[0] - g[0]) ** 2 + (w[1] - g[1]) ** 2 + (w[2] - g[2]) ** 2)
+                               for g in given))
+    # The same grain moved so that the mean of its vertices is at the origin (a probe, not part
+    # of the scene): its volume differs from `volume` when YADE's face merge, which depends on
+    # the distance from the origin (see broken_grain), changed the grain.
+    m = [sum(p[i] for p in given) / len(given) for i in range(3)]
+    probe = Polyhedra(v=[[p[0] - m[0], p[1] - m[1], p[2] - m[2]] for p in given])
+    return {"volume": f(sh.GetVolume()), "volume_centred": f(probe.GetVolume()),
+            "centroid": vec(pos), "vertices_given": len(given), "vertices_yade": len(sh.v),
+            "vertices_centred": len(probe.v), "max_vertex_shift": f(shift)}
+
+
+def broken_grain(body, name):
+    """Why YADE's body for a grain is unusable, or None.
+
+    Polyhedra::Initialize empties the shape when its hull has fewer than 4 faces after merging
+    adjacent faces whose normalised plane 4-vectors (a, b, c, d)/|(a, b, c, d)| differ by less
+    than 1e-9 (squared norm). The merge runs before the vertices are centred, so d is the plane's
+    offset in world coordinates: far from the origin all planes of a grain look alike and are
+    merged. An empty shape has volume 0 and centroid NaN."""
+    V = body.shape.GetVolume()
+    vals = [V] + list(body.state.pos) + list(tuple(body.state.ori))
+    if not all(math.isfinite(x) for x in vals) or not V > 0:
+        return "grain %s unusable in YADE: volume %r, %d vertices, position %r" % (
+            name, float(V), len(body.shape.v), tuple(float(x) for x in body.state.pos))
+    return None
+
+
+def record(ia, ib):
+    """The pair's interaction as YADE holds it after a step."""
+    if not O.interactions.has(ia, ib):
+        return dict(NO_INTERACTION)
+    inter = O.interactions[ia, ib]
+    r = {"interaction": True, "real": bool(inter.isReal), "swapped": inter.id1 != ia}
+    g, p = inter.geom, inter.phys
+    if g is not None:
+        r["penetration_volume"] = f(g.penetrationVolume)
+        r["equivalent_penetration_depth"] = f(g.equivalentPenetrationDepth)
+        r["contact_point"] = vec(g.contactPoint)
+        r["normal"] = vec(g.normal)
+    if p is not None:
+        r["normal_force"] = vec(p.normalForce)
+        r["kn"] = f(p.kn)
+    # the test Law2_PolyhedraGeom_PolyhedraPhys_Volumetric makes before it applies a force
+    r["active"] = bool(r["real"] and g is not None and p is not None
+                       and g.equivalentPenetrationDepth > LAW2_DEPTH_MIN and g.penetrationVolume > 0)
+    return r
+
+
+def not_evaluated(cid, kn, reason, grains=None):
+    return {"id": cid, "k_n": kn, "grains": grains, "yade_error": reason,
+            "steps": [dict(NO_INTERACTION) for _ in range(STEPS)]}
+
+
+# ---------------------------------------------------------------------------------------------
+# one case (runs in a forked child)
+
+
+def run_case(cid, va, vb, kn, stage):
+    """YADE's view of one pair after each of STEPS steps. `stage(name)` reports progress."""
+    O.reset()
+    mat = PolyhedraMat()
+    mat.young = 2.0 * kn  # set the attribute: m.dict()['young'] would show a stale value
+    O.materials.append(mat)
+    stage("building grain a")
+    a = polyhedra_utils.polyhedra(mat, v=[list(p) for p in va], fixed=True, seed=1, color=GREY)
+    stage("building grain b")
+    b = polyhedra_utils.polyhedra(mat, v=[list(p) for p in vb], fixed=True, seed=2, color=GREY)
+    ia, ib = O.bodies.append(a), O.bodies.append(b)
+    grains = {"a": grain_info(a, va), "b": grain_info(b, vb)}
+    broken = [m for m in (broken_grain(a, "a"), broken_grain(b, "b")) if m]
+    if broken:  # stepping would feed NaN bounds to the collider
+        return not_evaluated(cid, kn, "; ".join(broken), grains)
+    O.engines = [
+        ForceResetter(),
+        InsertionSortCollider([Bo1_Polyhedra_Aabb()]),
+        InteractionLoop([Ig2_Polyhedra_Polyhedra_PolyhedraGeom()],
+                        [Ip2_PolyhedraMat_PolyhedraMat_PolyhedraPhys()],
+                        [Law2_PolyhedraGeom_PolyhedraPhys_Volumetric()]),
+        NewtonIntegrator(damping=0, gravity=(0, 0, 0)),
+    ]
+    O.dt = 1e-6  # irrelevant: nothing moves
+    bodies = (a, b)
+    pose = [(Vector3(x.state.pos), Quaternion(x.state.ori)) for x in bodies]
+    steps = []
+    drift = 0.0
+    for k in range(STEPS):
+        stage("step %d" % (k + 1))
+        O.step()
+        steps.append(record(ia, ib))
+        # NewtonIntegrator re-normalises the quaternion of an aspherical body even when its
+        # rotations are blocked, moving it by an ulp or so. Put both poses back so that every
+        # step sees the configuration of step 1 bit for bit; the change is recorded.
+        for x, (p0, q0) in zip(bodies, pose):
+            if tuple(x.state.pos) != tuple(p0):
+                raise RuntimeError("case %s: a fixed body moved" % cid)
+            drift = max(drift, max(abs(u - v) for u, v in zip(tuple(x.state.ori), tuple(q0))))
+            x.state.ori = Quaternion(q0)
+    if drift > MAX_ORIENTATION_DRIFT:
+        raise RuntimeError("case %s: a fixed body rotated (%g)" % (cid, drift))
+    return {"id": cid, "k_n": kn, "young": f(mat.young), "grains": grains,
+            "orientation_drift": drift, "steps": steps}
+
+
+def prepare(case):
+    """Validated inputs of a case: [id, vertices of A, of B, k_n, reason not to run it or None]."""
+    cid = case["id"]
+    va, vb = vertices(case, "a"), vertices(case, "b")
+    kn = number(case["k_n"], "case %s: field k_n" % cid) if "k_n" in case else DEFAULT_KN
+    flat = ["grain %s has fewer than 4 affinely independent vertices (not given to YADE: its hull "
+            "of such points crashes)" % name for name, v in (("a", va), ("b", vb)) if affine_rank(v) < 3]
+    return [cid, va, vb, kn, "; ".join(flat) or None]
+
+
+def in_path(scratch, k):
+    return os.path.join(scratch, "in-%06d.json" % k)
+
+
+def out_path(scratch, k):
+    return os.path.join(scratch, "out-%06d.json" % k)
+
+
+def split_cases(src, scratch):
+    """(In a child process.) Read and validate the case file; write one input file per case and
+    index.json with their number, or the error. Never returns."""
+    try:
+        with open(src) as fh:
+            doc = json.load(fh)
+        if doc.get("format") != "polyoracle-cases/1":
+            raise CaseError("%s: format is %r, expected polyoracle-cases/1" % (src, doc.get("format")))
+        cases = [c for c in doc["cases"] if c.get("op") == "contact"]
+        for k, c in enumerate(cases):
+            with open(in_path(scratch, k), "w") as fh:
+                fh.write(json.dumps(prepare(c)))
+        index = {"n": len(cases), "other_ops": len(doc["cases"]) - len(cases), "error": None}
+    except CaseError as e:
+        index = {"error": str(e)}
+    except BaseException:  # noqa: B902 -- reported by the parent
+        index = {"error": traceback.format_exc()}
+    with open(os.path.join(scratch, "index.json"), "w") as fh:
+        fh.write(json.dumps(index))
+    os._exit(0)
+
+
+def run_child(scratch, k):
+    """(In a child process.) Run case k and write its progress and result as JSON lines."""
+    out = open(out_path(scratch, k), "w")
+
+    def stage(name):
+        out.write(json.dumps({"stage": name}) + "\n")
+        out.flush()
+    try:
+        with open(in_path(scratch, k)) as fh:
+            cid, va, vb, kn, flat = json.loads(fh.read())
+        if flat:
+            res = not_evaluated(cid, kn, flat)
+        else:
+            res = run_case(cid, [tuple(p) for p in va], [tuple(p) for p in vb], kn, stage)
+        out.write(json.dumps({"result": res}, allow_nan=False) + "\n")
+    except BaseException:  # noqa: B902 -- any failure is reported to the parent
+        out.write(json.dumps({"error": traceback.format_exc()}) + "\n")
+    out.close()
+    os._exit(0)
+
+
+def fork_and_wait(fn, *args):
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()
+    if pid == 0:
+        fn(*args)  # never returns
+    return os.waitpid(pid, 0)[1]
+
+
+def zygote(scratch, n):
+    """(In a child process.) Fork one child per case, one after the other; write their statuses.
+
+    The cyclic garbage collector is off here and in the children: its runs are triggered by
+    allocation counts, so they would fall at different moments in the child of each position,
+    and a few cases came out differently at different positions in the file. (Collecting at the
+    start of each child also works but costs 75 ms a case: it touches every page.)"""
+    gc.disable()
+    statuses = [0] * n
+    for k in range(n):
+        statuses[k] = fork_and_wait(run_child, scratch, k)
+    with open(os.path.join(scratch, "status.json"), "w") as fh:
+        fh.write(json.dumps(statuses))
+    os._exit(0)
+
+
+def run_all(src, scratch):
+    """YADE's results for every case of op `contact` in `src`.
+
+    Every case runs in its own forked child, so that a crash of YADE (it has some, see
+    golden/yade/README.md) costs only its case. YADE's results depend on heap addresses
+    (README, "Reproducibility"), so every child should start from the same heap: the case file is
+    read and split in a separate child, and the per-case children are forked by a "zygote" that
+    does nothing but wait between forks. Each child reads only its own case. So a case's result
+    depends on the case, not on the other cases in the file or its position there (checked by
+    reversing and shuffling a file of 123 cases: all results bit-identical). Children talk
+    through files in `scratch`, read after they have ended."""
+    fork_and_wait(split_cases, src, scratch)
+    with open(os.path.join(scratch, "index.json")) as fh:
+        index = json.loads(fh.read())
+    if index["error"]:
+        raise CaseError(index["error"])
+    if index["other_ops"]:
+        sys.stderr.write("contact.py: %d case(s) of other ops skipped\n" % index["other_ops"])
+    n = index["n"]
+    zst = fork_and_wait(zygote, scratch, n)
+    status_file = os.path.join(scratch, "status.json")
+    if zst != 0 or not os.path.exists(status_file):
+        raise RuntimeError("the process forking the cases failed (status %d)" % zst)
+    with open(status_file) as fh:
+        statuses = json.loads(fh.read())
+    results = []
+    for k in range(n):
+        with open(in_path(scratch, k)) as fh:
+            cid, _, _, kn, _ = json.loads(fh.read())
+        msgs = []
+        if os.path.exists(out_path(scratch, k)):
+            with open(out_path(scratch, k)) as fh:
+                msgs = [json.loads(line) for line in fh.read().splitlines() if line.strip()]
+        last = msgs[-1] if msgs else {}
+        if "result" in last:
+            results.append(last["result"])
+            continue
+        if "error" in last:
+            raise RuntimeError("case %s: %s" % (cid, last["error"]))
+        status = statuses[k]
+        if os.WIFSIGNALED(status):
+            sig = os.WTERMSIG(status)
+            how = "signal %d (%s)" % (sig, signal.Signals(sig).name)
+        else:
+            how = "exit status %d" % os.WEXITSTATUS(status)
+        where = last.get("stage", "start")
+        sys.stderr.write("contact.py: case %s: YADE crashed (%s) while %s\n" % (cid, how, where))
+        results.append(not_evaluated(cid, kn, "YADE crashed (%s) while %s" % (how, where)))
+    return results
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def render(doc):
+    """One case per line, so that diffs show which cases changed."""
+    lines = [json.dumps(c, ensure_ascii=True, allow_nan=False, separators=(",", ":")) for c in doc["cases"]]
+    head = json.dumps({k: v for k, v in doc.items() if k != "cases"}, ensure_ascii=True, allow_nan=False)
+    return head[:-1] + ',\n "cases": [\n  ' + ",\n  ".join(lines) + "\n ]}\n"
+
+
+def main(argv):
+    if len(argv) != 3:
+        sys.stderr.write("usage: yade -n -x -j1 -f2 %s CASES.json OUT.json\n" % argv[0])
+        return 2
+    src, out = argv[1], argv[2]
+    scratch = out + ".cases.d"
+    shutil.rmtree(scratch, ignore_errors=True)
+    os.mkdir(scratch)
+    try:
+        results = run_all(src, scratch)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    vers = libVersions.getAllVersionsCpp()
+    result = {"format": FORMAT,
+              "yade_version": yade.config.version,
+              "cgal_version": vers.get("cgal", [None, None])[1],
+              "real_type": "%s (%d bits)" % (yade.config.highPrecisionName, yade.config.highPrecisionBits),
+              "steps": STEPS,
+              "cases": results}
+    text = render(result)
+    json.loads(text)  # self-check: valid JSON
+    tmp = "%s.tmp.%d" % (out, os.getpid())
+    with open(tmp, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, out)
+    bad = sum(1 for c in results if "yade_error" in c)
+    sys.stderr.write("contact.py: %d case(s) written to %s (%d not evaluated by YADE)\n" % (len(results), out, bad))
+    return 0
+
+
+def entry():
+    try:
+        rc = main(sys.argv)
+    except CaseError as e:
+        sys.stderr.write("contact.py: %s\n" % e)
+        rc = 2
+    except BaseException:  # noqa: B902 -- report anything else and fail
+        traceback.print_exc()
+        rc = 1
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(rc)  # the yade launcher would otherwise carry on (or exit 0) after an error
+
+
+if not _IMPORTED:
+    entry()

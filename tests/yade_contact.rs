@@ -1,0 +1,411 @@
+//! YADE's Polyhedra contacts agree with polyoracle's exact ones on the second step of a contact,
+//! within error models of YADE's double-precision constructions.
+//!
+//! Reads `golden/exact/contact.json` (ours, `polyoracle golden`) and `golden/yade/contact.json`
+//! (YADE 2023.02a on the same cases, `scripts/yade/run`; format and models in
+//! `golden/yade/README.md`, figures in `golden/yade/REPORT.md`). Each pair was stepped twice in
+//! YADE without moving. Step 1, YADE's first evaluation of a new contact, is known to be off (an
+//! ill-conditioned interior point) and is only reported. Step 2 re-evaluates the same
+//! configuration as an existing contact and is checked here for every case where we report
+//! `overlap`: YADE has a contact (or a named reason not to), its volume and contact point agree,
+//! and where our normal is well determined (status `ok`, no face lying in planes of both grains)
+//! its normal and normal force agree, the normal up to YADE's orientation convention.
+//!
+//! The same classification is in `scripts/yade/report.py` (`step2_verdict`). A missing input
+//! file fails the test: the comparison is never skipped.
+
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Relative volume error allowed, in units of the model eps L A / V (L: largest coordinate of
+/// P_I, A: its surface area; YADE constructs in world coordinates). Measured maximum of
+/// error / model: 9.6 (pairs within 100 grain sizes of the origin).
+const VOLUME_K: f64 = 100.0;
+/// Normal angle allowed (rad), in units of the model eps (sum of shell-curve segment lengths)
+/// L^2 / (lambda_2 - lambda_1): YADE's segment covariance, accumulated in world coordinates,
+/// cancels |x|^2 terms against the curve's spread. Measured maximum of angle / model: 1.1 (pairs
+/// within 100 grain sizes of the origin).
+const ANGLE_K: f64 = 100.0;
+/// Smallest angle tolerance (rad), for models that come out below the rounding of the angle.
+const ANGLE_FLOOR: f64 = 1e-14;
+/// Contact point distance / min(V_A, V_B)^(1/3) allowed. Measured maximum: 7.5e-14 (pairs
+/// within 100 grain sizes of the origin).
+const POINT_TOL: f64 = 1e-10;
+/// A pair is "far from the origin" when L exceeds this many grain sizes.
+const FAR: f64 = 100.0;
+
+/// Step-2 disagreements allowed (beyond the models, or a contact missed or reported without a
+/// named reason). Measured: 0.
+const MAX_DISAGREEMENTS: usize = 0;
+/// Pairs far from the origin that disagree beyond the models. YADE is not translation invariant
+/// there: contact-large-rand-005 and -010 (coordinates ~1e3, grain size ~1) are off by 4.8e-3
+/// and 1.9e-5 in V at every step, and agree to 7e-14 and 7e-15 when both grains are moved
+/// exactly to the origin. Measured: 2.
+const MAX_FAR_DISAGREEMENTS: usize = 2;
+/// Overlaps YADE never established: no contact on step 1 either, so step 2 was again a first
+/// evaluation with the step-1 defect. Moving such a pair so that the origin, YADE's first choice
+/// of interior point, is at the exact contact point makes YADE find it (checked on 8 of the 10
+/// with V > 1e-20: errors 0 to 9e-10); the other 2 are slabs thinner than YADE's DISTANCE_LIMIT
+/// (2e-11), which has no interior point at all. Measured: 15 of 221 overlaps in the checked-in
+/// run, 16 in each of 4 runs under other heap layouts (the count depends on step 1).
+const MAX_NEVER_ESTABLISHED: usize = 20;
+/// Overlaps YADE could not evaluate at all (`yade_error`: it crashed, or a grain far from the
+/// origin lost its faces to YADE's plane merge). Measured: 0.
+const MAX_NOT_EVALUATED: usize = 0;
+
+/// YADE gives no geometry to an intersection with V <= 1e-25 (Polyhedra_Ig2.cpp).
+const YADE_V_MIN: f64 = 1e-25;
+/// YADE gives no geometry when V > min(V_A, V_B); an exact V this close (relative) to the smaller
+/// grain volume is a containment, where YADE's rounded V can exceed its rounded grain volume.
+const CONTAINMENT_REL: f64 = 1e-9;
+
+type V3 = [f64; 3];
+
+fn golden(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("golden")
+        .join(rel)
+}
+
+fn read_json(p: &Path, how_to_make: &str) -> Value {
+    let text = std::fs::read_to_string(p).unwrap_or_else(|e| {
+        panic!(
+            "{} cannot be read ({e}); it is written by {how_to_make}",
+            p.display()
+        )
+    });
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn num(v: &Value, what: &str) -> f64 {
+    v.as_f64()
+        .unwrap_or_else(|| panic!("{what}: expected a number, got {v}"))
+}
+
+fn vec3(v: &Value, what: &str) -> V3 {
+    let a = v
+        .as_array()
+        .unwrap_or_else(|| panic!("{what}: expected [x,y,z], got {v}"));
+    assert_eq!(a.len(), 3, "{what}: expected 3 components");
+    [num(&a[0], what), num(&a[1], what), num(&a[2], what)]
+}
+
+fn arr<'a>(v: &'a Value, what: &str) -> &'a Vec<Value> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("{what}: expected an array"))
+}
+
+fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn norm(a: V3) -> f64 {
+    dot(a, a).sqrt()
+}
+
+fn neg(a: V3) -> V3 {
+    [-a[0], -a[1], -a[2]]
+}
+
+/// Angle between two vectors (rad), accurate also for tiny angles.
+fn angle(a: V3, b: V3) -> f64 {
+    norm(cross(a, b)).atan2(dot(a, b))
+}
+
+/// Eigenvalues of a symmetric 3x3 matrix, ascending (trigonometric method, f64).
+fn sym_eigenvalues(m: [[f64; 3]; 3]) -> [f64; 3] {
+    let p1 = m[0][1].powi(2) + m[0][2].powi(2) + m[1][2].powi(2);
+    let q = (m[0][0] + m[1][1] + m[2][2]) / 3.0;
+    let mut e = if p1 == 0.0 {
+        [m[0][0], m[1][1], m[2][2]]
+    } else {
+        let p2 = (0..3).map(|i| (m[i][i] - q).powi(2)).sum::<f64>() + 2.0 * p1;
+        let p = (p2 / 6.0).sqrt();
+        let b = |i: usize, j: usize| (m[i][j] - if i == j { q } else { 0.0 }) / p;
+        let det = b(0, 0) * (b(1, 1) * b(2, 2) - b(1, 2) * b(2, 1))
+            - b(0, 1) * (b(1, 0) * b(2, 2) - b(1, 2) * b(2, 0))
+            + b(0, 2) * (b(1, 0) * b(2, 1) - b(1, 1) * b(2, 0));
+        let phi = (det / 2.0).clamp(-1.0, 1.0).acos() / 3.0;
+        let e1 = q + 2.0 * p * phi.cos();
+        let e3 = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
+        [e3, 3.0 * q - e1 - e3, e1]
+    };
+    e.sort_by(f64::total_cmp);
+    e
+}
+
+/// What the error models need from an exact overlap.
+struct Exact {
+    volume: f64,
+    contact_point: V3,
+    normal: V3,
+    normal_ok: bool,
+    coplanar: bool,
+    force: Option<V3>,
+    /// eps L A / V
+    volume_model: f64,
+    /// eps (sum of segment lengths) L^2 / (lambda_2 - lambda_1), rad
+    angle_model: f64,
+    /// L
+    coord_scale: f64,
+}
+
+fn exact_overlap(r: &Value, id: &str) -> Exact {
+    let inter = &r["intersection"];
+    let verts: Vec<V3> = arr(&inter["vertices"], id)
+        .iter()
+        .map(|v| vec3(&v["f64"], id))
+        .collect();
+    let l = verts
+        .iter()
+        .flat_map(|v| v.iter())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut area = 0.0;
+    let mut coplanar = false;
+    for face in arr(&inter["faces"], id) {
+        coplanar |= face["origin"] == "AB";
+        let lp: Vec<usize> = arr(&face["loop"], id)
+            .iter()
+            .map(|i| i.as_u64().expect("loop index") as usize)
+            .collect();
+        for i in 1..lp.len() - 1 {
+            let c = cross(
+                sub(verts[lp[i]], verts[lp[0]]),
+                sub(verts[lp[i + 1]], verts[lp[0]]),
+            );
+            area += norm(c) / 2.0;
+        }
+    }
+    let volume = num(&inter["volume"]["f64"], id);
+    let rows = arr(&r["covariance"]["f64"], id);
+    let mut cov = [[0.0; 3]; 3];
+    for (i, row) in rows.iter().enumerate() {
+        cov[i] = vec3(row, id);
+    }
+    let lam = sym_eigenvalues(cov);
+    let gap = (lam[1] - lam[0]).max(8.0 * f64::EPSILON * lam[2].abs());
+    let total: f64 = arr(&r["shell_curve"]["segments"], id)
+        .iter()
+        .map(|s| {
+            let i = s[0].as_u64().expect("segment") as usize;
+            let j = s[1].as_u64().expect("segment") as usize;
+            norm(sub(verts[i], verts[j]))
+        })
+        .sum();
+    Exact {
+        volume,
+        contact_point: vec3(&r["contact_point"]["f64"], id),
+        normal: vec3(&r["normal"]["f64"], id),
+        normal_ok: r["normal"]["status"] == "ok",
+        coplanar,
+        force: r.get("normal_force").map(|f| vec3(&f["f64"], id)),
+        volume_model: f64::EPSILON * l * area / volume,
+        angle_model: if gap > 0.0 {
+            f64::EPSILON * total * l * l / gap
+        } else {
+            f64::INFINITY
+        },
+        coord_scale: l,
+    }
+}
+
+fn flag(step: &Value, key: &str) -> bool {
+    step[key].as_bool().unwrap_or(false)
+}
+
+#[derive(Default)]
+struct Maxima {
+    volume_ratio: f64,
+    angle_ratio: f64,
+    point: f64,
+}
+
+#[test]
+fn yade_agrees_with_exact_contacts_on_the_second_step() {
+    let exact = read_json(
+        &golden("exact/contact.json"),
+        "`cargo run --release -- golden`",
+    );
+    let yade = read_json(
+        &golden("yade/contact.json"),
+        "scripts/yade/run (needs YADE: apt-get install yade)",
+    );
+    assert_eq!(exact["format"], "polyoracle-results/1");
+    assert_eq!(yade["format"], "polyoracle-yade-contact/1");
+    let ycases: BTreeMap<&str, &Value> = arr(&yade["cases"], "yade cases")
+        .iter()
+        .map(|c| (c["id"].as_str().expect("yade case id"), c))
+        .collect();
+
+    let mut disagreements: Vec<String> = Vec::new();
+    let mut far: Vec<String> = Vec::new();
+    let mut never_established: Vec<String> = Vec::new();
+    let mut not_evaluated: Vec<String> = Vec::new();
+    let mut cutoffs = 0usize;
+    let mut agree = 0usize;
+    let mut near_max = Maxima::default();
+    let mut overlaps = 0usize;
+    for r in arr(&exact["results"], "exact results") {
+        if r["op"] != "contact" {
+            continue;
+        }
+        let id = r["id"].as_str().expect("exact id");
+        let y = ycases.get(id).unwrap_or_else(|| {
+            panic!(
+                "case {id} is in golden/exact/contact.json but not in golden/yade/contact.json: \
+                 run scripts/yade/run"
+            )
+        });
+        let steps = arr(&y["steps"], id);
+        assert!(
+            steps.len() >= 2,
+            "case {id}: YADE file has fewer than 2 steps"
+        );
+        let (s1, s2) = (&steps[0], &steps[1]);
+        let status = r["status"].as_str().expect("status");
+        if status != "overlap" {
+            if flag(s2, "active") {
+                disagreements.push(format!(
+                    "{id}: we find {status}, YADE applies a force (V = {})",
+                    s2["penetration_volume"]
+                ));
+            }
+            continue;
+        }
+        overlaps += 1;
+        let ex = exact_overlap(r, id);
+        if let Some(e) = y.get("yade_error") {
+            not_evaluated.push(format!("{id}: {}", e.as_str().unwrap_or("?")));
+            continue;
+        }
+        let va = num(&y["grains"]["a"]["volume"], "V_A");
+        let vb = num(&y["grains"]["b"]["volume"], "V_B");
+        let v = ex.volume;
+        if !flag(s2, "active") {
+            if v <= YADE_V_MIN || v >= (1.0 - CONTAINMENT_REL) * va.min(vb) {
+                cutoffs += 1;
+            } else if !flag(s1, "active") {
+                never_established.push(format!("{id} (V = {v:e})"));
+            } else {
+                disagreements.push(format!(
+                    "{id}: overlap V = {v:e}, YADE had a contact on step 1 and none on step 2"
+                ));
+            }
+            continue;
+        }
+        let size = va.min(vb).cbrt();
+        let is_far = ex.coord_scale > FAR * size;
+        let vy = num(&s2["penetration_volume"], "YADE V");
+        let vol_ratio = (vy - v).abs() / v / ex.volume_model;
+        let point = norm(sub(
+            vec3(&s2["contact_point"], "YADE contact point"),
+            ex.contact_point,
+        )) / size;
+        let mut bad = Vec::new();
+        if vol_ratio > VOLUME_K {
+            bad.push(format!("volume {vy:e} vs {v:e} ({vol_ratio:.3e} x model)"));
+        }
+        if point > POINT_TOL {
+            bad.push(format!("contact point error {point:.3e} x size"));
+        }
+        let mut angle_ratio = 0.0;
+        if ex.normal_ok && !ex.coplanar {
+            let ny = vec3(&s2["normal"], "YADE normal");
+            let mut n = ex.normal;
+            let mut f = ex.force;
+            if dot(ny, n) < 0.0 {
+                // YADE orients the normal towards B's centroid from the contact point, we from
+                // A's centroid to B's: explained if YADE's rule flips our normal.
+                let cb = vec3(&y["grains"]["b"]["centroid"], "YADE c_B");
+                let xc = vec3(&s2["contact_point"], "YADE contact point");
+                if dot(n, sub(cb, xc)) < 0.0 {
+                    n = neg(n);
+                    f = f.map(neg);
+                } else {
+                    bad.push(format!(
+                        "normal orientation differs: ours {n:?}, YADE {ny:?}"
+                    ));
+                }
+            }
+            let tol = ANGLE_K * ex.angle_model.max(ANGLE_FLOOR);
+            let ang = angle(ny, n);
+            angle_ratio = ang / ex.angle_model.max(ANGLE_FLOOR);
+            if ang > tol {
+                bad.push(format!(
+                    "normal angle {ang:.3e} rad ({angle_ratio:.3e} x model)"
+                ));
+            }
+            if let Some(f) = f {
+                let fy = vec3(&s2["normal_force"], "YADE normal force");
+                let e_f = norm(sub(fy, f)) / norm(f);
+                let tol_f = VOLUME_K * ex.volume_model + tol + 4.0 * f64::EPSILON;
+                if e_f > tol_f {
+                    bad.push(format!(
+                        "normal force error {e_f:.3e} (allowed {tol_f:.3e})"
+                    ));
+                }
+            }
+        }
+        if !is_far {
+            near_max.volume_ratio = near_max.volume_ratio.max(vol_ratio);
+            near_max.angle_ratio = near_max.angle_ratio.max(angle_ratio);
+            near_max.point = near_max.point.max(point);
+        }
+        if bad.is_empty() {
+            agree += 1;
+        } else if is_far {
+            far.push(format!("{id}: {}", bad.join("; ")));
+        } else {
+            disagreements.push(format!("{id}: {}", bad.join("; ")));
+        }
+    }
+    eprintln!(
+        "yade_contact: {overlaps} overlaps: {agree} agree, {cutoffs} YADE cutoffs, {} never \
+         established, {} not evaluated, {} far from the origin, {} disagreements; near the origin \
+         the maxima are volume {:.3} x model, normal {:.3} x model, contact point {:.3e} x size",
+        never_established.len(),
+        not_evaluated.len(),
+        far.len(),
+        disagreements.len(),
+        near_max.volume_ratio,
+        near_max.angle_ratio,
+        near_max.point
+    );
+    assert!(overlaps > 0, "no overlap case to compare");
+    let lists = [
+        (
+            "could not be evaluated by YADE",
+            &not_evaluated,
+            MAX_NOT_EVALUATED,
+        ),
+        (
+            "were never established by YADE",
+            &never_established,
+            MAX_NEVER_ESTABLISHED,
+        ),
+        ("disagree far from the origin", &far, MAX_FAR_DISAGREEMENTS),
+        ("disagree on step 2", &disagreements, MAX_DISAGREEMENTS),
+    ];
+    for (what, list, max) in lists {
+        if list.len() > max {
+            panic!(
+                "{} cases {what} (at most {max} expected):\n  {}",
+                list.len(),
+                list.join("\n  ")
+            );
+        }
+    }
+}
