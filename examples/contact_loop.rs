@@ -3,7 +3,10 @@ use polyoracle::exact::{Point, Precision};
 use polyoracle::io::{Op, parse_cases};
 use polyoracle::{ConvexPolyhedron, Intersection, contact};
 fn main() {
-    let text = std::fs::read_to_string("golden/cases/contact.json").unwrap();
+    let path = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "golden/cases/contact.json".into());
+    let text = std::fs::read_to_string(path).unwrap();
     let hull = |v: &[[rug::Rational; 3]]| {
         ConvexPolyhedron::from_points(&v.iter().map(Point::from_rationals).collect::<Vec<_>>()).ok()
     };

@@ -5,7 +5,7 @@ use polyoracle::exact::{Point, Precision};
 use polyoracle::io::{
     Case, Op, evaluate, evaluate_all, parse_cases, results_text, write_atomically,
 };
-use polyoracle::{ContactOutcome, ConvexPolyhedron, contact};
+use polyoracle::{ContactOutcome, ConvexPolyhedron, Intersection, contact};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -66,8 +66,8 @@ enum Command {
         check: bool,
     },
     /// Time the contact computation alone (hulls built beforehand, no I/O) for every `contact`
-    /// case of a file: prints `ID<TAB>status<TAB>faces of A<TAB>faces of B<TAB>mean seconds` (benchmarks; see
-    /// scripts/bench_contact).
+    /// case of a file: prints `ID<TAB>status<TAB>faces of A<TAB>faces of B<TAB>seconds per contact<TAB>seconds for
+    /// the intersection with its exact volume and centroid only` (see scripts/bench_contact).
     TimeContacts {
         /// Case file with `contact` cases (other ops are skipped).
         cases: PathBuf,
@@ -200,12 +200,20 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 for _ in 0..n {
                     let _ = std::hint::black_box(contact(&a, &b, hint.clone(), prec));
                 }
+                let full = t.elapsed().as_secs_f64() / n as f64;
+                // The part CGAL's timings cover: the intersection and its exact volume and centroid.
+                let t = Instant::now();
+                for _ in 0..n {
+                    if let Intersection::Solid(p) = a.intersection(&b) {
+                        std::hint::black_box(p.volume_centroid());
+                    }
+                }
+                let part = t.elapsed().as_secs_f64() / n as f64;
                 say!(
-                    "{}\t{status}\t{}\t{}\t{:.9}",
+                    "{}\t{status}\t{}\t{}\t{full:.9}\t{part:.9}",
                     c.id,
                     a.faces().len(),
-                    b.faces().len(),
-                    t.elapsed().as_secs_f64() / n as f64
+                    b.faces().len()
                 );
             }
             Ok(ExitCode::SUCCESS)

@@ -507,7 +507,7 @@ fn overlap_quantities(
             NormalStatus::DegenerateCurve,
         )
     } else {
-        let cov = covariance_enclosure(&segments, prec);
+        let cov = covariance_enclosure(&segments, &length_squared, prec);
         let mid: [[Float; 3]; 3] =
             std::array::from_fn(|i| std::array::from_fn(|j| cov[i][j].mid()));
         if curve_is_collinear(&shell_curve, v) {
@@ -590,13 +590,17 @@ impl Segment {
 /// sum L [(a a^T + b b^T)/3 + (a b^T + b a^T)/6] - (sum L) c c^T, c = sum L (a + b)/2 / sum L.
 /// The rational parts are exact integers over integer denominators; each becomes an interval by
 /// one directed division; the square roots are directed too.
-fn covariance_enclosure(segments: &[Segment], prec: Precision) -> [[Interval; 3]; 3] {
+fn covariance_enclosure(
+    segments: &[Segment],
+    length_squared: &[Rational],
+    prec: Precision,
+) -> [[Interval; 3]; 3] {
     let zero = || Interval::from_rational(&Rational::new(), prec);
     let mut sum_l = zero();
     let mut sum_lm: [Interval; 3] = std::array::from_fn(|_| zero());
     let mut sum_lq: [[Interval; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| zero()));
-    for s in segments {
-        let l = Interval::from_rational(&s.length_squared(), prec).sqrt();
+    for (s, l2) in segments.iter().zip(length_squared) {
+        let l = Interval::from_rational(l2, prec).sqrt();
         sum_l = sum_l.add(&l);
         let (ea, wa, eb, wb) = (&s.ea, &s.wa, &s.eb, &s.wb);
         let wab = Integer::from(wa * wb);
