@@ -174,11 +174,17 @@ fn cut_flat(pts: &[Point], plane: &Plane) -> Vec<Point> {
     reduce_flat(out)
 }
 
+/// What is left after cutting by a sequence of planes.
+enum Remainder {
+    /// A solid.
+    Solid(Shape),
+    /// Nothing of positive volume: the extreme points of what is left (none: nothing is).
+    Flat(Vec<Point>),
+}
+
 /// Cuts `shape` by every plane in turn (keeping `plane <= 0`), continuing in the flat (point-set)
-/// representation once nothing of positive volume is left. Returns `Through` (a solid),
-/// or `OnPlane` with the extreme points of the flat remainder (empty: nothing is left); never
-/// `Unchanged`.
-fn cut_all<'a>(mut shape: Shape, planes: impl IntoIterator<Item = &'a Plane>) -> Cut {
+/// representation once nothing of positive volume is left.
+fn cut_all<'a>(mut shape: Shape, planes: impl IntoIterator<Item = &'a Plane>) -> Remainder {
     let mut planes = planes.into_iter();
     for p in planes.by_ref() {
         match shape.cut(p) {
@@ -192,11 +198,11 @@ fn cut_all<'a>(mut shape: Shape, planes: impl IntoIterator<Item = &'a Plane>) ->
                     }
                     pts = cut_flat(&pts, p);
                 }
-                return Cut::OnPlane(pts);
+                return Remainder::Flat(pts);
             }
         }
     }
-    Cut::Through(shape)
+    Remainder::Solid(shape)
 }
 
 /// The intersection of two convex polyhedra.
@@ -283,24 +289,24 @@ impl ConvexPolyhedron {
         let (start, box_planes) = cube(&b);
         let touches_box = |v: &Point| box_planes.iter().any(|bp| bp.side(v) == Ordering::Equal);
         match cut_all(Shape::of(&start), &kept) {
-            Cut::OnPlane(pts) if pts.is_empty() => Err(HalfspaceError::Empty),
-            Cut::OnPlane(pts) if pts.iter().any(touches_box) => Err(HalfspaceError::Unbounded),
-            Cut::OnPlane(_) => Err(HalfspaceError::Flat),
-            Cut::Through(shape) if shape.faces.iter().any(|(fp, _)| box_planes.contains(fp)) => {
+            Remainder::Flat(pts) if pts.is_empty() => Err(HalfspaceError::Empty),
+            Remainder::Flat(pts) if pts.iter().any(touches_box) => Err(HalfspaceError::Unbounded),
+            Remainder::Flat(_) => Err(HalfspaceError::Flat),
+            Remainder::Solid(shape)
+                if shape.faces.iter().any(|(fp, _)| box_planes.contains(fp)) =>
+            {
                 Err(HalfspaceError::Unbounded)
             }
-            Cut::Through(shape) => Ok(shape.into_polyhedron()),
-            Cut::Unchanged => unreachable!("cut_all never returns Unchanged"),
+            Remainder::Solid(shape) => Ok(shape.into_polyhedron()),
         }
     }
 
     /// The exact intersection `self ∩ other`: `self` cut by every face plane of `other`.
     pub fn intersection(&self, other: &ConvexPolyhedron) -> Intersection {
         match cut_all(Shape::of(self), other.planes()) {
-            Cut::Through(shape) => Intersection::Solid(shape.into_polyhedron()),
-            Cut::OnPlane(pts) if pts.is_empty() => Intersection::Empty,
-            Cut::OnPlane(pts) => Intersection::Flat(pts),
-            Cut::Unchanged => unreachable!("cut_all never returns Unchanged"),
+            Remainder::Solid(shape) => Intersection::Solid(shape.into_polyhedron()),
+            Remainder::Flat(pts) if pts.is_empty() => Intersection::Empty,
+            Remainder::Flat(pts) => Intersection::Flat(pts),
         }
     }
 

@@ -135,12 +135,8 @@ fn sees(pts: &[Point], t: &Triangle, p: usize) -> bool {
 fn initial_simplex(pts: &[Point]) -> Option<[usize; 4]> {
     let a = 0;
     let b = (1..pts.len()).find(|&i| pts[i] != pts[a])?;
-    let mut plane = None;
-    let c = (b + 1..pts.len()).find(|&i| {
-        plane = Plane::through(&pts[a], &pts[b], &pts[i]);
-        plane.is_some()
-    })?;
-    let plane = plane.unwrap();
+    let (c, plane) =
+        (b + 1..pts.len()).find_map(|i| Some((i, Plane::through(&pts[a], &pts[b], &pts[i])?)))?;
     let d = (c + 1..pts.len()).find(|&i| plane.side(&pts[i]) != Ordering::Equal)?;
     Some([a, b, c, d])
 }
