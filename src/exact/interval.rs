@@ -87,26 +87,36 @@ impl Interval {
         Interval { lo, hi }
     }
 
-    /// Product (the extremes of the four end products).
-    pub fn mul(&self, o: &Interval) -> Interval {
-        let p = self.prec();
+    /// The interval spanned by `op` on the four pairs of ends, each rounded outward.
+    fn extremes(&self, o: &Interval, op: impl Fn(&Float, &Float, Round) -> Float) -> Interval {
         let ends = [
             (&self.lo, &o.lo),
             (&self.lo, &o.hi),
             (&self.hi, &o.lo),
             (&self.hi, &o.hi),
         ];
-        let lo = ends
-            .iter()
-            .map(|(a, b)| Float::with_val_round(p, *a * *b, Round::Down).0)
-            .min_by(|a, b| a.partial_cmp(b).unwrap_or(Ordering::Equal))
-            .unwrap();
-        let hi = ends
-            .iter()
-            .map(|(a, b)| Float::with_val_round(p, *a * *b, Round::Up).0)
-            .max_by(|a, b| a.partial_cmp(b).unwrap_or(Ordering::Equal))
-            .unwrap();
-        Interval { lo, hi }
+        let pick = |round: Round, better: Ordering| {
+            ends.iter()
+                .map(|(a, b)| op(a, b, round))
+                .reduce(|x, y| {
+                    if y.partial_cmp(&x) == Some(better) {
+                        y
+                    } else {
+                        x
+                    }
+                })
+                .expect("four ends")
+        };
+        Interval {
+            lo: pick(Round::Down, Ordering::Less),
+            hi: pick(Round::Up, Ordering::Greater),
+        }
+    }
+
+    /// Product (the extremes of the four end products).
+    pub fn mul(&self, o: &Interval) -> Interval {
+        let p = self.prec();
+        self.extremes(o, |a, b, r| Float::with_val_round(p, a * b, r).0)
     }
 
     /// Quotient by an interval that is strictly positive (`None` otherwise).
@@ -115,23 +125,7 @@ impl Interval {
             return None;
         }
         let p = self.prec();
-        let ends = [
-            (&self.lo, &o.lo),
-            (&self.lo, &o.hi),
-            (&self.hi, &o.lo),
-            (&self.hi, &o.hi),
-        ];
-        let lo = ends
-            .iter()
-            .map(|(a, b)| Float::with_val_round(p, *a / *b, Round::Down).0)
-            .min_by(|a, b| a.partial_cmp(b).unwrap_or(Ordering::Equal))
-            .unwrap();
-        let hi = ends
-            .iter()
-            .map(|(a, b)| Float::with_val_round(p, *a / *b, Round::Up).0)
-            .max_by(|a, b| a.partial_cmp(b).unwrap_or(Ordering::Equal))
-            .unwrap();
-        Some(Interval { lo, hi })
+        Some(self.extremes(o, |a, b, r| Float::with_val_round(p, a / b, r).0))
     }
 
     /// The midpoint (rounded to nearest).
