@@ -7,7 +7,6 @@
 
 use rug::float::Round;
 use rug::{Float, Integer, Rational};
-use std::cmp::Ordering;
 
 /// Why a number in an input file could not be read.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -105,11 +104,6 @@ pub fn over_common_denominator<const N: usize>(q: &[Rational; N]) -> ([Integer; 
 /// Exact value of a finite f64.
 pub fn f64_to_rational(x: f64) -> Option<Rational> {
     Rational::from_f64(x)
-}
-
-/// Compares the exact values `a` and `b` (for sorting).
-pub fn cmp_rational(a: &Rational, b: &Rational) -> Ordering {
-    a.cmp(b)
 }
 
 #[cfg(test)]

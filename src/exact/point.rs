@@ -165,16 +165,6 @@ impl Point {
     }
 }
 
-/// `W_p W_q W_r W_s det[p - s; q - s; r - s]`, exact: the determinant of the homogeneous 4x4
-/// matrix `[p; q; r; s]`. Its sign is [`crate::exact::orient3d`]'s; divided by the W product it is six
-/// times the signed volume of the tetrahedron `(s, p, q, r)`, positive when `p, q, r` are
-/// counter-clockwise seen from the side opposite to `s`.
-pub fn orient3d_scaled(p: &Point, q: &Point, r: &Point, s: &Point) -> Integer {
-    let [m0, m1, m2, m3] = minors(&p.h, &q.h, &r.h);
-    let x = &s.h;
-    m1 * &x[1] - m0 * &x[0] - m2 * &x[2] + m3 * &x[3]
-}
-
 /// The four 3x3 minors of the 3x4 matrix with rows `r0, r1, r2`, column `j` deleted for `M_j`.
 fn minors(r0: &[Integer; 4], r1: &[Integer; 4], r2: &[Integer; 4]) -> [Integer; 4] {
     let det3 = |a: usize, b: usize, c: usize| -> Integer {

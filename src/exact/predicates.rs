@@ -26,17 +26,6 @@ pub fn orient3d(a: &Point, b: &Point, c: &Point, d: &Point) -> Ordering {
     orient3d_exact(a, b, c, d)
 }
 
-#[cfg(test)]
-#[test]
-fn scaled_determinant_has_the_predicate_sign() {
-    let p = |x: f64, y: f64, z: f64| Point::from_f64([x, y, z]).unwrap();
-    let (a, b, c) = (p(0.0, 0.0, 0.0), p(2.0, 0.0, 0.0), p(0.0, 0.5, 0.0));
-    let d = p(0.0, 0.0, -0.25);
-    // det[a-d; b-d; c-d] = 2 * 0.5 * 0.25 = 0.25; W product = 2 * 4 = 8 (W of c is 2, of d is 4).
-    assert_eq!(super::point::orient3d_scaled(&a, &b, &c, &d), 2);
-    assert_eq!(orient3d(&a, &b, &c, &d), Ordering::Greater);
-}
-
 /// [`orient3d`] without the floating-point filter: integer arithmetic only.
 pub fn orient3d_exact(a: &Point, b: &Point, c: &Point, d: &Point) -> Ordering {
     match Plane::through(a, b, c) {

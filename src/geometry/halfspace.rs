@@ -322,12 +322,6 @@ impl ConvexPolyhedron {
         };
         (piece(plane), piece(&plane.flipped()))
     }
-
-    /// The face planes of `self` followed by those of `other`: the half-space description of
-    /// their intersection.
-    pub fn planes_with(&self, other: &ConvexPolyhedron) -> Vec<Plane> {
-        self.planes().chain(other.planes()).cloned().collect()
-    }
 }
 
 #[cfg(test)]
