@@ -303,11 +303,13 @@ fn check_hint(
             bad(format!("B has {} faces, face {j} named", b.faces().len()))
         }
         Candidate::Edges { a: ea, b: eb } => {
-            let norm = |e: &(usize, usize)| (e.0.min(e.1), e.0.max(e.1));
-            if edges(a).binary_search(&norm(ea)).is_err() {
+            if ea.0 >= ea.1 || eb.0 >= eb.1 {
+                return bad("edges are written with the smaller vertex index first".into());
+            }
+            if edges(a).binary_search(ea).is_err() {
                 return bad(format!("[{}, {}] is not an edge of A", ea.0, ea.1));
             }
-            if edges(b).binary_search(&norm(eb)).is_err() {
+            if edges(b).binary_search(eb).is_err() {
                 return bad(format!("[{}, {}] is not an edge of B", eb.0, eb.1));
             }
             let (va, vb) = (a.vertices(), b.vertices());
@@ -323,17 +325,6 @@ fn check_hint(
             Ok(())
         }
         _ => Ok(()),
-    }
-}
-
-/// Normalises an edge hint so its pairs are sorted.
-fn normalised(c: Candidate) -> Candidate {
-    match c {
-        Candidate::Edges { a, b } => Candidate::Edges {
-            a: (a.0.min(a.1), a.0.max(a.1)),
-            b: (b.0.min(b.1), b.0.max(b.1)),
-        },
-        other => other,
     }
 }
 
@@ -403,7 +394,6 @@ pub fn contact(
     hint: Option<Candidate>,
     prec: Precision,
 ) -> Result<Contact, ContactError> {
-    let hint = hint.map(normalised);
     if let Some(h) = &hint {
         check_hint(a, b, h)?;
     }
@@ -755,6 +745,24 @@ mod tests {
         let k = a.faces().iter().position(|f| f.plane == x2).unwrap();
         assert_eq!(sp.candidate, Candidate::FaceA(k));
         assert_eq!(c.candidates_tested, k + 1);
+        // Invalid hints are input errors.
+        let far = cube([3, 0, 0], 2);
+        for bad in [
+            Candidate::FaceA(99),
+            Candidate::Edges {
+                a: (1, 0),
+                b: (0, 1),
+            },
+            Candidate::Edges {
+                a: (0, 7),
+                b: (0, 1),
+            },
+        ] {
+            assert!(matches!(
+                contact(&a, &far, Some(bad), p),
+                Err(ContactError::InvalidHint(_))
+            ));
+        }
         // With the hint, it is found first.
         let c = contact(&a, &cube([3, 0, 0], 2), Some(Candidate::FaceA(k)), p).unwrap();
         assert_eq!(c.candidates_tested, 1);
