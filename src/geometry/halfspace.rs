@@ -303,7 +303,12 @@ impl ConvexPolyhedron {
 
     /// The exact intersection `self ∩ other`: `self` cut by every face plane of `other`.
     pub fn intersection(&self, other: &ConvexPolyhedron) -> Intersection {
-        match cut_all(Shape::of(self), other.planes()) {
+        self.cut_by(other.planes())
+    }
+
+    /// What is left of `self` in every half-space `plane <= 0`, exact.
+    pub fn cut_by<'a>(&self, planes: impl IntoIterator<Item = &'a Plane>) -> Intersection {
+        match cut_all(Shape::of(self), planes) {
             Remainder::Solid(shape) => Intersection::Solid(shape.into_polyhedron()),
             Remainder::Flat(pts) if pts.is_empty() => Intersection::Empty,
             Remainder::Flat(pts) => Intersection::Flat(pts),

@@ -7,6 +7,7 @@ pub mod halfspace;
 pub mod hull;
 pub mod mass;
 pub mod polyhedron;
+pub mod voronoi;
 
 pub use contact::{Contact, ContactError, ContactOutcome, contact};
 pub use halfspace::{HalfspaceError, Intersection};

@@ -36,6 +36,17 @@ pub enum Op {
         /// The cutting plane `[a, b, c, d]`, non-zero normal.
         plane: [Rational; 4],
     },
+    /// The Voronoi cell of one nucleus within a box.
+    VoronoiCell {
+        /// The nuclei.
+        nuclei: Vec<[Rational; 3]>,
+        /// Which nucleus's cell.
+        index: usize,
+        /// Lower corner of the box.
+        lo: [Rational; 3],
+        /// Upper corner of the box (greater on every axis).
+        hi: [Rational; 3],
+    },
     /// The contact of two grains (hulls of their vertices).
     Contact {
         /// Vertices of grain A.
@@ -58,6 +69,7 @@ impl Op {
             Op::Mass { .. } => "mass",
             Op::Clip { .. } => "clip",
             Op::Contact { .. } => "contact",
+            Op::VoronoiCell { .. } => "voronoi_cell",
         }
     }
 }
@@ -303,11 +315,43 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
                     hint: ctx.hint(c)?,
                 }
             }
+            "voronoi_cell" => {
+                let nuclei = ctx.list::<3>(c, "nuclei")?;
+                let index = ctx.index(c.get("index"), "index")?;
+                if index >= nuclei.len() {
+                    return Err(ctx.err(
+                        "index",
+                        format!("{index} is out of range ({} nuclei)", nuclei.len()),
+                    ));
+                }
+                let corners = ctx.list::<3>(c, "box")?;
+                let [lo, hi]: [[Rational; 3]; 2] = corners.try_into().map_err(|v: Vec<_>| {
+                    ctx.err(
+                        "box",
+                        format!(
+                            "expected [[xmin, ymin, zmin], [xmax, ymax, zmax]], found {} corners",
+                            v.len()
+                        ),
+                    )
+                })?;
+                if let Some(k) = (0..3).find(|&k| lo[k] >= hi[k]) {
+                    return Err(ctx.err(
+                        &format!("box[1][{k}]"),
+                        "the box's max must exceed its min on every axis",
+                    ));
+                }
+                Op::VoronoiCell {
+                    nuclei,
+                    index,
+                    lo,
+                    hi,
+                }
+            }
             other => {
                 return Err(ctx.err(
                     "op",
                     format!(
-                        "unknown op \"{other}\" (known: hull, halfspaces, mass, clip, contact)"
+                        "unknown op \"{other}\" (known: hull, halfspaces, mass, clip, contact, voronoi_cell)"
                     ),
                 ));
             }

@@ -6,6 +6,7 @@ use crate::exact::{Plane, Point, Precision, rational_to_f64};
 use crate::geometry::contact::{
     Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind,
 };
+use crate::geometry::voronoi::{VoronoiError, coincident, voronoi_cell};
 use crate::geometry::{ContactError, Intersection, contact};
 use crate::geometry::{ConvexPolyhedron, HalfspaceError, HullError};
 use rug::Float;
@@ -137,6 +138,17 @@ pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron
             let (below, above) = p.clip(&plane);
             Ok(vec![("below", below), ("above", above)])
         }
+        Op::VoronoiCell {
+            nuclei,
+            index,
+            lo,
+            hi,
+        } => match voronoi_cell(&points(nuclei), *index, lo, hi) {
+            Ok(p) => Ok(vec![("polyhedron", Some(p))]),
+            Err(VoronoiError::Empty) => Err("empty"),
+            Err(VoronoiError::Flat) => Err("degenerate"),
+            Err(VoronoiError::Coincident { .. }) => Err("error"),
+        },
         Op::Contact { a, b, .. } => match hull(a)?.intersection(&hull(b)?) {
             Intersection::Solid(p) => Ok(vec![("intersection", Some(p))]),
             _ => Ok(vec![("intersection", None)]),
@@ -185,6 +197,19 @@ pub fn evaluate(case: &Case, prec: Precision) -> Result<Value, InputError> {
             .unwrap_or_else(|Overflow| overflow_result(case)));
     }
     let pieces = match compute(case) {
+        Err("error") => {
+            let mut out = status_only(case, "error");
+            if let Op::VoronoiCell { nuclei, index, .. } = &case.op {
+                if let Some(other) = coincident(&points(nuclei), *index) {
+                    let e = VoronoiError::Coincident {
+                        index: *index,
+                        other,
+                    };
+                    out.insert("error".into(), Value::String(e.to_string()));
+                }
+            }
+            return Ok(Value::Object(out));
+        }
         Err(s) => return Ok(Value::Object(status_only(case, s))),
         Ok(pieces) => pieces,
     };
