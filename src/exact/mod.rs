@@ -7,6 +7,7 @@ pub mod mpfr;
 pub mod num;
 pub mod point;
 pub mod predicates;
+pub mod rng;
 
 pub use mpfr::{DEFAULT_PRECISION, Precision};
 pub use num::{parse_json_number, parse_rational_string, rational_string, rational_to_f64};

@@ -3,6 +3,7 @@
 
 pub mod broad_phase;
 pub mod contact;
+pub mod grain;
 pub mod halfspace;
 pub mod hull;
 pub mod mass;

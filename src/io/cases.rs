@@ -4,6 +4,7 @@
 
 use crate::exact::num::{NumberError, parse_json_number, parse_rational_string};
 use crate::geometry::contact::Candidate;
+use crate::geometry::grain::GrainParams;
 use rug::Rational;
 use serde_json::Value;
 use std::collections::HashSet;
@@ -47,6 +48,13 @@ pub enum Op {
         /// Upper corner of the box (greater on every axis).
         hi: [Rational; 3],
     },
+    /// A random Voronoi grain from a seed.
+    Grain {
+        /// The seed of the portable generator.
+        seed: u64,
+        /// Generator parameters.
+        params: GrainParams,
+    },
     /// The contact of two grains (hulls of their vertices).
     Contact {
         /// Vertices of grain A.
@@ -70,6 +78,7 @@ impl Op {
             Op::Clip { .. } => "clip",
             Op::Contact { .. } => "contact",
             Op::VoronoiCell { .. } => "voronoi_cell",
+            Op::Grain { .. } => "grain",
         }
     }
 }
@@ -180,6 +189,51 @@ impl Ctx<'_> {
         v.as_u64()
             .and_then(|x| usize::try_from(x).ok())
             .ok_or_else(|| self.err(path, "expected a non-negative integer"))
+    }
+
+    /// A non-negative integer that fits u64: a JSON integer or a string of digits.
+    fn u64_at(&self, v: Option<&Value>, path: &str) -> Result<u64, InputError> {
+        let v = v.ok_or_else(|| self.err(path, "missing"))?;
+        let text = match v {
+            Value::Number(n) => n.to_string(),
+            Value::String(s) => s.clone(),
+            _ => return Err(self.err(path, "expected a non-negative integer")),
+        };
+        text.parse::<u64>()
+            .map_err(|_| self.err(path, format!("{text} is not an integer in [0, 2^64)")))
+    }
+
+    fn grain_params(&self, obj: &Value) -> Result<GrainParams, InputError> {
+        let mut p = GrainParams::default();
+        let Some(params) = obj.get("params") else {
+            return Ok(p);
+        };
+        if !params.is_object() {
+            return Err(self.err("params", "expected an object"));
+        }
+        if let Some(v) = params.get("l_min") {
+            p.l_min = self.number(v, "params.l_min")?;
+        }
+        if let Some(v) = params.get("scale") {
+            p.scale = self.tuple::<3>(v, "params.scale")?;
+        }
+        let small =
+            |x: u64, path: &str| u32::try_from(x).map_err(|_| self.err(path, "must be below 2^32"));
+        if params.get("max_rejections").is_some() {
+            let x = self.u64_at(params.get("max_rejections"), "params.max_rejections")?;
+            p.max_rejections = small(x, "params.max_rejections")?;
+        }
+        if params.get("max_nuclei").is_some() {
+            let x = self.u64_at(params.get("max_nuclei"), "params.max_nuclei")?;
+            p.max_nuclei = small(x, "params.max_nuclei")?;
+        }
+        if p.l_min <= 0 {
+            return Err(self.err("params.l_min", "must be positive"));
+        }
+        if let Some(k) = (0..3).find(|&k| p.scale[k] <= 0) {
+            return Err(self.err(&format!("params.scale[{k}]"), "must be positive"));
+        }
+        Ok(p)
     }
 
     fn pair(&self, v: Option<&Value>, path: &str) -> Result<(usize, usize), InputError> {
@@ -315,6 +369,10 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
                     hint: ctx.hint(c)?,
                 }
             }
+            "grain" => Op::Grain {
+                seed: ctx.u64_at(c.get("seed"), "seed")?,
+                params: ctx.grain_params(c)?,
+            },
             "voronoi_cell" => {
                 let nuclei = ctx.list::<3>(c, "nuclei")?;
                 let index = ctx.index(c.get("index"), "index")?;
@@ -351,7 +409,7 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
                 return Err(ctx.err(
                     "op",
                     format!(
-                        "unknown op \"{other}\" (known: hull, halfspaces, mass, clip, contact, voronoi_cell)"
+                        "unknown op \"{other}\" (known: hull, halfspaces, mass, clip, contact, voronoi_cell, grain)"
                     ),
                 ));
             }

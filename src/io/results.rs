@@ -6,6 +6,7 @@ use crate::exact::{Plane, Point, Precision, rational_to_f64};
 use crate::geometry::contact::{
     Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind,
 };
+use crate::geometry::grain::grain;
 use crate::geometry::voronoi::{VoronoiError, coincident, voronoi_cell};
 use crate::geometry::{ContactError, Intersection, contact};
 use crate::geometry::{ConvexPolyhedron, HalfspaceError, HullError};
@@ -149,6 +150,10 @@ pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron
             Err(VoronoiError::Flat) => Err("degenerate"),
             Err(VoronoiError::Coincident { .. }) => Err("error"),
         },
+        Op::Grain { seed, params } => match grain(*seed, params) {
+            Ok(g) => Ok(vec![("polyhedron", Some(g.polyhedron))]),
+            Err(_) => Err("error"),
+        },
         Op::Contact { a, b, .. } => match hull(a)?.intersection(&hull(b)?) {
             Intersection::Solid(p) => Ok(vec![("intersection", Some(p))]),
             _ => Ok(vec![("intersection", None)]),
@@ -195,6 +200,21 @@ pub fn evaluate(case: &Case, prec: Precision) -> Result<Value, InputError> {
         })?;
         return Ok(contact_json(case, &c, k_n.as_ref(), prec)
             .unwrap_or_else(|Overflow| overflow_result(case)));
+    }
+    if let Op::Grain { seed, params } = &case.op {
+        // Parameters are validated at parse time, so the generator cannot fail here.
+        if let Ok(g) = grain(*seed, params) {
+            let mut out = status_only(case, "ok");
+            match block(&g.polyhedron, prec) {
+                Ok(b) => out.insert("polyhedron".into(), b),
+                Err(Overflow) => return Ok(overflow_result(case)),
+            };
+            out.insert(
+                "generator".into(),
+                json!({"nuclei": g.nuclei, "quaternion": g.quaternion}),
+            );
+            return Ok(Value::Object(out));
+        }
     }
     let pieces = match compute(case) {
         Err("error") => {

@@ -1,0 +1,256 @@
+//! Random Voronoi grains (paper section 2), exact and reproducible from a seed.
+//!
+//! 1. Nuclei in the volume [0, 5]^3: the first at its centre (5/2, 5/2, 5/2); then candidates drawn
+//!    uniformly, each coordinate 5 k / 2^53 with k the top 53 bits of the next generator output
+//!    (exact dyadic rationals), accepted when their squared distance to every accepted nucleus
+//!    exceeds l_min^2 (exact). **Stopping rule:** stop after `max_rejections` consecutive
+//!    rejections, or once `max_nuclei` are accepted.
+//! 2. The grain is the exact Voronoi cell of the central nucleus within the volume.
+//! 3. Scaled per axis by `scale` (exact rationals).
+//! 4. Rotated by the rational rotation matrix of the quaternion q / |q|, where q has integer
+//!    components `top 17 bits - 2^16` drawn from a second generator seeded with
+//!    `seed XOR 0x5EED0F0A7A7105` (so the nuclei do not depend on the rotation), redrawn until
+//!    2^28 <= |q|^2 <= 2^32 (a uniform direction on the 3-sphere, up to the integer grid). The
+//!    matrix R(q) / |q|^2 is exactly orthogonal, so faces stay planar and volumes are kept.
+//! 5. Translated so that its exact centroid is the origin.
+//!
+//! The generator is [`Xoshiro256StarStar`], seeded by SplitMix64 from the seed; nothing goes
+//! through floating point, so the same seed gives the same exact grain on any machine.
+
+use super::polyhedron::ConvexPolyhedron;
+use super::voronoi::voronoi_cell;
+use crate::exact::Point;
+use crate::exact::rng::Xoshiro256StarStar;
+use rug::{Integer, Rational};
+
+/// Parameters of the grain generator (defaults in brackets).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GrainParams {
+    /// Minimal distance between nuclei, in the units of the 5 x 5 x 5 volume [1].
+    pub l_min: Rational,
+    /// Scale factors along x, y, z applied to the cell (size and aspect ratio) [1, 1, 1].
+    pub scale: [Rational; 3],
+    /// Stop after this many consecutive rejected candidates [1000].
+    pub max_rejections: u32,
+    /// Stop once this many nuclei are accepted [10000].
+    pub max_nuclei: u32,
+}
+
+impl Default for GrainParams {
+    fn default() -> Self {
+        GrainParams {
+            l_min: Rational::from(1),
+            scale: [Rational::from(1), Rational::from(1), Rational::from(1)],
+            max_rejections: 1000,
+            max_nuclei: 10000,
+        }
+    }
+}
+
+/// A generated grain and how it was made.
+#[derive(Clone, Debug)]
+pub struct Grain {
+    /// The grain, centroid at the origin.
+    pub polyhedron: ConvexPolyhedron,
+    /// Number of nuclei accepted.
+    pub nuclei: usize,
+    /// The rotation quaternion (a, b, c, d) before normalisation.
+    pub quaternion: [i64; 4],
+}
+
+/// Why no grain was produced.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum GrainError {
+    /// l_min <= 0 or a scale factor <= 0.
+    BadParams(String),
+}
+
+impl std::fmt::Display for GrainError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            GrainError::BadParams(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for GrainError {}
+
+/// The nuclei of step 1.
+pub fn nuclei(seed: u64, p: &GrainParams) -> Vec<[Rational; 3]> {
+    // Coordinates are 5 k / 2^53: work with the integers k (the centre is k = 2^52), and compare
+    // squared distances exactly in integers: 25 |dk|^2 / 2^106 > l_min^2.
+    let mut rng = Xoshiro256StarStar::seed_from_u64(seed);
+    let l2 = Rational::from(&p.l_min * &p.l_min);
+    let bound_num = Integer::from(l2.numer() << 106u32);
+    let bound_den = Integer::from(l2.denom() * 25u32);
+    let mut accepted: Vec<[i64; 3]> = vec![[1 << 52; 3]];
+    let mut rejections = 0;
+    while rejections < p.max_rejections && accepted.len() < p.max_nuclei as usize {
+        let c: [i64; 3] = std::array::from_fn(|_| rng.next_bits(53) as i64);
+        let far = accepted.iter().all(|a| {
+            let d2 = (0..3).fold(Integer::new(), |acc, k| {
+                acc + Integer::from(c[k] - a[k]).square()
+            });
+            d2 * &bound_den > bound_num
+        });
+        if far {
+            accepted.push(c);
+            rejections = 0;
+        } else {
+            rejections += 1;
+        }
+    }
+    let scale = Integer::from(1u64 << 53);
+    accepted
+        .iter()
+        .map(|k| k.map(|x| Rational::from((Integer::from(x) * 5u32, scale.clone()))))
+        .collect()
+}
+
+/// The quaternion of step 4.
+fn quaternion(rng: &mut Xoshiro256StarStar) -> [i64; 4] {
+    loop {
+        let q: [i64; 4] = std::array::from_fn(|_| rng.next_bits(17) as i64 - (1 << 16));
+        let n: i64 = q.iter().map(|x| x * x).sum();
+        if (1i64 << 28..=1i64 << 32).contains(&n) {
+            return q;
+        }
+    }
+}
+
+/// The rotation matrix R(q) / |q|^2, exact.
+pub fn rotation_matrix(q: [i64; 4]) -> [[Rational; 3]; 3] {
+    let [a, b, c, d] = q.map(Integer::from);
+    let n = Integer::from(&a * &a)
+        + Integer::from(&b * &b)
+        + Integer::from(&c * &c)
+        + Integer::from(&d * &d);
+    let m = |x: &Integer, y: &Integer| Integer::from(x * y);
+    let r = [
+        [
+            m(&a, &a) + m(&b, &b) - m(&c, &c) - m(&d, &d),
+            (m(&b, &c) - m(&a, &d)) * 2u32,
+            (m(&b, &d) + m(&a, &c)) * 2u32,
+        ],
+        [
+            (m(&b, &c) + m(&a, &d)) * 2u32,
+            m(&a, &a) - m(&b, &b) + m(&c, &c) - m(&d, &d),
+            (m(&c, &d) - m(&a, &b)) * 2u32,
+        ],
+        [
+            (m(&b, &d) - m(&a, &c)) * 2u32,
+            (m(&c, &d) + m(&a, &b)) * 2u32,
+            m(&a, &a) - m(&b, &b) - m(&c, &c) + m(&d, &d),
+        ],
+    ];
+    r.map(|row| row.map(|x| Rational::from((x, n.clone()))))
+}
+
+/// Generates the grain of `seed` (steps 1-5 of the module documentation).
+pub fn grain(seed: u64, p: &GrainParams) -> Result<Grain, GrainError> {
+    if p.l_min <= 0 {
+        return Err(GrainError::BadParams("l_min must be positive".into()));
+    }
+    if let Some(k) = (0..3).find(|&k| p.scale[k] <= 0) {
+        return Err(GrainError::BadParams(format!(
+            "scale[{k}] must be positive"
+        )));
+    }
+    let nuclei = nuclei(seed, p);
+    let points: Vec<Point> = nuclei.iter().map(Point::from_rationals).collect();
+    let (lo, hi) = ([0, 0, 0].map(Rational::from), [5, 5, 5].map(Rational::from));
+    let cell = voronoi_cell(&points, 0, &lo, &hi)
+        .expect("the central nucleus is strictly inside the volume and unique");
+    let mut rng = Xoshiro256StarStar::seed_from_u64(seed ^ 0x5EED_0F_0A7A_7105);
+    let q = quaternion(&mut rng);
+    let r = rotation_matrix(q);
+    let transformed: Vec<[Rational; 3]> = cell
+        .vertices()
+        .iter()
+        .map(|v| {
+            let c = v.coords();
+            let s: [Rational; 3] = std::array::from_fn(|k| Rational::from(&c[k] * &p.scale[k]));
+            std::array::from_fn(|i| {
+                (0..3).fold(Rational::new(), |acc, k| {
+                    acc + Rational::from(&r[i][k] * &s[k])
+                })
+            })
+        })
+        .collect();
+    let rotated = ConvexPolyhedron::from_points(
+        &transformed
+            .iter()
+            .map(Point::from_rationals)
+            .collect::<Vec<_>>(),
+    )
+    .expect("a rotated, scaled cell has volume");
+    let (_, centroid) = rotated.volume_centroid();
+    let centred: Vec<Point> = transformed
+        .iter()
+        .map(|c| {
+            Point::from_rationals(&std::array::from_fn(|k| {
+                Rational::from(&c[k] - &centroid[k])
+            }))
+        })
+        .collect();
+    let polyhedron = ConvexPolyhedron::from_points(&centred).expect("a translated cell has volume");
+    Ok(Grain {
+        polyhedron,
+        nuclei: nuclei.len(),
+        quaternion: q,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_is_exactly_orthogonal() {
+        let r = rotation_matrix([3, -1, 4, 1]);
+        for i in 0..3 {
+            for j in 0..3 {
+                let dot = (0..3).fold(Rational::new(), |acc, k| {
+                    acc + Rational::from(&r[i][k] * &r[j][k])
+                });
+                assert_eq!(dot, Rational::from(u32::from(i == j)));
+            }
+        }
+    }
+
+    #[test]
+    fn grains_are_reproducible_valid_and_centred() {
+        let p = GrainParams {
+            l_min: Rational::from((3, 2)),
+            max_rejections: 200,
+            ..GrainParams::default()
+        };
+        let g = grain(7, &p).unwrap();
+        g.polyhedron.validate().unwrap();
+        let (v, c) = g.polyhedron.volume_centroid();
+        assert!(v > 0);
+        assert_eq!(c, [Rational::new(), Rational::new(), Rational::new()]);
+        assert_eq!(grain(7, &p).unwrap().polyhedron, g.polyhedron);
+        assert_ne!(grain(8, &p).unwrap().polyhedron, g.polyhedron);
+        assert!(g.nuclei > 10);
+        // Scaling by (2, 1, 1) doubles the volume exactly.
+        let p2 = GrainParams {
+            scale: [Rational::from(2), Rational::from(1), Rational::from(1)],
+            ..p.clone()
+        };
+        assert_eq!(
+            grain(7, &p2).unwrap().polyhedron.volume_centroid().0,
+            v * 2u32
+        );
+        assert!(
+            grain(
+                7,
+                &GrainParams {
+                    l_min: Rational::new(),
+                    ..p
+                }
+            )
+            .is_err()
+        );
+    }
+}
