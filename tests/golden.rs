@@ -246,7 +246,12 @@ fn voronoi_cells_of_a_set_tile_the_box() {
         .unwrap()
         .iter()
         .filter(|r| r["status"] == "ok")
-        .map(|r| (r["id"].as_str().unwrap(), r["polyhedron"]["volume"]["exact"].as_str().unwrap()))
+        .map(|r| {
+            (
+                r["id"].as_str().unwrap(),
+                r["polyhedron"]["volume"]["exact"].as_str().unwrap(),
+            )
+        })
         .collect();
     let number = |v: &Value| -> Rational {
         match v {
@@ -258,26 +263,45 @@ fn voronoi_cells_of_a_set_tile_the_box() {
     let mut sets: HashMap<String, (usize, Rational, usize, Rational)> = HashMap::new();
     for c in cases["cases"].as_array().unwrap() {
         let note = c["note"].as_str().unwrap_or("");
-        let Some(rest) = note.split("tile set ").nth(1) else { continue };
+        let Some(rest) = note.split("tile set ").nth(1) else {
+            continue;
+        };
         let mut words = rest.split_whitespace();
         let name = words.next().unwrap().to_string();
         assert_eq!(words.next(), Some("of"), "{note}");
-        let n: usize = words.next().unwrap().trim_end_matches([',', ';', '.', ':']).parse().unwrap();
+        let n: usize = words
+            .next()
+            .unwrap()
+            .trim_end_matches([',', ';', '.', ':'])
+            .parse()
+            .unwrap();
         let bx = &c["box"];
         let mut box_volume = Rational::from(1);
         for k in 0..3 {
             box_volume *= number(&bx[1][k]) - number(&bx[0][k]);
         }
         let id = c["id"].as_str().unwrap();
-        let v = volume_of.get(id).map(|s| polyoracle::exact::parse_rational_string(s).unwrap()).unwrap_or_default();
-        let e = sets.entry(name).or_insert((n, box_volume.clone(), 0, Rational::new()));
+        let v = volume_of
+            .get(id)
+            .map(|s| polyoracle::exact::parse_rational_string(s).unwrap())
+            .unwrap_or_default();
+        let e = sets
+            .entry(name)
+            .or_insert((n, box_volume.clone(), 0, Rational::new()));
         assert_eq!(e.1, box_volume, "{id}: one set, one box");
         e.2 += 1;
         e.3 += v;
     }
-    assert!(sets.len() >= 3, "only {} complete tile sets in voronoi.json", sets.len());
+    assert!(
+        sets.len() >= 3,
+        "only {} complete tile sets in voronoi.json",
+        sets.len()
+    );
     for (name, (n, box_volume, seen, sum)) in &sets {
         assert_eq!(seen, n, "tile set {name}: {seen} of {n} cells present");
-        assert_eq!(sum, box_volume, "tile set {name}: cell volumes do not sum to the box volume");
+        assert_eq!(
+            sum, box_volume,
+            "tile set {name}: cell volumes do not sum to the box volume"
+        );
     }
 }

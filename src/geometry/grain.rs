@@ -161,7 +161,7 @@ pub fn grain(seed: u64, p: &GrainParams) -> Result<Grain, GrainError> {
     let (lo, hi) = ([0, 0, 0].map(Rational::from), [5, 5, 5].map(Rational::from));
     let cell = voronoi_cell(&points, 0, &lo, &hi)
         .expect("the central nucleus is strictly inside the volume and unique");
-    let mut rng = Xoshiro256StarStar::seed_from_u64(seed ^ 0x5EED_0F_0A7A_7105);
+    let mut rng = Xoshiro256StarStar::seed_from_u64(seed ^ 0x005E_ED0F_0A7A_7105);
     let q = quaternion(&mut rng);
     let r = rotation_matrix(q);
     let transformed: Vec<[Rational; 3]> = cell
