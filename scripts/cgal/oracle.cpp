@@ -10,6 +10,8 @@
 //   oracle --time-repeats N CASES.json       one line per case: ID<TAB>mean seconds per evaluation
 //   oracle --contact-methods N CASES.json    per `contact` overlap case: ID<TAB>Nef s<TAB>corefine s
 //
+// Ops: hull, mass, clip, halfspaces, contact, voronoi_cell.
+//
 // Exit status: 0 ok, 2 bad input (one line on stderr naming the case and the field), 1 internal
 // failure (a CGAL precondition or one of the oracle's own cross-checks failed).
 //
@@ -185,6 +187,8 @@ struct Case {
   bool has_kn = false;     // contact: k_n given (validated, not used: no normal_force here)
   Q kn;
   Hint hint;               // contact
+  long index = -1;         // voronoi_cell (nuclei in points)
+  P3 box_lo, box_hi;       // voronoi_cell
 };
 
 static std::string qid(const std::string& s) { return json(s).dump(); }
@@ -312,6 +316,22 @@ static Case parse_case(const json& c, size_t index) {
                        ": field k_n: expected a finite number or a \"p\" / \"p/q\" string");
     }
     if (c.contains("hint")) out.hint = parse_hint(c["hint"], out.id);
+  } else if (out.op == "voronoi_cell") {
+    out.points = parse_points(c, out.id, "nuclei");
+    if (!c.contains("index")) throw BadInput("case " + qid(out.id) + ": field index: missing");
+    out.index = parse_index(c["index"], out.id, "index");
+    if (out.index >= long(out.points.size()))
+      throw BadInput("case " + qid(out.id) + ": field index: " + std::to_string(out.index) +
+                     " is out of range (" + std::to_string(out.points.size()) + " nuclei)");
+    if (!c.contains("box") || !c["box"].is_array() || c["box"].size() != 2)
+      throw BadInput("case " + qid(out.id) +
+                     ": field box: expected [[xmin, ymin, zmin], [xmax, ymax, zmax]]");
+    out.box_lo = parse_point(c["box"][0], out.id, "box[0]");
+    out.box_hi = parse_point(c["box"][1], out.id, "box[1]");
+    for (int k = 0; k < 3; ++k)
+      if (out.box_lo[k] >= out.box_hi[k])
+        throw BadInput("case " + qid(out.id) + ": field box: min >= max on axis " +
+                       std::string(1, "xyz"[k]));
   } else {
     throw BadInput("case " + qid(out.id) + ": field op: unknown op " + qid(out.op));
   }
@@ -692,6 +712,49 @@ static LpResult solve_lp(const std::vector<Pl>& planes, const std::array<int, 4>
   return r;
 }
 
+// |signed volume| of a closed polygon mesh with planar faces: a fan of each face from its first
+// vertex, tetrahedra with apex at the origin, exact. Independent of the re-hull in make_block
+// (zero-area fan triangles of duplicated vertices contribute 0).
+static Q polygon_mesh_volume(const Mesh& m) {
+  Q vol6 = 0;
+  for (Mesh::Face_index f : m.faces()) {
+    std::vector<P3> vs;
+    for (Mesh::Vertex_index v : m.vertices_around_face(m.halfedge(f))) vs.push_back(exact_p3(m.point(v)));
+    const P3& u = vs[0];
+    for (size_t i = 1; i + 1 < vs.size(); ++i) {
+      const P3 &v = vs[i], &w = vs[i + 1];
+      vol6 += u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+              u[2] * (v[0] * w[1] - v[1] * w[0]);
+    }
+  }
+  return Q(abs(vol6) / 6);
+}
+
+// The block of the intersection of the half-spaces pl <= 0 (no zero normals), given a point
+// strictly inside every one of them: halfspace_intersection_3, then the distinct vertices hulled
+// again. Checks: the point is strictly inside; every vertex satisfies every plane; the mesh's own
+// volume equals the block's (make_block also checks PMP::volume / PMP::centroid of the re-hull).
+static Block intersection_block(const std::vector<Pl>& planes, const P3& inside) {
+  std::vector<Plane> cplanes;
+  for (const Pl& p : planes) {
+    if (eval_plane(p, inside) >= 0) internal_fail("LP point not strictly inside");
+    cplanes.push_back(Plane(FT(p[0]), FT(p[1]), FT(p[2]), FT(p[3])));
+  }
+  Mesh m;
+  CGAL::halfspace_intersection_3(cplanes.begin(), cplanes.end(), m,
+                                 boost::make_optional(to_point(inside)));
+  // Vertices where more than 3 planes meet come out duplicated: hull the distinct points again.
+  std::vector<P3> pts = face_points(m);
+  for (const P3& p : pts)
+    for (const Pl& pl : planes)
+      if (eval_plane(pl, p) > 0) internal_fail("halfspace_intersection_3: vertex outside a plane");
+  if (!full_dimensional(to_points(pts))) internal_fail("halfspace_intersection_3: flat result of a thick set");
+  Block b = make_block(pts);
+  if (polygon_mesh_volume(m) != b.volume)
+    internal_fail("halfspace_intersection_3: the mesh's volume differs from the block's");
+  return b;
+}
+
 static ojson op_halfspaces(const Case& c) {
   std::vector<Pl> planes;
   for (const Pl& p : c.planes) {
@@ -723,22 +786,8 @@ static ojson op_halfspaces(const Case& c) {
   if (xs[3] == 0) return result_head(c, "degenerate");
 
   P3 inside{xs[0], xs[1], xs[2]};
-  std::vector<Plane> cplanes;
-  for (const Pl& p : planes) {
-    if (eval_plane(p, inside) >= 0) internal_fail("LP point not strictly inside");
-    cplanes.push_back(Plane(FT(p[0]), FT(p[1]), FT(p[2]), FT(p[3])));
-  }
-  Mesh m;
-  CGAL::halfspace_intersection_3(cplanes.begin(), cplanes.end(), m,
-                                 boost::make_optional(to_point(inside)));
-  // Vertices where more than 3 planes meet come out duplicated: hull the distinct points again.
-  std::vector<P3> pts = face_points(m);
-  for (const P3& p : pts)
-    for (const Pl& pl : planes)
-      if (eval_plane(pl, p) > 0) internal_fail("halfspace_intersection_3: vertex outside a plane");
-  if (!full_dimensional(to_points(pts))) internal_fail("halfspace_intersection_3: flat result of a thick set");
   ojson r = result_head(c, "ok");
-  r["polyhedron"] = block_json(make_block(pts));
+  r["polyhedron"] = block_json(intersection_block(planes, inside));
   return r;
 }
 
@@ -1082,12 +1131,64 @@ static ojson op_contact(const Case& c) {
   return r;
 }
 
+// voronoi_cell: the box planes and the bisectors 2 (p_j - p_i) . x - (|p_j|^2 - |p_i|^2) <= 0.
+// Interior point: the nucleus itself when strictly inside the box (every bisector is
+// -|p_j - p_i|^2 < 0 there); otherwise one exact LP, max t subject to pl(x) + t <= 0 for every
+// plane and t <= 1 (always feasible and bounded): t* < 0 empty, t* = 0 degenerate, t* > 0 its x*.
+static ojson op_voronoi_cell(const Case& c) {
+  const std::vector<P3>& nuc = c.points;
+  size_t i = size_t(c.index);
+  const P3& p = nuc[i];
+  for (size_t j = 0; j < nuc.size(); ++j)
+    if (j != i && nuc[j] == p) {
+      ojson r = result_head(c, "error");
+      r["error"] = "nuclei " + std::to_string(i) + " and " + std::to_string(j) + " coincide: the cell is undefined";
+      return r;
+    }
+  std::vector<Pl> planes;
+  for (int k = 0; k < 3; ++k) {
+    Pl hi{Q(0), Q(0), Q(0), Q(-c.box_hi[k])};
+    hi[k] = 1;
+    Pl lo{Q(0), Q(0), Q(0), Q(c.box_lo[k])};
+    lo[k] = -1;
+    planes.push_back(hi);
+    planes.push_back(lo);
+  }
+  Q pp = dot3(p, p);
+  std::vector<Pl> bis;
+  for (size_t j = 0; j < nuc.size(); ++j) {
+    if (j == i) continue;
+    const P3& q = nuc[j];
+    bis.push_back(Pl{Q(2 * (q[0] - p[0])), Q(2 * (q[1] - p[1])), Q(2 * (q[2] - p[2])), Q(pp - dot3(q, q))});
+  }
+  std::sort(bis.begin(), bis.end());  // repeated nuclei j give the same plane
+  bis.erase(std::unique(bis.begin(), bis.end()), bis.end());
+  planes.insert(planes.end(), bis.begin(), bis.end());
+
+  bool strictly_inside = true;
+  for (int k = 0; k < 3; ++k)
+    if (!(c.box_lo[k] < p[k] && p[k] < c.box_hi[k])) strictly_inside = false;
+  P3 inside = p;
+  if (!strictly_inside) {
+    LpResult lp = solve_lp(planes, {0, 0, 0, -1}, true);
+    if (lp.status != LpResult::OPTIMAL) internal_fail("QP solver: voronoi_cell LP not optimal");
+    int t = CGAL::sign(lp.x[3]);
+    if (t < 0) return result_head(c, "empty");
+    if (t == 0) return result_head(c, "degenerate");
+    inside = P3{lp.x[0], lp.x[1], lp.x[2]};
+  }
+  ojson r = result_head(c, "ok");
+  r["polyhedron"] = block_json(intersection_block(planes, inside));
+  return r;
+}
+
 static ojson evaluate(const Case& c) {
   try {
     if (c.op == "hull" || c.op == "mass") return op_hull(c);
     if (c.op == "halfspaces") return op_halfspaces(c);
     if (c.op == "clip") return op_clip(c);
     if (c.op == "contact") return op_contact(c);
+    if (c.op == "voronoi_cell") return op_voronoi_cell(c);
   } catch (const Internal& e) {
     throw Internal("case " + qid(c.id) + ": " + e.what());
   } catch (const CGAL::Failure_exception& e) {
