@@ -30,17 +30,60 @@ pub struct Principal {
 }
 
 impl ConvexPolyhedron {
-    /// Exact volume and centroid only: the contact quantities, much cheaper than
-    /// [`Self::mass_properties`].
-    ///
-    /// A fan of tetrahedra from vertex 0 over every face, summed face by face in integers: the
-    /// face's vertices and vertex 0 are put over their common denominator L_f (lcm of their
-    /// homogeneous W), so the face contributes 6 V_f = D_f / L_f^3 and 24 V_f x_f = F_f / L_f^4
-    /// (D_f, F_f integer sums of 3x3 determinants, relative to vertex 0). The face terms are then
-    /// added exactly as a balanced tree. Exact.
+    /// Exact volume and centroid only: the contact quantities, cheaper than
+    /// [`Self::mass_properties`] (no second moments).
     pub fn volume_centroid(&self) -> (Rational, [Rational; 3]) {
+        let m = self.moments(false);
+        (m.volume(), m.centroid(self))
+    }
+
+    /// Exact volume, centroid and inertia (unit density) by decomposition into tetrahedra.
+    pub fn mass_properties(&self) -> MassProperties {
+        let m = self.moments(true);
+        let volume = m.volume();
+        let centroid = m.centroid(self);
+        // Second moments about vertex 0, then about the centroid: C = S - V d d^T, d = c - v_0.
+        let d: [Rational; 3] =
+            [0, 1, 2].map(|i| Rational::from(&centroid[i] - &self.vertices()[0].coord(i)));
+        let mut cov: [[Rational; 3]; 3] = Default::default();
+        let mut slot = 0;
+        for i in 0..3 {
+            for j in i..3 {
+                let s = Rational::from(&m.second[slot] / 120u32);
+                slot += 1;
+                cov[i][j] = s - Rational::from(&d[i] * &d[j]) * &volume;
+                cov[j][i] = cov[i][j].clone();
+            }
+        }
+        let trace = Rational::from(&cov[0][0] + &cov[1][1]) + &cov[2][2];
+        let mut inertia: [[Rational; 3]; 3] = Default::default();
+        for i in 0..3 {
+            for j in 0..3 {
+                inertia[i][j] = -cov[i][j].clone();
+            }
+            inertia[i][i] += &trace;
+        }
+        MassProperties {
+            volume,
+            centroid,
+            inertia,
+        }
+    }
+
+    /// Exact moments of a fan of tetrahedra from vertex 0 over every face, relative to vertex 0:
+    /// 6 V, 24 x first moment and (if asked) 120 x second moments (xx, xy, xz, yy, yz, zz).
+    ///
+    /// Summed face by face in integers: the face's vertices and vertex 0 are put over their common
+    /// denominator L_f (lcm of their homogeneous W), so with r the integer vectors relative to
+    /// vertex 0 and D = det[r_a; r_b; r_c] per tetrahedron, the face contributes
+    /// 6 V = sum D / L_f^3, 24 first = sum D s / L_f^4 and
+    /// 120 second = sum D (r_a r_a^T + r_b r_b^T + r_c r_c^T + s s^T) / L_f^5, s = r_a + r_b + r_c
+    /// (integral of x x^T over a tetrahedron 0, a, b, c = V/20 (a a^T + b b^T + c c^T + s s^T)).
+    /// The face terms are then added exactly as a balanced tree. Exact.
+    fn moments(&self, second: bool) -> Moments {
         let v = self.vertices();
-        let mut terms: [Vec<Rational>; 4] = Default::default();
+        let n_second = if second { 6 } else { 0 };
+        let mut terms: Vec<Vec<Rational>> = vec![Vec::new(); 4 + n_second];
         for f in self.faces() {
             let c = &f.corners;
             if c.contains(&0) {
@@ -63,116 +106,64 @@ impl ConvexPolyhedron {
                     [0, 1, 2].map(|k| Integer::from(&q[k] - &o[k]))
                 })
                 .collect();
-            let mut d_f = Integer::new();
-            let mut f_f = [Integer::new(), Integer::new(), Integer::new()];
+            let mut sums: Vec<Integer> = vec![Integer::new(); 4 + n_second];
             for k in 1..rel.len() - 1 {
                 let (a, b, d) = (&rel[0], &rel[k], &rel[k + 1]);
                 let det = det3_int(a, b, d);
+                let s: [Integer; 3] = [0, 1, 2].map(|i| Integer::from(&a[i] + &b[i]) + &d[i]);
                 for i in 0..3 {
-                    let s = Integer::from(&a[i] + &b[i]) + &d[i];
-                    f_f[i] += s * &det;
+                    sums[1 + i] += Integer::from(&s[i] * &det);
                 }
-                d_f += det;
-            }
-            let l3 = Integer::from(&l * &l) * &l;
-            let l4 = Integer::from(&l3 * &l);
-            for (i, x) in f_f.into_iter().enumerate() {
-                terms[1 + i].push(Rational::from((x, l4.clone())));
-            }
-            terms[0].push(Rational::from((d_f, l3)));
-        }
-        let [six_v, f0, f1, f2] = terms.map(tree_sum);
-        let volume = Rational::from(&six_v / 6u32);
-        let den = Rational::from(&six_v * 4u32);
-        let centroid = [f0, f1, f2]
-            .into_iter()
-            .enumerate()
-            .map(|(i, f)| f / &den + v[0].coord(i))
-            .collect::<Vec<_>>();
-        (
-            volume,
-            [
-                centroid[0].clone(),
-                centroid[1].clone(),
-                centroid[2].clone(),
-            ],
-        )
-    }
-
-    /// Exact volume, centroid and inertia by decomposition into tetrahedra (a fan over each face
-    /// from the first vertex). Integral of x x^T over a tetrahedron with vertices 0, a, b, c:
-    /// V/20 (a a^T + b b^T + c c^T + s s^T), s = a + b + c.
-    pub fn mass_properties(&self) -> MassProperties {
-        let v = self.vertices();
-        let r = v[0].coords();
-        let rel: Vec<[Rational; 3]> = v
-            .iter()
-            .map(|p| {
-                let c = p.coords();
-                [0, 1, 2].map(|i| Rational::from(&c[i] - &r[i]))
-            })
-            .collect();
-        // Ten accumulators (6V, 24 x first moment, 120 x second moments), each summed as a
-        // balanced tree: exact sums of many rationals with different denominators cost far
-        // less that way than left to right.
-        let mut terms: [Vec<Rational>; 10] = Default::default();
-        for f in self.faces() {
-            let c = &f.corners;
-            for k in 1..c.len() - 1 {
-                let (a, b, d) = (&rel[c[0]], &rel[c[k]], &rel[c[k + 1]]);
-                let det = det3(a, b, d);
-                if det == 0 {
-                    continue;
-                }
-                let s: [Rational; 3] = [0, 1, 2].map(|i| Rational::from(&a[i] + &b[i]) + &d[i]);
-                let mut slot = 4;
-                for i in 0..3 {
-                    terms[1 + i].push(Rational::from(&det * &s[i]));
-                    for j in i..3 {
-                        let mut t = Rational::from(&a[i] * &a[j]);
-                        t += Rational::from(&b[i] * &b[j]);
-                        t += Rational::from(&d[i] * &d[j]);
-                        t += Rational::from(&s[i] * &s[j]);
-                        terms[slot].push(t * &det);
-                        slot += 1;
+                if second {
+                    let mut slot = 4;
+                    for i in 0..3 {
+                        for j in i..3 {
+                            let mut t = Integer::from(&a[i] * &a[j]);
+                            t += Integer::from(&b[i] * &b[j]);
+                            t += Integer::from(&d[i] * &d[j]);
+                            t += Integer::from(&s[i] * &s[j]);
+                            sums[slot] += t * &det;
+                            slot += 1;
+                        }
                     }
                 }
-                terms[0].push(det);
+                sums[0] += det;
+            }
+            let mut den = Integer::from(&l * &l) * &l;
+            for (k, x) in sums.into_iter().enumerate() {
+                if k == 1 || k == 4 {
+                    den *= &l; // L^4 for the first moments, L^5 for the second
+                }
+                terms[k].push(Rational::from((x, den.clone())));
             }
         }
-        let [six_v, f0, f1, f2, s00, s01, s02, s11, s12, s22] = terms.map(tree_sum);
-        let first = [f0, f1, f2];
-        let second = [
-            [s00, s01, s02],
-            [Rational::new(), s11, s12],
-            [Rational::new(), Rational::new(), s22],
-        ];
-        let volume = Rational::from(&six_v / 6u32);
-        // centroid offset = first / 24 / V = first / (4 * six_v)
-        let off: [Rational; 3] = [0, 1, 2].map(|i| Rational::from(&first[i] / &six_v) / 4u32);
-        let mut cov: [[Rational; 3]; 3] = Default::default();
-        for i in 0..3 {
-            for j in i..3 {
-                let s = Rational::from(&second[i][j] / 120u32);
-                let shift = Rational::from(&off[i] * &off[j]) * &volume;
-                cov[i][j] = s - shift;
-                cov[j][i] = cov[i][j].clone();
-            }
+        let mut sums = terms.into_iter().map(tree_sum);
+        let six_v = sums.next().expect("volume term");
+        let first = [0, 1, 2].map(|_| sums.next().expect("first moments"));
+        Moments {
+            six_v,
+            first,
+            second: sums.collect(),
         }
-        let trace = Rational::from(&cov[0][0] + &cov[1][1]) + &cov[2][2];
-        let mut inertia: [[Rational; 3]; 3] = Default::default();
-        for i in 0..3 {
-            for j in 0..3 {
-                inertia[i][j] = -cov[i][j].clone();
-            }
-            inertia[i][i] += &trace;
-        }
-        let centroid = [0, 1, 2].map(|i| Rational::from(&r[i] + &off[i]));
-        MassProperties {
-            volume,
-            centroid,
-            inertia,
-        }
+    }
+}
+
+/// See [`ConvexPolyhedron::moments`].
+struct Moments {
+    six_v: Rational,
+    first: [Rational; 3],
+    second: Vec<Rational>,
+}
+
+impl Moments {
+    fn volume(&self) -> Rational {
+        Rational::from(&self.six_v / 6u32)
+    }
+
+    /// v_0 + first / (4 six_v).
+    fn centroid(&self, p: &ConvexPolyhedron) -> [Rational; 3] {
+        let den = Rational::from(&self.six_v * 4u32);
+        [0, 1, 2].map(|i| Rational::from(&self.first[i] / &den) + p.vertices()[0].coord(i))
     }
 }
 
@@ -201,14 +192,6 @@ fn tree_sum(mut v: Vec<Rational>) -> Rational {
         v = next;
     }
     v.pop().unwrap()
-}
-
-fn det3(a: &[Rational; 3], b: &[Rational; 3], c: &[Rational; 3]) -> Rational {
-    let m = |x: &Rational, y: &Rational| Rational::from(x * y);
-    let t1 = m(&b[1], &c[2]) - m(&b[2], &c[1]);
-    let t2 = m(&b[0], &c[2]) - m(&b[2], &c[0]);
-    let t3 = m(&b[0], &c[1]) - m(&b[1], &c[0]);
-    m(&a[0], &t1) - m(&a[1], &t2) + m(&a[2], &t3)
 }
 
 /// A polynomial with integer coefficients, lowest degree first (no trailing zeros except for the
