@@ -7,7 +7,7 @@ use crate::geometry::contact::{
     Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind,
 };
 use crate::geometry::grain::grain;
-use crate::geometry::voronoi::{VoronoiError, coincident, voronoi_cell};
+use crate::geometry::voronoi::{VoronoiError, voronoi_cell};
 use crate::geometry::{ContactError, Intersection, contact};
 use crate::geometry::{ConvexPolyhedron, HalfspaceError, HullError};
 use rug::Float;
@@ -120,18 +120,36 @@ fn points(qs: &[[Rational; 3]]) -> Vec<Point> {
     qs.iter().map(Point::from_rationals).collect()
 }
 
+/// A case without polyhedra: its status, and for `error` the message.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct NotOk {
+    /// `degenerate`, `empty`, `unbounded` or `error`.
+    pub status: &'static str,
+    /// The `error` message.
+    pub message: Option<String>,
+}
+
+impl From<&'static str> for NotOk {
+    fn from(status: &'static str) -> Self {
+        NotOk {
+            status,
+            message: None,
+        }
+    }
+}
+
 /// The polyhedra a case produces, each under its result key (`polyhedron`; `below` and `above`;
-/// `intersection` for a contact), `None` for an empty piece, or the non-`ok` status.
-pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron>)>, &'static str> {
+/// `intersection` for a contact), `None` for an empty piece, or why there are none.
+pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron>)>, NotOk> {
     match &case.op {
         Op::Hull { points: pts } | Op::Mass { vertices: pts } => {
             Ok(vec![("polyhedron", Some(hull(pts)?))])
         }
         Op::Halfspaces { planes } => match ConvexPolyhedron::from_halfspaces(planes) {
             Ok(p) => Ok(vec![("polyhedron", Some(p))]),
-            Err(HalfspaceError::Empty) => Err("empty"),
-            Err(HalfspaceError::Unbounded) => Err("unbounded"),
-            Err(HalfspaceError::Flat) => Err("degenerate"),
+            Err(HalfspaceError::Empty) => Err("empty".into()),
+            Err(HalfspaceError::Unbounded) => Err("unbounded".into()),
+            Err(HalfspaceError::Flat) => Err("degenerate".into()),
         },
         Op::Clip { vertices, plane } => {
             let p = hull(vertices)?;
@@ -146,13 +164,19 @@ pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron
             hi,
         } => match voronoi_cell(&points(nuclei), *index, lo, hi) {
             Ok(p) => Ok(vec![("polyhedron", Some(p))]),
-            Err(VoronoiError::Empty) => Err("empty"),
-            Err(VoronoiError::Flat) => Err("degenerate"),
-            Err(VoronoiError::Coincident { .. }) => Err("error"),
+            Err(VoronoiError::Empty) => Err("empty".into()),
+            Err(VoronoiError::Flat) => Err("degenerate".into()),
+            Err(e @ VoronoiError::Coincident { .. }) => Err(NotOk {
+                status: "error",
+                message: Some(e.to_string()),
+            }),
         },
         Op::Grain { seed, params } => match grain(*seed, params) {
             Ok(g) => Ok(vec![("polyhedron", Some(g.polyhedron))]),
-            Err(_) => Err("error"),
+            Err(e) => Err(NotOk {
+                status: "error",
+                message: Some(e.to_string()),
+            }),
         },
         Op::Contact { a, b, .. } => match hull(a)?.intersection(&hull(b)?) {
             Intersection::Solid(p) => Ok(vec![("intersection", Some(p))]),
@@ -161,8 +185,8 @@ pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron
     }
 }
 
-fn hull(pts: &[[Rational; 3]]) -> Result<ConvexPolyhedron, &'static str> {
-    ConvexPolyhedron::from_points(&points(pts)).map_err(|HullError::Degenerate| "degenerate")
+fn hull(pts: &[[Rational; 3]]) -> Result<ConvexPolyhedron, NotOk> {
+    ConvexPolyhedron::from_points(&points(pts)).map_err(|HullError::Degenerate| "degenerate".into())
 }
 
 fn status_only(case: &Case, status: &str) -> Map<String, Value> {
@@ -202,36 +226,34 @@ pub fn evaluate(case: &Case, prec: Precision) -> Result<Value, InputError> {
             .unwrap_or_else(|Overflow| overflow_result(case)));
     }
     if let Op::Grain { seed, params } = &case.op {
-        // Parameters are validated at parse time, so the generator cannot fail here.
-        if let Ok(g) = grain(*seed, params) {
-            let mut out = status_only(case, "ok");
-            match block(&g.polyhedron, prec) {
-                Ok(b) => out.insert("polyhedron".into(), b),
-                Err(Overflow) => return Ok(overflow_result(case)),
-            };
-            out.insert(
-                "generator".into(),
-                json!({"nuclei": g.nuclei, "quaternion": g.quaternion}),
-            );
-            return Ok(Value::Object(out));
-        }
+        // The grain, and how it was made.
+        return Ok(match grain(*seed, params) {
+            Ok(g) => {
+                let mut out = status_only(case, "ok");
+                match block(&g.polyhedron, prec) {
+                    Ok(b) => out.insert("polyhedron".into(), b),
+                    Err(Overflow) => return Ok(overflow_result(case)),
+                };
+                let generator = json!({"nuclei": g.nuclei, "quaternion": g.quaternion});
+                out.insert("generator".into(), generator);
+                Value::Object(out)
+            }
+            Err(e) => {
+                let mut out = status_only(case, "error");
+                out.insert("error".into(), Value::String(e.to_string()));
+                Value::Object(out)
+            }
+        });
     }
     let pieces = match compute(case) {
-        Err("error") => {
-            let mut out = status_only(case, "error");
-            if let Op::VoronoiCell { nuclei, index, .. } = &case.op {
-                if let Some(other) = coincident(&points(nuclei), *index) {
-                    let e = VoronoiError::Coincident {
-                        index: *index,
-                        other,
-                    };
-                    out.insert("error".into(), Value::String(e.to_string()));
-                }
+        Ok(pieces) => pieces,
+        Err(NotOk { status, message }) => {
+            let mut out = status_only(case, status);
+            if let Some(m) = message {
+                out.insert("error".into(), Value::String(m));
             }
             return Ok(Value::Object(out));
         }
-        Err(s) => return Ok(Value::Object(status_only(case, s))),
-        Ok(pieces) => pieces,
     };
     let mut out = status_only(case, "ok");
     for (key, piece) in pieces {
