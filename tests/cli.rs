@@ -142,3 +142,61 @@ fn golden_check_reports_a_stale_file() {
         Some(1)
     );
 }
+
+#[test]
+fn grain_and_voronoi_ops_through_the_cli() {
+    let dir = scratch("grain");
+    let input = dir.join("cases.json");
+    std::fs::write(
+        &input,
+        format!("{HEAD}{{\"id\": \"g\", \"op\": \"grain\", \"seed\": 3, \"params\": {{\"l_min\": \"3/2\", \"max_rejections\": 100}}}}, {{\"id\": \"v\", \"op\": \"voronoi_cell\", \"nuclei\": [[1,1,1],[1,1,1]], \"index\": 1, \"box\": [[0,0,0],[2,2,2]]}}]}}"),
+    )
+    .unwrap();
+    let o = run(&["eval", input.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["results"][0]["status"], "ok");
+    assert!(v["results"][0]["generator"]["nuclei"].as_u64().unwrap() > 1);
+    assert_eq!(
+        v["results"][0]["polyhedron"]["centroid"]["exact"],
+        serde_json::json!(["0/1", "0/1", "0/1"])
+    );
+    assert_eq!(v["results"][1]["status"], "error");
+    assert_eq!(
+        v["results"][1]["error"],
+        "nuclei 1 and 0 coincide: the cell is undefined"
+    );
+    for (text, expect) in [
+        (
+            format!("{HEAD}{{\"id\": \"g\", \"op\": \"grain\", \"seed\": -1}}]}}"),
+            "case g: field seed",
+        ),
+        (
+            format!(
+                "{HEAD}{{\"id\": \"g\", \"op\": \"grain\", \"seed\": 1, \"params\": {{\"l_min\": 0}}}}]}}"
+            ),
+            "case g: field params.l_min",
+        ),
+        (
+            format!(
+                "{HEAD}{{\"id\": \"v\", \"op\": \"voronoi_cell\", \"nuclei\": [[0,0,0]], \"index\": 1, \"box\": [[0,0,0],[1,1,1]]}}]}}"
+            ),
+            "case v: field index",
+        ),
+        (
+            format!(
+                "{HEAD}{{\"id\": \"v\", \"op\": \"voronoi_cell\", \"nuclei\": [[0,0,0]], \"index\": 0, \"box\": [[0,0,0],[1,0,1]]}}]}}"
+            ),
+            "case v: field box[1][1]",
+        ),
+    ] {
+        std::fs::write(&input, &text).unwrap();
+        let o = run(&["eval", input.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{text}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(expect),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}
