@@ -305,3 +305,93 @@ fn voronoi_cells_of_a_set_tile_the_box() {
         );
     }
 }
+
+/// The golden grains against what follows from the generator's definition (src/geometry/grain.rs)
+/// without running it: graded sieve sizes lie in the interval, exactly, and within 2^-31 relative
+/// of the drawn target; the residual centroid is within half an ulp of the translation applied;
+/// the sieve widths are ascending with the size in the middle; a grain of one nucleus is the whole
+/// 5 x 5 x 5 volume: a cube of 8 vertices and 6 faces whose volume is 125 times the product of the
+/// per-axis scales and the cube of the size factor.
+#[test]
+fn golden_grains_keep_the_generator_contract() {
+    use rug::Rational;
+    let q = |v: &Value| -> Rational {
+        polyoracle::exact::num::parse_rational_string(v.as_str().unwrap()).unwrap()
+    };
+    let num = |v: &Value| -> Rational {
+        match v {
+            Value::String(_) => q(v),
+            _ => polyoracle::exact::num::parse_json_number(&v.to_string()).unwrap(),
+        }
+    };
+    let cases = read_json(&golden_dir().join("cases/grain.json"));
+    let results = read_json(&golden_dir().join("exact/grain.json"));
+    let cases = cases["cases"].as_array().unwrap();
+    let results = results["results"].as_array().unwrap();
+    assert!(results.len() >= 50, "only {} grain cases", results.len());
+    let (mut graded, mut cubes) = (0, 0);
+    for (c, r) in cases.iter().zip(results) {
+        let id = c["id"].as_str().unwrap();
+        assert_eq!(r["id"], c["id"]);
+        assert_eq!(r["status"], "ok", "{id}");
+        let p = &r["polyhedron"];
+        let g = &r["generator"];
+        let params = c.get("params").cloned().unwrap_or(Value::Null);
+        let t = q(&g["size_factor"]["exact"]);
+        let size = q(&g["sieve"]["size"]["exact"]);
+        let w: Vec<Rational> = g["sieve"]["widths"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| q(&x["exact"]))
+            .collect();
+        assert!(w[0] <= w[1] && w[1] <= w[2] && w[1] == size, "{id}: widths");
+        if let Some(gr) = params.get("grading") {
+            let (lo, hi) = (num(&gr[0]), num(&gr[1]));
+            assert!(
+                lo <= size && size <= hi,
+                "{id}: sieve size outside the grading"
+            );
+            let d = q(&g["target_sieve_size"]["exact"]);
+            let rel = Rational::from(&size - &d).abs() / &d;
+            assert!(
+                rel <= Rational::from((1, 1u64 << 31)),
+                "{id}: far from the target"
+            );
+            graded += 1;
+        } else {
+            assert!(g["target_sieve_size"].is_null(), "{id}");
+            assert_eq!(t, 1, "{id}: size factor without grading");
+        }
+        for k in 0..3 {
+            let x = g["offset"][k].as_f64().unwrap().abs();
+            let half_ulp = Rational::from_f64(x.next_up() - x).unwrap() / 2u32;
+            let ck = q(&p["centroid"]["exact"][k]);
+            assert!(
+                ck.abs() <= half_ulp,
+                "{id}: centroid[{k}] not within half an ulp"
+            );
+        }
+        let single = params.get("max_nuclei").and_then(Value::as_u64) == Some(1)
+            || params.get("max_rejections").and_then(Value::as_u64) == Some(0);
+        if single {
+            let scale: Rational = match params.get("scale") {
+                Some(s) => (0..3).map(|k| num(&s[k])).product(),
+                None => Rational::from(1),
+            };
+            let want = Rational::from(125) * scale * Rational::from(&t * &t) * &t;
+            assert_eq!(
+                q(&p["volume"]["exact"]),
+                want,
+                "{id}: volume of the whole box"
+            );
+            assert_eq!(p["vertices"].as_array().unwrap().len(), 8, "{id}");
+            assert_eq!(p["faces"].as_array().unwrap().len(), 6, "{id}");
+            cubes += 1;
+        }
+    }
+    assert!(
+        graded >= 35 && cubes >= 3,
+        "graded {graded}, single-nucleus {cubes}"
+    );
+}

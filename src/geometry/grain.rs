@@ -1,25 +1,39 @@
 //! Random Voronoi grains (paper section 2), exact and reproducible from a seed.
 //!
 //! 1. Nuclei in the volume [0, 5]^3: the first at its centre (5/2, 5/2, 5/2); then candidates drawn
-//!    uniformly, each coordinate 5 k / 2^53 with k the top 53 bits of the next generator output
-//!    (exact dyadic rationals), accepted when their squared distance to every accepted nucleus
-//!    exceeds l_min^2 (exact). **Stopping rule:** stop after `max_rejections` consecutive
+//!    uniformly, each coordinate 5 k / 2^24 with k the top 24 bits of the next generator output
+//!    (exact dyadic rationals on a grid fine enough for any l_min used in practice, coarse enough
+//!    to keep the cell's numbers short), accepted when their squared distance to every accepted
+//!    nucleus exceeds l_min^2 (exact). **Stopping rule:** stop after `max_rejections` consecutive
 //!    rejections, or once `max_nuclei` are accepted.
 //! 2. The grain is the exact Voronoi cell of the central nucleus within the volume.
-//! 3. Scaled per axis by `scale` (exact rationals).
+//! 3. Scaled per axis by `scale` (exact rationals: size and aspect ratio).
 //! 4. Rotated by the rational rotation matrix of the quaternion q / |q|, where q has integer
 //!    components `top 17 bits - 2^16` drawn from a second generator seeded with
 //!    `seed XOR 0x5EED0F0A7A7105` (so the nuclei do not depend on the rotation), redrawn until
 //!    2^28 <= |q|^2 <= 2^32 (a uniform direction on the 3-sphere, up to the integer grid). The
 //!    matrix R(q) / |q|^2 is exactly orthogonal, so faces stay planar and volumes are kept.
-//! 5. Translated so that its exact centroid is the origin.
+//! 5. Graded (when `grading` = [lo, hi] is given): the sieve size s0 of the rotated grain
+//!    ([`super::sieve`]) is computed exactly; a target d = lo + (hi - lo) (2 k + 1) / 2^21 is drawn
+//!    with k the top 20 bits of the second generator's next output (sieve sizes uniform in the
+//!    interval, up to a grid of 2^20 steps); the grain is scaled uniformly by t = d / s0 rounded to
+//!    a dyadic rational with 32 significant bits (nearest, ties up), so that its sieve size is
+//!    exactly s0 t, within 2^-31 relative of d and always inside [lo, hi] (checked exactly; if it
+//!    ever were not, t = d / s0 exactly).
+//! 6. Translated by the correctly rounded f64 of its exact centroid: the centroid ends within half
+//!    an ulp of that centroid of the origin, and the exact residual centroid is reported by the
+//!    mass properties. (Moving the exact centroid to the origin would give every vertex the
+//!    centroid's denominator, thousands of digits; a dyadic translation adds at most ~60 bits.)
 //!
 //! The generator is [`Xoshiro256StarStar`], seeded by SplitMix64 from the seed; nothing goes
-//! through floating point, so the same seed gives the same exact grain on any machine.
+//! through floating point arithmetic (step 6 rounds an exact rational once, correctly), so the
+//! same seed gives the same exact grain on any machine.
 
 use super::polyhedron::ConvexPolyhedron;
+use super::sieve::{SieveSize, sieve_size};
 use super::voronoi::voronoi_cell;
 use crate::exact::Point;
+use crate::exact::num::{f64_to_rational, rational_to_f64};
 use crate::exact::rng::Xoshiro256StarStar;
 use rug::{Integer, Rational};
 
@@ -34,6 +48,9 @@ pub struct GrainParams {
     pub max_rejections: u32,
     /// Stop once this many nuclei are accepted [10000].
     pub max_nuclei: u32,
+    /// Sieve-size interval [lo, hi] of step 5, in the units of the scaled grain [none: no
+    /// grading, the grain keeps the size given by `scale`].
+    pub grading: Option<[Rational; 2]>,
 }
 
 impl Default for GrainParams {
@@ -43,6 +60,7 @@ impl Default for GrainParams {
             scale: [Rational::from(1), Rational::from(1), Rational::from(1)],
             max_rejections: 1000,
             max_nuclei: 10000,
+            grading: None,
         }
     }
 }
@@ -50,8 +68,16 @@ impl Default for GrainParams {
 /// A generated grain and how it was made.
 #[derive(Clone, Debug)]
 pub struct Grain {
-    /// The grain, centroid at the origin.
+    /// The grain, centroid at the origin up to the rounding of step 6.
     pub polyhedron: ConvexPolyhedron,
+    /// Its sieve size (exact), the frame attaining it and the widths there.
+    pub sieve: SieveSize,
+    /// The target sieve size d of step 5, when graded.
+    pub target: Option<Rational>,
+    /// The uniform scale factor t of step 5 (1 when not graded).
+    pub size_factor: Rational,
+    /// The translation of step 6 (the grain's centroid before it, rounded to f64).
+    pub offset: [f64; 3],
     /// Number of nuclei accepted.
     pub nuclei: usize,
     /// The rotation quaternion (a, b, c, d) before normalisation.
@@ -61,7 +87,7 @@ pub struct Grain {
 /// Why no grain was produced.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum GrainError {
-    /// l_min <= 0 or a scale factor <= 0.
+    /// l_min <= 0, a scale factor <= 0, or a grading interval that is not 0 < lo <= hi.
     BadParams(String),
 }
 
@@ -75,18 +101,21 @@ impl std::fmt::Display for GrainError {
 
 impl std::error::Error for GrainError {}
 
+/// Bits of the nuclei grid of step 1.
+const GRID_BITS: u32 = 24;
+
 /// The nuclei of step 1.
 pub fn nuclei(seed: u64, p: &GrainParams) -> Vec<[Rational; 3]> {
-    // Coordinates are 5 k / 2^53: work with the integers k (the centre is k = 2^52), and compare
-    // squared distances exactly in integers: 25 |dk|^2 / 2^106 > l_min^2.
+    // Coordinates are 5 k / 2^24: work with the integers k (the centre is k = 2^23), and compare
+    // squared distances exactly in integers: 25 |dk|^2 / 2^48 > l_min^2.
     let mut rng = Xoshiro256StarStar::seed_from_u64(seed);
     let l2 = Rational::from(&p.l_min * &p.l_min);
-    let bound_num = Integer::from(l2.numer() << 106u32);
+    let bound_num = Integer::from(l2.numer() << (2 * GRID_BITS));
     let bound_den = Integer::from(l2.denom() * 25u32);
-    let mut accepted: Vec<[i64; 3]> = vec![[1 << 52; 3]];
+    let mut accepted: Vec<[i64; 3]> = vec![[1 << (GRID_BITS - 1); 3]];
     let mut rejections = 0;
     while rejections < p.max_rejections && accepted.len() < p.max_nuclei as usize {
-        let c: [i64; 3] = std::array::from_fn(|_| rng.next_bits(53) as i64);
+        let c: [i64; 3] = std::array::from_fn(|_| rng.next_bits(GRID_BITS) as i64);
         let far = accepted.iter().all(|a| {
             let d2 = (0..3).fold(Integer::new(), |acc, k| {
                 acc + Integer::from(c[k] - a[k]).square()
@@ -100,7 +129,7 @@ pub fn nuclei(seed: u64, p: &GrainParams) -> Vec<[Rational; 3]> {
             rejections += 1;
         }
     }
-    let scale = Integer::from(1u64 << 53);
+    let scale = Integer::from(1u64 << GRID_BITS);
     accepted
         .iter()
         .map(|k| k.map(|x| Rational::from((Integer::from(x) * 5u32, scale.clone()))))
@@ -146,7 +175,7 @@ pub fn rotation_matrix(q: [i64; 4]) -> [[Rational; 3]; 3] {
     r.map(|row| row.map(|x| Rational::from((x, n.clone()))))
 }
 
-/// Generates the grain of `seed` (steps 1-5 of the module documentation).
+/// Generates the grain of `seed` (steps 1-6 of the module documentation).
 pub fn grain(seed: u64, p: &GrainParams) -> Result<Grain, GrainError> {
     if p.l_min <= 0 {
         return Err(GrainError::BadParams("l_min must be positive".into()));
@@ -155,6 +184,13 @@ pub fn grain(seed: u64, p: &GrainParams) -> Result<Grain, GrainError> {
         return Err(GrainError::BadParams(format!(
             "scale[{k}] must be positive"
         )));
+    }
+    if let Some([lo, hi]) = &p.grading {
+        if !(*lo > 0 && lo <= hi) {
+            return Err(GrainError::BadParams(
+                "grading must be [lo, hi] with 0 < lo <= hi".into(),
+            ));
+        }
     }
     let nuclei = nuclei(seed, p);
     let points: Vec<Point> = nuclei.iter().map(Point::from_rationals).collect();
@@ -177,28 +213,82 @@ pub fn grain(seed: u64, p: &GrainParams) -> Result<Grain, GrainError> {
             })
         })
         .collect();
-    let rotated = ConvexPolyhedron::from_points(
-        &transformed
-            .iter()
-            .map(Point::from_rationals)
-            .collect::<Vec<_>>(),
-    )
-    .expect("a rotated, scaled cell has volume");
-    let (_, centroid) = rotated.volume_centroid();
-    let centred: Vec<Point> = transformed
+    let rotated = hull_of(&transformed);
+    let s0 = sieve_size(&rotated);
+    let (target, t) = match &p.grading {
+        None => (None, Rational::from(1)),
+        Some([lo, hi]) => {
+            let k = rng.next_bits(20);
+            let d = Rational::from(hi - lo) * Rational::from((2 * k + 1, 1u64 << 21)) + lo;
+            let exact = Rational::from(&d / &s0.size);
+            let t = round_dyadic(&exact, 32);
+            let s = Rational::from(&s0.size * &t);
+            let t = if lo <= &s && &s <= hi { t } else { exact };
+            (Some(d), t)
+        }
+    };
+    let scaled: Vec<[Rational; 3]> = transformed
         .iter()
-        .map(|c| {
-            Point::from_rationals(&std::array::from_fn(|k| {
-                Rational::from(&c[k] - &centroid[k])
-            }))
-        })
+        .map(|c| c.clone().map(|x| x * &t))
         .collect();
-    let polyhedron = ConvexPolyhedron::from_points(&centred).expect("a translated cell has volume");
+    let (_, centroid) = hull_of(&scaled).volume_centroid();
+    let offset = centroid.clone().map(|c| rational_to_f64(&c));
+    let shift = offset.map(|o| f64_to_rational(o).expect("a centroid coordinate rounds finitely"));
+    let centred: Vec<[Rational; 3]> = scaled
+        .iter()
+        .map(|c| std::array::from_fn(|k| Rational::from(&c[k] - &shift[k])))
+        .collect();
+    let polyhedron = hull_of(&centred);
+    let sieve = SieveSize {
+        size: s0.size * &t,
+        frame: s0.frame,
+        widths: s0.widths.map(|w| w * &t),
+    };
     Ok(Grain {
         polyhedron,
+        sieve,
+        target,
+        size_factor: t,
+        offset,
         nuclei: nuclei.len(),
         quaternion: q,
     })
+}
+
+/// The hull of points that are the images of a cell's vertices under an invertible affine map.
+fn hull_of(points: &[[Rational; 3]]) -> ConvexPolyhedron {
+    ConvexPolyhedron::from_points(&points.iter().map(Point::from_rationals).collect::<Vec<_>>())
+        .expect("an invertible affine image of a cell has volume")
+}
+
+/// `x > 0` rounded to the nearest dyadic rational with `bits` significant bits (ties up).
+fn round_dyadic(x: &Rational, bits: u32) -> Rational {
+    // e with 2^(bits-1) <= x 2^e < 2^bits.
+    let mut e: i64 = i64::from(bits)
+        - 1
+        - (x.numer().significant_bits() as i64 - x.denom().significant_bits() as i64);
+    let scaled = |e: i64| -> Rational {
+        if e >= 0 {
+            Rational::from(x << e as u32)
+        } else {
+            Rational::from(x >> (-e) as u32)
+        }
+    };
+    let lo = Integer::from(1) << (bits - 1);
+    let hi = Integer::from(1) << bits;
+    while scaled(e) < lo {
+        e += 1;
+    }
+    while scaled(e) >= hi {
+        e -= 1;
+    }
+    let m = (scaled(e) + Rational::from((1, 2))).floor().numer().clone();
+    let r = Rational::from(m);
+    if e >= 0 {
+        r >> e as u32
+    } else {
+        r << (-e) as u32
+    }
 }
 
 #[cfg(test)]
@@ -229,7 +319,12 @@ mod tests {
         g.polyhedron.validate().unwrap();
         let (v, c) = g.polyhedron.volume_centroid();
         assert!(v > 0);
-        assert_eq!(c, [Rational::new(), Rational::new(), Rational::new()]);
+        // Step 6: the residual centroid is within half an ulp of the translation applied.
+        for k in 0..3 {
+            let x = g.offset[k].abs();
+            let half_ulp = Rational::from_f64(x.next_up() - x).unwrap() / 2u32;
+            assert!(Rational::from(c[k].abs_ref()) <= half_ulp, "{k}: {}", c[k]);
+        }
         assert_eq!(grain(7, &p).unwrap().polyhedron, g.polyhedron);
         assert_ne!(grain(8, &p).unwrap().polyhedron, g.polyhedron);
         assert!(g.nuclei > 10);

@@ -8,6 +8,7 @@ pub mod halfspace;
 pub mod hull;
 pub mod mass;
 pub mod polyhedron;
+pub mod sieve;
 pub mod voronoi;
 
 pub use contact::{Contact, ContactError, ContactOutcome, contact};

@@ -227,6 +227,23 @@ impl Ctx<'_> {
             let x = self.u64_at(params.get("max_nuclei"), "params.max_nuclei")?;
             p.max_nuclei = small(x, "params.max_nuclei")?;
         }
+        if let Some(v) = params.get("grading") {
+            let g = self.tuple::<2>(v, "params.grading")?;
+            if !(g[0] > 0 && g[0] <= g[1]) {
+                return Err(self.err("params.grading", "must be [lo, hi] with 0 < lo <= hi"));
+            }
+            p.grading = Some(g);
+        }
+        const KNOWN: [&str; 5] = ["l_min", "scale", "max_rejections", "max_nuclei", "grading"];
+        if let Some(k) = params
+            .as_object()
+            .and_then(|o| o.keys().find(|k| !KNOWN.contains(&k.as_str())))
+        {
+            return Err(self.err(
+                &format!("params.{k}"),
+                "unknown key (known: l_min, scale, max_rejections, max_nuclei, grading)",
+            ));
+        }
         if p.l_min <= 0 {
             return Err(self.err("params.l_min", "must be positive"));
         }

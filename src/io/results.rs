@@ -6,7 +6,7 @@ use crate::exact::{Plane, Point, Precision, rational_to_f64};
 use crate::geometry::contact::{
     Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind,
 };
-use crate::geometry::grain::grain;
+use crate::geometry::grain::{Grain, grain};
 use crate::geometry::voronoi::{VoronoiError, voronoi_cell};
 use crate::geometry::{ContactError, Intersection, contact};
 use crate::geometry::{ConvexPolyhedron, HalfspaceError, HullError};
@@ -185,6 +185,23 @@ pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron
     }
 }
 
+/// The `generator` object of a grain result: how the grain was made (golden/README.md).
+pub fn grain_generator_json(g: &Grain) -> Value {
+    let exact = |q: &Rational| json!({"exact": rational_string(q), "f64": rational_to_f64(q)});
+    json!({
+        "nuclei": g.nuclei,
+        "quaternion": g.quaternion,
+        "target_sieve_size": g.target.as_ref().map(exact),
+        "size_factor": exact(&g.size_factor),
+        "offset": g.offset,
+        "sieve": {
+            "size": exact(&g.sieve.size),
+            "frame": g.sieve.frame,
+            "widths": g.sieve.widths.iter().map(exact).collect::<Vec<_>>(),
+        },
+    })
+}
+
 fn hull(pts: &[[Rational; 3]]) -> Result<ConvexPolyhedron, NotOk> {
     ConvexPolyhedron::from_points(&points(pts)).map_err(|HullError::Degenerate| "degenerate".into())
 }
@@ -234,7 +251,7 @@ pub fn evaluate(case: &Case, prec: Precision) -> Result<Value, InputError> {
                     Ok(b) => out.insert("polyhedron".into(), b),
                     Err(Overflow) => return Ok(overflow_result(case)),
                 };
-                let generator = json!({"nuclei": g.nuclei, "quaternion": g.quaternion});
+                let generator = grain_generator_json(&g);
                 out.insert("generator".into(), generator);
                 Value::Object(out)
             }
