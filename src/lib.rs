@@ -4,7 +4,8 @@
 //! Layers, imports flowing downward only (see `ARCHITECTURE.md`):
 //! - [`exact`]: rationals, exact points and planes, sign predicates, rounding to f64, MPFR precision;
 //! - [`geometry`]: convex polyhedra: hull, half-space intersection, clipping, mass properties;
-//! - [`io`]: case and result files (`golden/README.md`), evaluation of cases.
+//! - [`io`]: case and result files (`golden/README.md`), evaluation of cases, grain libraries;
+//! - [`report`]: statistics and plots for people (nothing golden).
 //!
 //! Exact: every geometric decision and every constructed point, plane, volume, centroid and inertia.
 //! Rounded: f64 outputs (to nearest, ties to even, from the exact value) and MPFR quantities at a
@@ -16,6 +17,7 @@
 pub mod exact;
 pub mod geometry;
 pub mod io;
+pub mod report;
 
 pub use geometry::{
     Contact, ContactOutcome, ConvexPolyhedron, Face, HalfspaceError, HullError, Intersection,

@@ -1,11 +1,18 @@
-//! The `polyoracle` command line: `eval`, `golden`, `demo`.
+//! The `polyoracle` command line: `eval`, `golden`, `grains`, `grain-stats`, `demo`, timing helpers.
 
 use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use polyoracle::exact::num::parse_decimal_exact;
 use polyoracle::exact::{Point, Precision};
+use polyoracle::geometry::grain::{GrainParams, nuclei};
+use polyoracle::io::library::{LibraryError, LibrarySpec, grain_seed, write_library};
 use polyoracle::io::{
     Case, Op, evaluate, evaluate_all, parse_cases, results_text, write_atomically,
 };
+use polyoracle::report::grain_stats::{GrainSet, GrainStat, markdown, read_grains, stats_json};
+use polyoracle::report::plot::grain_histograms;
 use polyoracle::{ContactOutcome, ConvexPolyhedron, Intersection, contact};
+use rug::Rational;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -74,6 +81,65 @@ enum Command {
         /// Repetitions per case.
         #[arg(long, default_value_t = 10)]
         repeats: u32,
+    },
+    /// Generate a grain library: COUNT random Voronoi grains graded by sieve size, exact and
+    /// reproducible from the seed (format polyoracle-grains/1, golden/README.md; lengths in m).
+    ///
+    /// Grain i is the `grain` op with the seed SplitMix64(SEED) output i and the parameters in
+    /// the file's header. Exit status 2 on bad arguments; the file is written atomically.
+    Grains {
+        /// Number of grains.
+        #[arg(long)]
+        count: u64,
+        /// Library seed, an integer in [0, 2^64).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Sieve-size interval in mm, LO:HI (default: ballast A of the paper), or `none` to keep
+        /// the cells' own size (the 5 x 5 x 5 volume in m).
+        #[arg(long, default_value = "37.5:50", value_name = "LO:HI")]
+        grading: String,
+        /// Per-axis scale X:Y:Z of the cell before its random rotation (shape; exact decimals).
+        #[arg(long, default_value = "1:1:1", value_name = "X:Y:Z")]
+        aspect: String,
+        /// Minimal distance between Voronoi nuclei in the 5 x 5 x 5 volume (exact decimal).
+        #[arg(long, default_value = "1")]
+        l_min: String,
+        /// Stop drawing nuclei after this many consecutive rejections.
+        #[arg(long, default_value_t = 1000)]
+        max_rejections: u32,
+        /// Output file.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Also print statistics and write them with histograms (PNG) to the stats directory.
+        #[arg(long)]
+        stats: bool,
+        /// Directory for --stats (default: the output path with `.stats` for `.json`).
+        #[arg(long, value_name = "DIR")]
+        stats_dir: Option<PathBuf>,
+        /// MPFR precision in bits for the principal axes.
+        #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(53..=65536))]
+        precision: u32,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Also write the Voronoi step alone as a case file: one `voronoi_cell` case per grain
+        /// (its nuclei, index 0, the 5 x 5 x 5 box), for timing against the CGAL oracle
+        /// (scripts/bench_grains).
+        #[arg(long, value_name = "FILE")]
+        voronoi_cases: Option<PathBuf>,
+    },
+    /// Statistics of grain sets (libraries or vertex files), side by side: prints a table and
+    /// writes stats.md, stats.json and histograms.png to the output directory.
+    GrainStats {
+        /// Grain libraries (polyoracle-grains/1) or vertex files (polyoracle-grain-vertices/1).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Comma-separated labels, one per file (default: the file names).
+        #[arg(long)]
+        labels: Option<String>,
+        /// Output directory.
+        #[arg(short, long)]
+        output_dir: PathBuf,
     },
     /// Evaluate the embedded example cases and print a summary (the README's first command).
     Demo {
@@ -218,6 +284,108 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             }
             Ok(ExitCode::SUCCESS)
         }
+        Command::Grains {
+            count,
+            seed,
+            grading,
+            aspect,
+            l_min,
+            max_rejections,
+            output,
+            stats,
+            stats_dir,
+            precision,
+            quiet,
+            voronoi_cases,
+        } => {
+            let params =
+                grain_params(&grading, &aspect, &l_min, max_rejections).map_err(|e| (2, e))?;
+            let spec = LibrarySpec {
+                count,
+                seed,
+                params,
+            };
+            let bar = if quiet {
+                ProgressBar::hidden()
+            } else {
+                ProgressBar::new(count)
+            };
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{elapsed_precise} [{bar:40}] {pos}/{len} grains ({per_sec}, ETA {eta})",
+                )
+                .map_err(|e| (1, e.to_string()))?
+                .progress_chars("=> "),
+            );
+            let started = Instant::now();
+            let mut collected = Vec::new();
+            write_library(&output, &spec, Precision(precision), |_, g| {
+                if stats {
+                    collected.push(GrainStat::of(&g.polyhedron));
+                }
+                bar.inc(1);
+            })
+            .map_err(|e| {
+                let code = if matches!(e, LibraryError::Params(_)) {
+                    2
+                } else {
+                    1
+                };
+                (code, e.to_string())
+            })?;
+            bar.finish_and_clear();
+            let secs = started.elapsed().as_secs_f64();
+            if let Some(path) = voronoi_cases {
+                let text = voronoi_case_file(&spec);
+                write_atomically(&path, &text)
+                    .map_err(|e| (1, format!("{}: {e}", path.display())))?;
+            }
+            say!(
+                "{count} grains written to {} in {secs:.1} s ({:.1} grains/s)",
+                output.display(),
+                count as f64 / secs.max(1e-9)
+            );
+            if stats {
+                let dir = stats_dir.unwrap_or_else(|| output.with_extension("stats"));
+                let set = GrainSet {
+                    label: format!("polyoracle (seed {seed})"),
+                    stats: collected,
+                };
+                write_stats(&dir, &[set])?;
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::GrainStats {
+            files,
+            labels,
+            output_dir,
+        } => {
+            let labels: Vec<String> = match labels {
+                Some(l) => l.split(',').map(str::to_string).collect(),
+                None => files
+                    .iter()
+                    .map(|f| f.file_name().unwrap_or_default().to_string_lossy().into())
+                    .collect(),
+            };
+            if labels.len() != files.len() {
+                return Err((
+                    2,
+                    format!(
+                        "--labels: {} labels for {} files",
+                        labels.len(),
+                        files.len()
+                    ),
+                ));
+            }
+            let mut sets = Vec::new();
+            for (f, label) in files.iter().zip(labels) {
+                let grains = read_grains(f).map_err(|e| (2, e))?;
+                let stats = grains.iter().map(GrainStat::of).collect();
+                sets.push(GrainSet { label, stats });
+            }
+            write_stats(&output_dir, &sets)?;
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Demo { output } => {
             let cases =
                 parse_cases(DEMO_CASES).map_err(|e| (1, format!("embedded demo cases: {e}")))?;
@@ -269,6 +437,85 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// Grain parameters from the `grains` arguments (lengths: grading in mm, written in m).
+fn grain_params(
+    grading: &str,
+    aspect: &str,
+    l_min: &str,
+    max_rejections: u32,
+) -> Result<GrainParams, String> {
+    let num = |s: &str, what: &str| parse_decimal_exact(s).map_err(|e| format!("{what}: {e}"));
+    let mut p = GrainParams {
+        l_min: num(l_min, "--l-min")?,
+        max_rejections,
+        ..GrainParams::default()
+    };
+    if p.l_min <= 0 {
+        return Err("--l-min: must be positive".into());
+    }
+    let a: Vec<&str> = aspect.split(':').collect();
+    if a.len() != 3 {
+        return Err(format!("--aspect: expected X:Y:Z, got {aspect:?}"));
+    }
+    for (scale, text) in p.scale.iter_mut().zip(&a) {
+        *scale = num(text, "--aspect")?;
+        if *scale <= 0 {
+            return Err(format!("--aspect: factor {text} must be positive"));
+        }
+    }
+    if grading != "none" {
+        let (lo, hi) = grading
+            .split_once(':')
+            .ok_or_else(|| format!("--grading: expected LO:HI in mm or none, got {grading:?}"))?;
+        let mm = Rational::from((1, 1000));
+        let (lo, hi) = (num(lo, "--grading")? * &mm, num(hi, "--grading")? * &mm);
+        if !(lo > 0 && lo <= hi) {
+            return Err("--grading: must be LO:HI with 0 < LO <= HI".into());
+        }
+        p.grading = Some([lo, hi]);
+    }
+    Ok(p)
+}
+
+/// The `voronoi_cell` cases of a library's grains (exact nuclei as "p/q" strings).
+fn voronoi_case_file(spec: &LibrarySpec) -> String {
+    use polyoracle::exact::num::rational_string;
+    let mut lines = Vec::new();
+    for i in 0..spec.count {
+        let s = grain_seed(spec.seed, i);
+        let nuclei: Vec<Vec<String>> = nuclei(s, &spec.params)
+            .iter()
+            .map(|c| c.iter().map(rational_string).collect())
+            .collect();
+        let case = serde_json::json!({"id": format!("grain-{i}-voronoi"), "op": "voronoi_cell",
+            "nuclei": nuclei, "index": 0, "box": [[0, 0, 0], [5, 5, 5]]});
+        lines.push(case.to_string());
+    }
+    format!(
+        "{{\"format\": \"polyoracle-cases/1\", \"cases\": [\n{}\n]}}\n",
+        lines.join(",\n")
+    )
+}
+
+/// Prints the statistics table and writes stats.md, stats.json and histograms.png into `dir`.
+fn write_stats(dir: &Path, sets: &[GrainSet]) -> Result<(), (u8, String)> {
+    let io = |e: std::io::Error| (1, format!("{}: {e}", dir.display()));
+    std::fs::create_dir_all(dir).map_err(io)?;
+    let table = markdown(sets);
+    say!("{table}");
+    let md = format!(
+        "# Grain statistics\n\nDefinitions: src/report/grain_stats.rs (lengths in mm, volumes in \
+         cm^3).\n\n{table}\n![histograms](histograms.png)\n"
+    );
+    write_atomically(&dir.join("stats.md"), &md).map_err(io)?;
+    let json = serde_json::to_string_pretty(&stats_json(sets)).map_err(|e| (1, e.to_string()))?;
+    write_atomically(&dir.join("stats.json"), &(json + "\n")).map_err(io)?;
+    let png = dir.join("histograms.png");
+    grain_histograms(&png, "Grain statistics", sets).map_err(|e| (1, e))?;
+    say!("statistics written to {}", dir.display());
+    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -48,6 +48,37 @@ pub fn parse_json_number(text: &str) -> Result<Rational, NumberError> {
     Ok(Rational::from_f64(x).expect("finite f64 converts exactly"))
 }
 
+/// Parses a decimal number exactly (`37.5`, `-2`, `1e-3`, `2.5E2`) or a rational `p/q`: the
+/// value as written, not its nearest f64 (for command-line lengths and factors).
+pub fn parse_decimal_exact(s: &str) -> Result<Rational, NumberError> {
+    if s.contains('/') {
+        return parse_rational_string(s);
+    }
+    let bad = || NumberError::BadRationalString(s.to_string());
+    let (mantissa, exp) = match s.find(['e', 'E']) {
+        Some(i) => (&s[..i], s[i + 1..].parse::<i32>().map_err(|_| bad())?),
+        None => (s, 0),
+    };
+    let (neg, m) = match mantissa.strip_prefix('-') {
+        Some(m) => (true, m),
+        None => (false, mantissa),
+    };
+    let (int, frac) = m.split_once('.').unwrap_or((m, ""));
+    let digits = |t: &str| t.bytes().all(|b| b.is_ascii_digit());
+    if int.is_empty() && frac.is_empty() || !digits(int) || !digits(frac) || exp.abs() > 4000 {
+        return Err(bad());
+    }
+    let n: Integer = format!("{int}{frac}").parse().map_err(|_| bad())?;
+    let e = exp - frac.len() as i32;
+    let pow10 = |k: u32| Integer::from(Integer::u_pow_u(10, k));
+    let q = if e >= 0 {
+        Rational::from(n * pow10(e as u32))
+    } else {
+        Rational::from((n, pow10((-e) as u32)))
+    };
+    Ok(if neg { -q } else { q })
+}
+
 /// Parses `"p"` or `"p/q"`: optional `-`, decimal digits, `q > 0`. No spaces, no `+`, no decimals.
 pub fn parse_rational_string(s: &str) -> Result<Rational, NumberError> {
     let bad = || NumberError::BadRationalString(s.to_string());
@@ -109,6 +140,21 @@ pub fn f64_to_rational(x: f64) -> Option<Rational> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn decimals_are_parsed_exactly() {
+        let q = |s: &str| parse_decimal_exact(s).unwrap();
+        assert_eq!(q("37.5"), Rational::from((75, 2)));
+        assert_eq!(q("0.1"), Rational::from((1, 10)));
+        assert_eq!(q("-2"), Rational::from(-2));
+        assert_eq!(q("1e-3"), Rational::from((1, 1000)));
+        assert_eq!(q("2.5E2"), Rational::from(250));
+        assert_eq!(q(".5"), Rational::from((1, 2)));
+        assert_eq!(q("3/80"), Rational::from((3, 80)));
+        for bad in ["", ".", "1.2.3", "1e", "abc", "1,5", "--1", "1e99999"] {
+            assert!(parse_decimal_exact(bad).is_err(), "{bad}");
+        }
+    }
 
     /// Independent check of round-to-nearest-even: the result is an f64 `f` with no f64 strictly
     /// closer to `q`, and on a tie its significand is even.

@@ -19,6 +19,13 @@ fn splitmix64(state: &mut u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Output number `i` (from 0) of SplitMix64 started at `seed`, computed directly: SplitMix64's
+/// state after i + 1 steps is `seed + (i + 1) * 0x9E3779B97F4A7C15` (wrapping).
+pub fn splitmix64_output(seed: u64, i: u64) -> u64 {
+    let mut state = seed.wrapping_add(i.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    splitmix64(&mut state)
+}
+
 impl Xoshiro256StarStar {
     /// The generator whose state is the first four SplitMix64 outputs from `seed`.
     pub fn seed_from_u64(seed: u64) -> Self {
@@ -55,6 +62,14 @@ impl Xoshiro256StarStar {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn splitmix64_output_is_the_sequence() {
+        let mut state = 0xDEAD_BEEF_u64;
+        for i in 0..5 {
+            assert_eq!(splitmix64_output(0xDEAD_BEEF, i), splitmix64(&mut state));
+        }
+    }
 
     /// Reference vectors from an independent Python implementation of the published algorithms.
     #[test]

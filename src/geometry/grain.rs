@@ -113,16 +113,23 @@ pub fn nuclei(seed: u64, p: &GrainParams) -> Vec<[Rational; 3]> {
     let bound_num = Integer::from(l2.numer() << (2 * GRID_BITS));
     let bound_den = Integer::from(l2.denom() * 25u32);
     let mut accepted: Vec<[i64; 3]> = vec![[1 << (GRID_BITS - 1); 3]];
+    // The same comparison in i128 when l_min's numbers are small enough (|dk|^2 < 2^50), which
+    // is every practical case: a faster path to the same answer.
+    let small = i128::try_from(&bound_num)
+        .ok()
+        .zip(i128::try_from(&bound_den).ok())
+        .filter(|&(_, d)| d < 1i128 << 70);
+    let far_from = |c: &[i64; 3], a: &[i64; 3]| -> bool {
+        let d2: i128 = (0..3).map(|k| i128::from(c[k] - a[k]).pow(2)).sum();
+        match small {
+            Some((num, den)) => d2 * den > num,
+            None => Integer::from(d2) * &bound_den > bound_num,
+        }
+    };
     let mut rejections = 0;
     while rejections < p.max_rejections && accepted.len() < p.max_nuclei as usize {
         let c: [i64; 3] = std::array::from_fn(|_| rng.next_bits(GRID_BITS) as i64);
-        let far = accepted.iter().all(|a| {
-            let d2 = (0..3).fold(Integer::new(), |acc, k| {
-                acc + Integer::from(c[k] - a[k]).square()
-            });
-            d2 * &bound_den > bound_num
-        });
-        if far {
+        if accepted.iter().all(|a| far_from(&c, a)) {
             accepted.push(c);
             rejections = 0;
         } else {
@@ -320,10 +327,10 @@ mod tests {
         let (v, c) = g.polyhedron.volume_centroid();
         assert!(v > 0);
         // Step 6: the residual centroid is within half an ulp of the translation applied.
-        for k in 0..3 {
-            let x = g.offset[k].abs();
+        for (ck, o) in c.iter().zip(g.offset) {
+            let x = o.abs();
             let half_ulp = Rational::from_f64(x.next_up() - x).unwrap() / 2u32;
-            assert!(Rational::from(c[k].abs_ref()) <= half_ulp, "{k}: {}", c[k]);
+            assert!(Rational::from(ck.abs_ref()) <= half_ulp, "{ck}");
         }
         assert_eq!(grain(7, &p).unwrap().polyhedron, g.polyhedron);
         assert_ne!(grain(8, &p).unwrap().polyhedron, g.polyhedron);

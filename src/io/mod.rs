@@ -1,6 +1,7 @@
 //! Files: reading case files, evaluating cases, writing result files atomically.
 
 pub mod cases;
+pub mod library;
 pub mod results;
 
 pub use cases::{CASES_FORMAT, Case, InputError, Op, parse_cases};

@@ -21,7 +21,7 @@ pub const RESULTS_FORMAT: &str = "polyoracle-results/1";
 
 /// A value could not be written as an f64 (its rounding overflows).
 #[derive(Debug)]
-struct Overflow;
+pub struct Overflow;
 
 fn f64_value(q: &Rational) -> Result<Value, Overflow> {
     f64_json(rational_to_f64(q))
@@ -74,7 +74,7 @@ fn faces_json(p: &ConvexPolyhedron, origins: Option<&[FaceOrigin]>) -> Vec<Value
 }
 
 /// The polyhedron block of `p`: vertices, faces, volume, centroid, inertia, principal.
-fn block(p: &ConvexPolyhedron, prec: Precision) -> Result<Value, Overflow> {
+pub fn block(p: &ConvexPolyhedron, prec: Precision) -> Result<Value, Overflow> {
     let vertices: Result<Vec<Value>, Overflow> = p.vertices().iter().map(vertex).collect();
     let faces = faces_json(p, None);
     let m = p.mass_properties();

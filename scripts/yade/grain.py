@@ -1,0 +1,236 @@
+# What YADE's Polyhedra makes of the golden grains: volume, centroid, principal inertia.
+#
+#     scripts/yade/run                                  # the normal way: pinned, reproducible
+#     PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py OMP_NUM_THREADS=1 \
+#         /usr/bin/python3.11 scripts/yade/grain.py golden/exact/grain.json OUT.json
+#
+# For every result of op `grain` in the results file (format polyoracle-results/1, written by
+# `polyoracle golden`) it builds one YADE body from the f64 values of the grain's vertices,
+# exactly as a YADE user would:
+#
+#     polyhedra_utils.polyhedra(mat, v=<f64 vertices>, fixed=True, seed=1, color=GREY)
+#
+# with a PolyhedraMat of density 1, and records what YADE holds for it. Writes OUT.json (format
+# polyoracle-yade-grain/1, golden/yade/README.md) atomically. What polyhedra() does, read from
+# YADE 2023.02a (py/yade/polyhedra_utils.py, pkg/dem/Polyhedra.cpp, Polyhedra_support.cpp):
+#   - Polyhedra(v=...) hulls the points (CGAL convex_hull_3, Epick: exact predicates, double
+#     constructions), merges adjacent faces whose normalised plane 4-vectors differ by less than
+#     1e-9 (squared norm; `Simplify`), computes volume and centroid by a fan of tetrahedra from
+#     the first vertex in world coordinates, moves the vertices to the centroid, sums the
+#     inertia tensor over tetrahedra (origin, face triangle), and, unless its off-diagonal
+#     entries sum to less than 1e-13 in absolute value, rotates the vertices into the principal
+#     frame (Eigen's SelfAdjointEigenSolver: moments ascending, eigenvectors in the columns of
+#     the orientation's rotation matrix);
+#   - the body gets state.mass = density * GetVolume(), state.inertia = density * GetInertia()
+#     (the principal moments, in the order of the local axes), state.ori = GetOri() (local
+#     principal frame -> world), state.pos = GetCentroid() (the world centroid: only random
+#     shapes are re-centred at the origin).
+# With density 1 the mass is the volume and the inertia the unit-density inertia, as ours.
+# So `volume` below is shape.GetVolume() (state.mass is checked equal to it), `centroid` is
+# state.pos, `inertia` is state.inertia in YADE's axis order and `moments` the same sorted
+# ascending, `axes[k]` the world direction of the local axis of moments[k] (a column of
+# state.ori's rotation matrix), `orientation` = state.ori as [w, x, y, z].
+#
+# Each grain runs in its own forked child (isolate.py): a YADE crash costs only that grain, and
+# every grain starts from the same heap state, so runs are reproducible (scripts/yade/run pins
+# the rest). The body is not stepped: nothing here depends on an engine.
+#
+# Input numbers: a JSON number is the nearest f64 of its text (Python's json module rounds
+# correctly); the `f64` values of the results file are exactly the correctly rounded vertices.
+# Standard library only, besides YADE.
+
+import json
+import math
+import os
+import shutil
+import sys
+import traceback
+
+# `from yade import *` rebinds __name__ (to "yade"): remember first whether this file was
+# imported as a module (tests, experiments) rather than run.
+_IMPORTED = __name__ == "grain"
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import isolate  # noqa: E402  (same directory)
+
+import yade.config  # noqa: E402
+import yade.log  # noqa: E402
+from yade import *  # noqa: F401,F403,E402 -- O, PolyhedraMat (the launcher defines them too)
+from yade import libVersions, polyhedra_utils  # noqa: E402
+
+# What the launcher's -f2 does: log errors only.
+yade.log.setLevel("Default", 2)
+
+FORMAT = "polyoracle-yade-grain/1"
+RESULTS_FORMAT = "polyoracle-results/1"
+# Unit density: mass = volume, inertia = the unit-density inertia of golden/exact (YADE's
+# PolyhedraMat default is 1000 kg/m^3).
+DENSITY = 1.0
+# polyhedra_utils.polyhedra seeds Python's random module (for a random colour) from os.urandom
+# unless given a seed and a colour: give both, so that no entropy enters the process.
+GREY = [0.5, 0.5, 0.5]
+
+
+def number(v, where):
+    """f64 of a JSON number (an f64 value of a results file)."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise isolate.InputError("%s: expected a number, got %r" % (where, v))
+    x = float(v)
+    if not math.isfinite(x):
+        raise isolate.InputError("%s: not finite" % where)
+    return x
+
+
+def f(x):
+    """A YADE Real as a JSON-safe float (None for NaN/inf: JSON has no such numbers)."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def vec(v):
+    return [f(v[0]), f(v[1]), f(v[2])]
+
+
+def read_grains(src):
+    """The grains of a results file: [{"id", "vertices"} or {"id", "skip"}], and a summary."""
+    try:
+        with open(src) as fh:
+            doc = json.load(fh)
+    except (OSError, ValueError) as e:
+        raise isolate.InputError("%s: %s" % (src, e))
+    if doc.get("format") != RESULTS_FORMAT:
+        raise isolate.InputError("%s: format is %r, expected %s" % (src, doc.get("format"), RESULTS_FORMAT))
+    items, other = [], 0
+    for r in doc["results"]:
+        if r.get("op") != "grain":
+            other += 1
+            continue
+        gid = r.get("id")
+        if r.get("status") != "ok":
+            items.append({"id": gid, "skip": "status %r in the results file: no polyhedron" % r.get("status")})
+            continue
+        try:
+            raw = r["polyhedron"]["vertices"]
+        except (KeyError, TypeError):
+            raise isolate.InputError("result %s: field polyhedron.vertices missing" % gid)
+        verts = []
+        for i, v in enumerate(raw):
+            p = v.get("f64") if isinstance(v, dict) else None
+            if not isinstance(p, list) or len(p) != 3:
+                raise isolate.InputError("result %s: field polyhedron.vertices[%d].f64: expected [x,y,z]" % (gid, i))
+            verts.append([number(c, "result %s: field polyhedron.vertices[%d].f64[%d]" % (gid, i, j))
+                          for j, c in enumerate(p)])
+        items.append({"id": gid, "vertices": verts})
+    return items, {"other_ops": other}
+
+
+def run_grain(item, stage):
+    """(In a forked child.) What YADE holds for one grain."""
+    gid = item["id"]
+    if "skip" in item:
+        return {"id": gid, "yade_error": item["skip"]}
+    given = item["vertices"]
+    O.reset()
+    mat = PolyhedraMat()
+    mat.density = DENSITY
+    O.materials.append(mat)
+    stage("building the body")
+    b = polyhedra_utils.polyhedra(mat, v=[list(p) for p in given], fixed=True, seed=1, color=GREY)
+    O.bodies.append(b)
+    stage("reading the body")
+    sh, st = b.shape, b.state
+    V = sh.GetVolume()
+    pos, ori = st.pos, st.ori
+    vals = [V, st.mass] + list(pos) + list(st.inertia) + list(tuple(ori))
+    if not all(math.isfinite(float(x)) for x in vals) or not V > 0:
+        return {"id": gid, "vertices_given": len(given), "vertices_yade": len(sh.v),
+                "yade_error": "YADE made the grain unusable: volume %r, %d vertices, position %r"
+                              % (float(V), len(sh.v), tuple(float(x) for x in pos))}
+    if float(st.mass) != float(V) * DENSITY:
+        raise RuntimeError("grain %s: mass %r is not density x volume %r" % (gid, float(st.mass), float(V)))
+    inertia = [float(x) for x in st.inertia]
+    rot = ori.toRotationMatrix()
+    cols = [[float(rot[i][k]) for i in range(3)] for k in range(3)]
+    order = sorted(range(3), key=lambda k: (inertia[k], k))
+    # Largest distance of a YADE world-frame vertex (position + orientation x local vertex) from
+    # the nearest given vertex: the rounding of centring and rotating, or a vertex YADE moved.
+    shift = 0.0
+    for vl in sh.v:
+        w = pos + ori * vl
+        shift = max(shift, min(math.sqrt((w[0] - g[0]) ** 2 + (w[1] - g[1]) ** 2 + (w[2] - g[2]) ** 2)
+                               for g in given))
+    q = tuple(ori)  # minieigen order: x, y, z, w
+    return {"id": gid, "vertices_given": len(given), "vertices_yade": len(sh.v),
+            "faces_yade": len(sh.GetSurfaces()),
+            "volume": f(V), "mass": f(st.mass), "centroid": vec(pos),
+            "inertia": [f(x) for x in inertia], "moments": [f(inertia[k]) for k in order],
+            "axes": [vec(cols[k]) for k in order],
+            "orientation": [f(q[3]), f(q[0]), f(q[1]), f(q[2])],
+            "identity_orientation": tuple(float(x) for x in q) == (0.0, 0.0, 0.0, 1.0),
+            "max_vertex_shift": f(shift)}
+
+
+def render(doc):
+    """One grain per line, so that diffs show which grains changed."""
+    lines = [json.dumps(g, ensure_ascii=True, allow_nan=False, separators=(",", ":")) for g in doc["grains"]]
+    head = json.dumps({k: v for k, v in doc.items() if k != "grains"}, ensure_ascii=True, allow_nan=False)
+    return head[:-1] + ',\n "grains": [\n  ' + ",\n  ".join(lines) + "\n ]}\n"
+
+
+def main(argv):
+    if len(argv) != 3:
+        sys.stderr.write("usage: %s RESULTS.json OUT.json (YADE's python; see the header)\n" % argv[0])
+        return 2
+    src, out = argv[1], argv[2]
+    scratch = out + ".grains.d"
+    shutil.rmtree(scratch, ignore_errors=True)
+    os.mkdir(scratch)
+    try:
+        info, outcomes = isolate.run(lambda: read_grains(src), run_grain, scratch)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    if info["other_ops"]:
+        sys.stderr.write("grain.py: %d result(s) of other ops skipped\n" % info["other_ops"])
+    grains = []
+    for item, o in outcomes:
+        if "result" in o:
+            grains.append(o["result"])
+        else:
+            sys.stderr.write("grain.py: grain %s: YADE crashed (%s)\n" % (item["id"], o["crash"]))
+            grains.append({"id": item["id"], "yade_error": "YADE crashed (%s)" % o["crash"]})
+    vers = libVersions.getAllVersionsCpp()
+    doc = {"format": FORMAT,
+           "yade_version": yade.config.version,
+           "cgal_version": vers.get("cgal", [None, None])[1],
+           "real_type": "%s (%d bits)" % (yade.config.highPrecisionName, yade.config.highPrecisionBits),
+           "density": DENSITY,
+           "grains": grains}
+    text = render(doc)
+    json.loads(text)  # self-check: valid JSON
+    tmp = "%s.tmp.%d" % (out, os.getpid())
+    with open(tmp, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, out)
+    bad = sum(1 for g in grains if "yade_error" in g)
+    changed = sum(1 for g in grains if "vertices_yade" in g and g["vertices_yade"] != g["vertices_given"])
+    sys.stderr.write("grain.py: %d grain(s) written to %s (%d not evaluated by YADE, %d with a "
+                     "different vertex count)\n" % (len(grains), out, bad, changed))
+    return 0
+
+
+def entry():
+    try:
+        rc = main(sys.argv)
+    except isolate.InputError as e:
+        sys.stderr.write("grain.py: %s\n" % e)
+        rc = 2
+    except BaseException:  # noqa: B902 -- report anything else and fail
+        traceback.print_exc()
+        rc = 1
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(rc)  # the yade launcher would otherwise carry on (or exit 0) after an error
+
+
+if not _IMPORTED:
+    entry()

@@ -1,0 +1,133 @@
+//! PNG plots (plotters, bitmap backend; text through the system's fonts via fontconfig, e.g.
+//! Debian's `fonts-dejavu-core`). Drawing errors come back as messages naming the file; nothing
+//! here panics on bad data (non-finite values are left out and counted in the caption).
+
+use super::grain_stats::{GrainSet, QUANTITIES, Quantity};
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Colours of the sets, in order.
+const COLOURS: [RGBColor; 4] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+];
+
+/// Bins of one quantity over all sets: (edges, per set the fraction of its grains in each bin).
+fn bins(q: &Quantity, sets: &[GrainSet]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
+    let all: Vec<f64> = sets
+        .iter()
+        .flat_map(|s| s.stats.iter().map(q.get))
+        .filter(|x| x.is_finite())
+        .collect();
+    let lo = all.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = all.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !lo.is_finite() {
+        return None;
+    }
+    let edges: Vec<f64> = if q.integer {
+        ((lo as i64)..=(hi as i64 + 1))
+            .map(|k| k as f64 - 0.5)
+            .collect()
+    } else {
+        let (lo, hi) = if hi > lo {
+            (lo, hi)
+        } else {
+            (lo - 0.5, lo + 0.5)
+        };
+        let n = 24;
+        (0..=n)
+            .map(|k| lo + (hi - lo) * k as f64 / n as f64)
+            .collect()
+    };
+    let nb = edges.len() - 1;
+    let fractions = sets
+        .iter()
+        .map(|s| {
+            let mut c = vec![0.0; nb];
+            let vals: Vec<f64> = s
+                .stats
+                .iter()
+                .map(q.get)
+                .filter(|x| x.is_finite())
+                .collect();
+            for x in &vals {
+                let k = edges.partition_point(|e| e <= x).clamp(1, nb) - 1;
+                c[k] += 1.0;
+            }
+            let n = vals.len().max(1) as f64;
+            c.iter().map(|x| x / n).collect()
+        })
+        .collect();
+    Some((edges, fractions))
+}
+
+/// One PNG with a histogram panel per quantity of [`QUANTITIES`], the sets overlaid
+/// (translucent bars, one colour per set, fractions of each set's grains).
+pub fn grain_histograms(path: &Path, title: &str, sets: &[GrainSet]) -> Result<(), String> {
+    let at = |e: String| format!("{}: {e}", path.display());
+    let root = BitMapBackend::new(path, (1600, 1000)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| at(e.to_string()))?;
+    let root = root
+        .titled(title, ("sans-serif", 26))
+        .map_err(|e| at(e.to_string()))?;
+    let panels = root.split_evenly((2, 4));
+    for (i, (q, area)) in QUANTITIES.iter().zip(panels.iter()).enumerate() {
+        let Some((edges, fractions)) = bins(q, sets) else {
+            continue;
+        };
+        let ymax = fractions
+            .iter()
+            .flatten()
+            .copied()
+            .fold(0.0, f64::max)
+            .max(1e-9)
+            * 1.15;
+        let mut chart = ChartBuilder::on(area)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(edges[0]..edges[edges.len() - 1], 0.0..ymax)
+            .map_err(|e| at(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_desc(q.label)
+            .y_desc("fraction of grains")
+            .x_labels(6)
+            .y_labels(5)
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(|e| at(e.to_string()))?;
+        for (k, (set, f)) in sets.iter().zip(&fractions).enumerate() {
+            let colour = COLOURS[k % COLOURS.len()];
+            let series = chart
+                .draw_series(f.iter().enumerate().map(|(b, &y)| {
+                    Rectangle::new(
+                        [(edges[b], 0.0), (edges[b + 1], y)],
+                        colour.mix(0.45).filled(),
+                    )
+                }))
+                .map_err(|e| at(e.to_string()))?;
+            if i == 0 {
+                series
+                    .label(format!("{} (n = {})", set.label, set.stats.len()))
+                    .legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.mix(0.6).filled())
+                    });
+            }
+        }
+        if i == 0 {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(|e| at(e.to_string()))?;
+        }
+    }
+    root.present().map_err(|e| at(e.to_string()))
+}
