@@ -111,7 +111,14 @@ fn eval_writes_results_to_stdout_and_file() {
 
 #[test]
 fn every_subcommand_has_help() {
-    for sub in ["eval", "golden", "demo"] {
+    for sub in [
+        "eval",
+        "golden",
+        "demo",
+        "grains",
+        "grain-stats",
+        "time-contacts",
+    ] {
         let o = run(&[sub, "--help"]);
         assert!(o.status.success());
         assert!(String::from_utf8(o.stdout).unwrap().contains("Usage"));
@@ -157,10 +164,13 @@ fn grain_and_voronoi_ops_through_the_cli() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["results"][0]["status"], "ok");
     assert!(v["results"][0]["generator"]["nuclei"].as_u64().unwrap() > 1);
-    assert_eq!(
-        v["results"][0]["polyhedron"]["centroid"]["exact"],
-        serde_json::json!(["0/1", "0/1", "0/1"])
-    );
+    // Centred up to the rounding of the translation (half an ulp of a coordinate of order 1).
+    for c in v["results"][0]["polyhedron"]["centroid"]["f64"]
+        .as_array()
+        .unwrap()
+    {
+        assert!(c.as_f64().unwrap().abs() < 1e-15, "{c}");
+    }
     assert_eq!(v["results"][1]["status"], "error");
     assert_eq!(
         v["results"][1]["error"],
@@ -199,4 +209,136 @@ fn grain_and_voronoi_ops_through_the_cli() {
             String::from_utf8_lossy(&o.stderr)
         );
     }
+}
+
+/// `grains`: the library is reproducible byte for byte, grain i is the `grain` op with seed
+/// SplitMix64(seed) output i and the header's parameters, `--stats` writes its files, and bad
+/// arguments exit 2 naming the option without touching an existing file.
+#[test]
+fn grains_library_is_reproducible_and_matches_the_grain_op() {
+    use serde_json::Value;
+    let dir = scratch("grains");
+    let lib = dir.join("lib.json");
+    let args = |out: &std::path::Path| {
+        vec![
+            "grains".to_string(),
+            "--count".into(),
+            "3".into(),
+            "--seed".into(),
+            "11".into(),
+            "--aspect".into(),
+            "1:0.8:0.6".into(),
+            "--quiet".into(),
+            "--stats".into(),
+            "-o".into(),
+            out.display().to_string(),
+        ]
+    };
+    let o = bin().args(args(&lib)).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let again = dir.join("again.json");
+    let o = bin().args(args(&again)).output().unwrap();
+    assert!(o.status.success());
+    let text = std::fs::read_to_string(&lib).unwrap();
+    assert_eq!(
+        text,
+        std::fs::read_to_string(&again).unwrap(),
+        "not reproducible"
+    );
+    for f in ["stats.md", "stats.json", "histograms.png"] {
+        assert!(dir.join("lib.stats").join(f).exists(), "{f} missing");
+    }
+    let doc: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(doc["format"], "polyoracle-grains/1");
+    let params = &doc["library"]["params"];
+    assert_eq!(params["grading"], serde_json::json!(["3/80", "1/20"]));
+    assert_eq!(params["scale"], serde_json::json!(["1/1", "4/5", "3/5"]));
+    let grains = doc["grains"].as_array().unwrap();
+    assert_eq!(grains.len(), 3);
+    // Grain 1 again through the grain op.
+    let g = &grains[1];
+    let case = serde_json::json!({"format": "polyoracle-cases/1", "cases": [
+        {"id": "again", "op": "grain", "seed": g["seed"], "params": params}]});
+    let cases = dir.join("case.json");
+    std::fs::write(&cases, case.to_string()).unwrap();
+    let o = run(&["eval", cases.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["results"][0]["polyhedron"], g["polyhedron"]);
+    assert_eq!(r["results"][0]["generator"], g["generator"]);
+    // Bad arguments.
+    std::fs::write(&lib, "previous").unwrap();
+    for (bad, what) in [
+        (&["--grading", "50:37.5"][..], "--grading"),
+        (&["--grading", "abc"], "--grading"),
+        (&["--aspect", "1:0:1"], "--aspect"),
+        (&["--aspect", "1:1"], "--aspect"),
+        (&["--l-min=-1"], "--l-min"),
+    ] {
+        let o = bin()
+            .args([
+                "grains",
+                "--count",
+                "2",
+                "--quiet",
+                "-o",
+                lib.to_str().unwrap(),
+            ])
+            .args(bad)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(what) && err.lines().count() == 1,
+            "{bad:?}: {err}"
+        );
+    }
+    assert_eq!(std::fs::read_to_string(&lib).unwrap(), "previous");
+}
+
+/// `grain-stats` reads a vertex file (another generator's f64 grains) and names the grain and
+/// field of a bad one.
+#[test]
+fn grain_stats_reads_vertex_files_and_names_bad_grains() {
+    let dir = scratch("gstats");
+    let good = dir.join("v.json");
+    std::fs::write(
+        &good,
+        r#"{"format": "polyoracle-grain-vertices/1", "grains": [
+            {"index": 0, "vertices": [[0,0,0],[0.01,0,0],[0,0.02,0],[0,0,0.03],[0.01,0.02,0.03]]}]}"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = run(&[
+        "grain-stats",
+        good.to_str().unwrap(),
+        "--labels",
+        "box",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("box (n = 1)"));
+    assert!(out.join("histograms.png").exists());
+    let bad = dir.join("bad.json");
+    std::fs::write(
+        &bad,
+        r#"{"format": "polyoracle-grain-vertices/1", "grains": [
+            {"vertices": [[0,0,0],[1,0,0],[0,1,0],[0,0,1]]},
+            {"vertices": [[0,0,0],[1,0,0],[0,1,0],[1,1,0]]}]}"#,
+    )
+    .unwrap();
+    let o = run(&[
+        "grain-stats",
+        bad.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("grain 1: field vertices") && err.contains("flat"),
+        "{err}"
+    );
 }
