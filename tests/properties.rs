@@ -111,6 +111,28 @@ proptest! {
         }
     }
 
+    /// An exact rigid motion of a hull (vertices and planes mapped, faces kept) is the hull of the
+    /// moved points, valid, and the inverse motion gives the hull back.
+    #[test]
+    fn rigid_image_is_the_hull_of_the_moved_points(
+        pts in cloud(),
+        q in prop::array::uniform4(-1.0f64..1.0),
+        t in prop::array::uniform3(-10.0f64..10.0),
+    ) {
+        let Ok(hull) = ConvexPolyhedron::from_points(&pts) else { return Ok(()) };
+        let Some(r) = polyoracle::exact::Rotation::from_f64_quaternion(q) else { return Ok(()) };
+        let t = t.map(|x| Rational::from_f64(x).unwrap());
+        let moved = hull.rigid_image(&r, &t);
+        moved.validate().unwrap();
+        let pts_moved: Vec<Point> = pts.iter().map(|p| r.apply(p, &t)).collect();
+        prop_assert_eq!(&ConvexPolyhedron::from_points(&pts_moved).unwrap(), &moved);
+        let back_t: [Rational; 3] = {
+            let m = r.transpose().matrix();
+            std::array::from_fn(|i| -(0..3).fold(Rational::new(), |s, k| s + Rational::from(&m[i][k] * &t[k])))
+        };
+        prop_assert_eq!(&moved.rigid_image(&r.transpose(), &back_t), &hull);
+    }
+
     #[test]
     fn halfspaces_of_own_planes_give_it_back(pts in cloud(), extra in prop::collection::vec(plane_strategy(), 0..4)) {
         let Ok(hull) = ConvexPolyhedron::from_points(&pts) else { return Ok(()) };

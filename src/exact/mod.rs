@@ -8,8 +8,10 @@ pub mod num;
 pub mod point;
 pub mod predicates;
 pub mod rng;
+pub mod rotation;
 
 pub use mpfr::{DEFAULT_PRECISION, Precision};
 pub use num::{parse_json_number, parse_rational_string, rational_string, rational_to_f64};
 pub use point::{Plane, Point};
 pub use predicates::{orient3d, orient3d_exact};
+pub use rotation::Rotation;

@@ -1,8 +1,9 @@
 //! [`ConvexPolyhedron`]: exact vertices, maximal planar faces with primitive integer outward planes,
 //! a canonical form, and the exact invariant checker [`ConvexPolyhedron::validate`].
 
-use crate::exact::{Plane, Point};
+use crate::exact::{Plane, Point, Rotation};
 use rug::Integer;
+use rug::Rational;
 use std::cmp::Ordering;
 use std::collections::HashMap;
 
@@ -39,6 +40,18 @@ impl ConvexPolyhedron {
     /// The distinct face planes.
     pub fn planes(&self) -> impl Iterator<Item = &Plane> {
         self.faces.iter().map(|f| &f.plane)
+    }
+
+    /// The image under the exact rigid motion `x -> R x + t`: the same faces, with vertices and
+    /// planes mapped exactly (no hull is recomputed), in canonical form.
+    pub fn rigid_image(&self, r: &Rotation, t: &[Rational; 3]) -> ConvexPolyhedron {
+        let vertices = self.vertices.iter().map(|v| r.apply(v, t)).collect();
+        let faces = self
+            .faces
+            .iter()
+            .map(|f| (r.apply_plane(&f.plane, t), f.corners.clone()))
+            .collect();
+        ConvexPolyhedron::from_parts(vertices, faces)
     }
 
     /// Builds the canonical form from any vertex list and faces indexing into it. Vertices no face
