@@ -5,6 +5,7 @@
 //! - [`exact`]: rationals, exact points and planes, sign predicates, rounding to f64, MPFR precision;
 //! - [`geometry`]: convex polyhedra: hull, half-space intersection, clipping, mass properties;
 //! - [`io`]: case and result files (`golden/README.md`), evaluation of cases, grain libraries;
+//! - [`dem`]: the serial DEM engine (bodies, contact law, integrator, scenes);
 //! - [`report`]: statistics and plots for people (nothing golden).
 //!
 //! Exact: every geometric decision and every constructed point, plane, volume, centroid and inertia.
@@ -14,6 +15,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod dem;
 pub mod exact;
 pub mod geometry;
 pub mod io;
