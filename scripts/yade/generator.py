@@ -1,6 +1,7 @@
 # 200 grains from YADE's own random polyhedron generator, graded like polyoracle's ballast A.
 #
-#     scripts/yade/run                                  # the normal way: pinned, reproducible
+#     scripts/yade/run      # the normal way: pinned, reproducible
+#     yade -n -x -j1 -f2 scripts/yade/generator.py OUT.json  # launcher: another heap layout
 #     PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py OMP_NUM_THREADS=1 \
 #         /usr/bin/python3.11 scripts/yade/generator.py OUT.json
 #
@@ -21,7 +22,7 @@
 #   below 1/1.75 of the ellipsoid with diameters `size`; the shape is centred (body position 0)
 #   and rotated into its principal frame (body orientation = principal frame -> world).
 #   polyhedra() seeds Python's `random` with `seed` and passes random.randint(0, 1e6) as the C
-#   seed. So `size` is a scale of a cell whose extent is about 1.2-1.5 (sieve size 1.0-1.35,
+#   seed. So `size` is a scale of a cell whose extent is about 1.2-1.7 (sieve size 0.99-1.30,
 #   measured below) at size 1: a grain of `size` s is not a grain of sieve size s.
 #
 # What this script calls, per grain i = 0..199 (all in a forked child per grain, isolate.py):
@@ -50,7 +51,8 @@ import traceback
 
 _IMPORTED = __name__ == "generator"
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# The directory of this file; under the `yade` launcher __file__ is the launcher's, argv[0] ours.
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
 import isolate  # noqa: E402  (same directory)
 
 import yade.config  # noqa: E402

@@ -1,6 +1,7 @@
 # What YADE's Polyhedra makes of the golden grains: volume, centroid, principal inertia.
 #
-#     scripts/yade/run                                  # the normal way: pinned, reproducible
+#     scripts/yade/run      # the normal way: pinned, reproducible
+#     yade -n -x -j1 -f2 scripts/yade/grain.py golden/exact/grain.json OUT.json  # launcher: another heap layout
 #     PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py OMP_NUM_THREADS=1 \
 #         /usr/bin/python3.11 scripts/yade/grain.py golden/exact/grain.json OUT.json
 #
@@ -31,6 +32,10 @@
 # ascending, `axes[k]` the world direction of the local axis of moments[k] (a column of
 # state.ori's rotation matrix), `orientation` = state.ori as [w, x, y, z].
 #
+# Scale probe: the same grain is also built scaled by every power of two 2^-k (k >= 1) that puts
+# its equivalent-sphere diameter between 5 cm and 0.5 mm. The scaling is exact in binary, so the
+# exact values scale exactly; it probes YADE's absolute tolerances (`scale_probe` below).
+#
 # Each grain runs in its own forked child (isolate.py): a YADE crash costs only that grain, and
 # every grain starts from the same heap state, so runs are reproducible (scripts/yade/run pins
 # the rest). The body is not stepped: nothing here depends on an engine.
@@ -50,7 +55,8 @@ import traceback
 # imported as a module (tests, experiments) rather than run.
 _IMPORTED = __name__ == "grain"
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# The directory of this file; under the `yade` launcher __file__ is the launcher's, argv[0] ours.
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
 import isolate  # noqa: E402  (same directory)
 
 import yade.config  # noqa: E402
@@ -69,6 +75,10 @@ DENSITY = 1.0
 # polyhedra_utils.polyhedra seeds Python's random module (for a random colour) from os.urandom
 # unless given a seed and a colour: give both, so that no entropy enters the process.
 GREY = [0.5, 0.5, 0.5]
+# Range of equivalent-sphere diameters (m) of the scale probe (scale_probe below): from a ballast
+# grain down to a coarse sand grain.
+PROBE_DEQ_MAX = 0.05
+PROBE_DEQ_MIN = 5e-4
 
 
 def number(v, where):
@@ -160,14 +170,39 @@ def run_grain(item, stage):
         shift = max(shift, min(math.sqrt((w[0] - g[0]) ** 2 + (w[1] - g[1]) ** 2 + (w[2] - g[2]) ** 2)
                                for g in given))
     q = tuple(ori)  # minieigen order: x, y, z, w
-    return {"id": gid, "vertices_given": len(given), "vertices_yade": len(sh.v),
-            "faces_yade": len(sh.GetSurfaces()),
-            "volume": f(V), "mass": f(st.mass), "centroid": vec(pos),
-            "inertia": [f(x) for x in inertia], "moments": [f(inertia[k]) for k in order],
-            "axes": [vec(cols[k]) for k in order],
-            "orientation": [f(q[3]), f(q[0]), f(q[1]), f(q[2])],
-            "identity_orientation": tuple(float(x) for x in q) == (0.0, 0.0, 0.0, 1.0),
-            "max_vertex_shift": f(shift)}
+    rec = {"id": gid, "vertices_given": len(given), "vertices_yade": len(sh.v),
+           "faces_yade": len(sh.GetSurfaces()),
+           "volume": f(V), "mass": f(st.mass), "centroid": vec(pos),
+           "inertia": [f(x) for x in inertia], "moments": [f(inertia[k]) for k in order],
+           "axes": [vec(cols[k]) for k in order],
+           "orientation": [f(q[3]), f(q[0]), f(q[1]), f(q[2])],
+           "identity_orientation": tuple(float(x) for x in q) == (0.0, 0.0, 0.0, 1.0),
+           "max_vertex_shift": f(shift)}
+    rec["scale_probe"] = scale_probe(mat, given, float(V), stage)
+    return rec
+
+
+def scale_probe(mat, given, volume, stage):
+    """The same grain scaled by 2^-k, for every k >= 1 that puts its equivalent-sphere diameter
+    in [PROBE_DEQ_MIN, PROBE_DEQ_MAX] (metres). Scaling by a power of two is exact in binary, so
+    the exact values scale exactly (V by 2^-3k, centroid by 2^-k, moments by 2^-5k): a probe of
+    YADE's absolute tolerances (its "inertia already diagonal" test: off-diagonal entries summing
+    to less than 1e-13)."""
+    deq = (6 * volume / math.pi) ** (1.0 / 3.0)
+    out = []
+    k = 1
+    while deq * 2.0 ** -k >= PROBE_DEQ_MIN:
+        s = 2.0 ** -k
+        if deq * s <= PROBE_DEQ_MAX:
+            stage("building the grain scaled by 2^-%d" % k)
+            b = polyhedra_utils.polyhedra(mat, v=[[x * s for x in p] for p in given], fixed=True, seed=1, color=GREY)
+            inertia = sorted(float(x) for x in b.state.inertia)
+            out.append({"log2_scale": -k, "volume": f(b.shape.GetVolume()), "centroid": vec(b.state.pos),
+                        "moments": [f(x) for x in inertia], "vertices_yade": len(b.shape.v),
+                        "faces_yade": len(b.shape.GetSurfaces()),
+                        "identity_orientation": tuple(float(x) for x in b.state.ori) == (0.0, 0.0, 0.0, 1.0)})
+        k += 1
+    return out
 
 
 def render(doc):

@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Compare YADE's contacts (golden/yade/contact.json) with polyoracle's exact ones
-(golden/exact/contact.json) and write golden/yade/REPORT.md.
+(golden/exact/contact.json) and write golden/yade/REPORT.md, with the grain section of
+grain_report.py (golden/yade/grain.json against golden/exact/grain.json) at its end.
 
-    python3 scripts/yade/report.py [--exact PATH] [--yade PATH] [--out PATH]
+    python3 scripts/yade/report.py [--exact PATH] [--yade PATH] [--grain-exact PATH]
+                                   [--grain-yade PATH] [--out PATH]
 
 Standard library only. The output depends only on the two input files (no timestamps, no
 machine names). The definitions, error models and reasons are those of tests/yade_contact.rs,
@@ -14,6 +16,10 @@ import json
 import math
 import os
 import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import grain_report  # noqa: E402  (same directory)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXACT_FORMAT = "polyoracle-results/1"
@@ -336,6 +342,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--exact", default=os.path.join(ROOT, "golden/exact/contact.json"))
     ap.add_argument("--yade", default=os.path.join(ROOT, "golden/yade/contact.json"))
+    ap.add_argument("--grain-exact", default=os.path.join(ROOT, "golden/exact/grain.json"))
+    ap.add_argument("--grain-yade", default=os.path.join(ROOT, "golden/yade/grain.json"))
     ap.add_argument("--out", default=os.path.join(ROOT, "golden/yade/REPORT.md"))
     args = ap.parse_args()
     _, results = load(args.exact, EXACT_FORMAT, "results")
@@ -487,6 +495,7 @@ def main():
       "a contact starts. Which vertex is used depends on the vertex order of CGAL's hull, which "
       "depends on heap addresses (README, \"Reproducibility\").")
     w("")
+    out.extend(grain_report.section(args.grain_exact, args.grain_yade))
     text = "\n".join(out) + "\n"
     tmp = "%s.tmp.%d" % (args.out, os.getpid())
     with open(tmp, "w") as fh:
