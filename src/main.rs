@@ -2,6 +2,8 @@
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
+use polyoracle::dem::file::parse_scene;
+use polyoracle::dem::run::{RunError, run as run_scene};
 use polyoracle::exact::num::parse_decimal_exact;
 use polyoracle::exact::{Point, Precision};
 use polyoracle::geometry::grain::{GrainParams, nuclei};
@@ -140,6 +142,27 @@ enum Command {
         /// Output directory.
         #[arg(short, long)]
         output_dir: PathBuf,
+    },
+    /// Run a DEM scene (polyoracle-scene/1, golden/README.md): writes series.csv, bodies.csv,
+    /// contacts.csv, VTK snapshots and checkpoints into OUTPUT_DIR.
+    ///
+    /// Exit status 2 on a bad scene (one line naming the scene and field).
+    Run {
+        /// Scene file.
+        scene: PathBuf,
+        /// Output directory.
+        #[arg(short, long)]
+        output_dir: PathBuf,
+        /// Continue from OUTPUT_DIR/checkpoint.json (of the same scene) instead of starting over;
+        /// the result is bit-identical to an uninterrupted run.
+        #[arg(long)]
+        resume: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Stop at this step after writing a checkpoint, as if interrupted (to test --resume).
+        #[arg(long, value_name = "STEP")]
+        stop_after: Option<u64>,
     },
     /// Evaluate the embedded example cases and print a summary (the README's first command).
     Demo {
@@ -384,6 +407,68 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 sets.push(GrainSet { label, stats });
             }
             write_stats(&output_dir, &sets)?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Run {
+            scene,
+            output_dir,
+            resume,
+            quiet,
+            stop_after,
+        } => {
+            let text = std::fs::read_to_string(&scene)
+                .map_err(|e| (2, format!("{}: cannot read: {e}", scene.display())))?;
+            let doc: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| (2, format!("{}: not JSON: {e}", scene.display())))?;
+            let file = parse_scene(&doc).map_err(|e| (2, format!("{}: {e}", scene.display())))?;
+            if resume {
+                let ck = output_dir.join("checkpoint.json");
+                let same = std::fs::read_to_string(&ck)
+                    .ok()
+                    .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                    .is_some_and(|c| c["scene"] == doc);
+                if !same {
+                    return Err((
+                        2,
+                        format!(
+                            "{}: no checkpoint of this scene to resume from",
+                            ck.display()
+                        ),
+                    ));
+                }
+            }
+            let steps = file.steps;
+            let bar = if quiet {
+                ProgressBar::hidden()
+            } else {
+                ProgressBar::new(steps)
+            };
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{elapsed_precise} [{bar:40}] step {pos}/{len} t = {msg} s ({per_sec}, ETA {eta})",
+                )
+                .map_err(|e| (1, e.to_string()))?
+                .progress_chars("=> "),
+            );
+            let started = Instant::now();
+            let name = file.name.clone();
+            let end = run_scene(file, &output_dir, resume, stop_after, |step, _, t| {
+                bar.set_position(step);
+                bar.set_message(format!("{t:.6}"));
+            })
+            .map_err(|e| match e {
+                RunError::Input(m) => (2, m),
+                other => (1, other.to_string()),
+            })?;
+            bar.finish_and_clear();
+            say!(
+                "scene {name}: {} steps, t = {:.6e} s, {} contacts at the end, {:.1} s wall; output in {}",
+                end.step,
+                end.time,
+                end.last_contacts.len(),
+                started.elapsed().as_secs_f64(),
+                output_dir.display()
+            );
             Ok(ExitCode::SUCCESS)
         }
         Command::Demo { output } => {

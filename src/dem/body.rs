@@ -78,6 +78,9 @@ pub struct State {
     pub ori: [f64; 4],
     /// Angular velocity, world frame.
     pub angvel: [f64; 3],
+    /// Angular momentum, world frame (the state of the aspherical rotation scheme; the angular
+    /// velocity is derived from it).
+    pub angmom: [f64; 3],
 }
 
 /// Why a body could not be made.
@@ -168,7 +171,9 @@ impl Body {
         prec: Precision,
     ) -> Result<Body, BodyError> {
         if !(density.is_finite() && density > 0.0) {
-            return Err(BodyError(format!("{name}: density must be positive and finite")));
+            return Err(BodyError(format!(
+                "{name}: density must be positive and finite"
+            )));
         }
         let m = world.mass_properties();
         let c = m.centroid.clone().map(|x| rational_to_f64(&x));
@@ -188,7 +193,10 @@ impl Body {
         let mass = rational_to_f64(&Rational::from(&rho * &m.volume));
         let inertia: [f64; 3] =
             std::array::from_fn(|k| rational_to_f64(&Rational::from(&rho * &lm.inertia[k][k])));
-        let largest = lm.inertia[0][0].clone().max(lm.inertia[1][1].clone()).max(lm.inertia[2][2].clone());
+        let largest = lm.inertia[0][0]
+            .clone()
+            .max(lm.inertia[1][1].clone())
+            .max(lm.inertia[2][2].clone());
         let off = [(0, 1), (0, 2), (1, 2)]
             .iter()
             .map(|&(i, j)| Rational::from(lm.inertia[i][j].abs_ref()))
@@ -196,7 +204,9 @@ impl Body {
             .expect("three entries");
         let off_diagonal = rational_to_f64(&(off / largest));
         if !(mass.is_finite() && mass > 0.0 && inertia.iter().all(|x| x.is_finite() && *x > 0.0)) {
-            return Err(BodyError(format!("{name}: mass or inertia beyond the f64 range")));
+            return Err(BodyError(format!(
+                "{name}: mass or inertia beyond the f64 range"
+            )));
         }
         Ok(Body {
             name: name.to_string(),
@@ -214,15 +224,28 @@ impl Body {
                 vel: [0.0; 3],
                 ori: q,
                 angvel: [0.0; 3],
+                angmom: [0.0; 3],
             },
         })
+    }
+
+    /// Sets the angular velocity (world frame) and the matching angular momentum.
+    pub fn set_angular_velocity(&mut self, w: [f64; 3]) {
+        use super::vec::{mat_t_vec, mat_vec, quat_matrix};
+        let a = quat_matrix(self.state.ori);
+        let wb = mat_t_vec(&a, w);
+        self.state.angvel = w;
+        self.state.angmom = mat_vec(&a, std::array::from_fn(|k| self.inertia[k] * wb[k]));
     }
 
     /// The exact world-frame shape at the current state.
     pub fn world_shape(&self) -> ConvexPolyhedron {
         let r = Rotation::from_f64_quaternion(self.state.ori)
             .expect("the integrator keeps the orientation finite and non-zero");
-        let t = self.state.pos.map(|x| Rational::from_f64(x).expect("finite"));
+        let t = self
+            .state
+            .pos
+            .map(|x| Rational::from_f64(x).expect("finite"));
         self.local.rigid_image(&r, &t)
     }
 }
@@ -264,7 +287,11 @@ mod tests {
             m / 12.0 * (0.3f64.powi(2) + 0.2f64.powi(2)),
         ];
         for k in 0..3 {
-            assert!((b.inertia[k] - want[k]).abs() <= 1e-12 * want[k], "{k}: {:?}", b.inertia);
+            assert!(
+                (b.inertia[k] - want[k]).abs() <= 1e-12 * want[k],
+                "{k}: {:?}",
+                b.inertia
+            );
         }
         assert!(b.off_diagonal < 1e-14, "{}", b.off_diagonal);
         let n: f64 = b.state.ori.iter().map(|x| x * x).sum();

@@ -3,4 +3,12 @@
 //! bookkeeping. Deterministic: f64 state updated in a fixed order with IEEE operations only
 //! (no fused multiply-add, no transcendental function outside MPFR), exact contact geometry.
 
+#![allow(clippy::needless_range_loop)] // index loops over 3-vectors read like the formulas
+
 pub mod body;
+pub mod file;
+pub mod integrator;
+pub mod law;
+pub mod run;
+pub mod scene;
+pub mod vec;

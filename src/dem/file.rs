@@ -1,0 +1,513 @@
+//! Scene files (`polyoracle-scene/1`) and checkpoints (`polyoracle-checkpoint/1`); formats in
+//! golden/README.md ("Scenes"). Every problem is an error naming the scene and the field; nothing
+//! panics.
+
+use super::body::{Body, Motion};
+use super::law::Material;
+use super::scene::{Params, Scene};
+use crate::exact::num::{parse_json_number, parse_rational_string};
+use crate::exact::{Point, Precision, Rotation};
+use crate::geometry::ConvexPolyhedron;
+use crate::geometry::contact::Candidate;
+use crate::geometry::grain::{GrainParams, grain};
+use rug::Rational;
+use serde_json::{Value, json};
+
+/// The format tag of a scene file.
+pub const SCENE_FORMAT: &str = "polyoracle-scene/1";
+/// The format tag of a checkpoint.
+pub const CHECKPOINT_FORMAT: &str = "polyoracle-checkpoint/1";
+
+/// A scene read from a file: the simulation, how long to run, how often to write.
+#[derive(Clone, Debug)]
+pub struct SceneFile {
+    /// Name.
+    pub name: String,
+    /// The simulation at step 0.
+    pub scene: Scene,
+    /// Steps to run.
+    pub steps: u64,
+    /// Output interval (steps) of the series and snapshots.
+    pub output_every: u64,
+    /// Checkpoint interval (steps).
+    pub checkpoint_every: u64,
+    /// The file's JSON (kept in checkpoints).
+    pub source: Value,
+}
+
+/// A bad scene or checkpoint: where and what.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SceneError {
+    /// Scene name (or the file, before the name is known).
+    pub scene: String,
+    /// Field path.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl std::fmt::Display for SceneError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "scene {}: field {}: {}",
+            self.scene, self.field, self.message
+        )
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+struct Ctx {
+    scene: String,
+}
+
+impl Ctx {
+    fn err(&self, field: &str, m: impl Into<String>) -> SceneError {
+        SceneError {
+            scene: self.scene.clone(),
+            field: field.into(),
+            message: m.into(),
+        }
+    }
+    fn f64_at(&self, v: Option<&Value>, field: &str) -> Result<f64, SceneError> {
+        let x = v
+            .and_then(Value::as_f64)
+            .ok_or_else(|| self.err(field, "expected a number"))?;
+        if !x.is_finite() {
+            return Err(self.err(field, "not a finite number"));
+        }
+        Ok(x)
+    }
+    fn f64_or(&self, v: Option<&Value>, field: &str, default: f64) -> Result<f64, SceneError> {
+        match v {
+            None => Ok(default),
+            Some(_) => self.f64_at(v, field),
+        }
+    }
+    fn vec3(&self, v: Option<&Value>, field: &str) -> Result<[f64; 3], SceneError> {
+        let a = v
+            .and_then(Value::as_array)
+            .filter(|a| a.len() == 3)
+            .ok_or_else(|| self.err(field, "expected [x, y, z]"))?;
+        let mut out = [0.0; 3];
+        for k in 0..3 {
+            out[k] = self.f64_at(a.get(k), &format!("{field}[{k}]"))?;
+        }
+        Ok(out)
+    }
+    fn vec3_or(&self, v: Option<&Value>, field: &str) -> Result<[f64; 3], SceneError> {
+        match v {
+            None => Ok([0.0; 3]),
+            Some(_) => self.vec3(v, field),
+        }
+    }
+    fn exact(&self, v: &Value, field: &str) -> Result<Rational, SceneError> {
+        match v {
+            Value::String(s) => parse_rational_string(s),
+            Value::Number(n) => parse_json_number(&n.to_string()),
+            _ => return Err(self.err(field, "expected a number or a \"p/q\" string")),
+        }
+        .map_err(|e| self.err(field, e.to_string()))
+    }
+    fn exact3(&self, v: Option<&Value>, field: &str) -> Result<[Rational; 3], SceneError> {
+        let a = v
+            .and_then(Value::as_array)
+            .filter(|a| a.len() == 3)
+            .ok_or_else(|| self.err(field, "expected [x, y, z]"))?;
+        let mut out: [Rational; 3] = Default::default();
+        for k in 0..3 {
+            out[k] = self.exact(&a[k], &format!("{field}[{k}]"))?;
+        }
+        Ok(out)
+    }
+}
+
+fn shape(ctx: &Ctx, v: Option<&Value>, field: &str) -> Result<ConvexPolyhedron, SceneError> {
+    let v = v.ok_or_else(|| ctx.err(field, "missing"))?;
+    let points: Vec<Point> = if let Some(vs) = v.get("vertices") {
+        let vs = vs
+            .as_array()
+            .ok_or_else(|| ctx.err(&format!("{field}.vertices"), "expected an array"))?;
+        vs.iter()
+            .enumerate()
+            .map(|(i, p)| ctx.exact3(Some(p), &format!("{field}.vertices[{i}]")))
+            .map(|c| c.map(|c| Point::from_rationals(&c)))
+            .collect::<Result<_, _>>()?
+    } else if let Some(b) = v.get("box") {
+        let f = format!("{field}.box");
+        let lo = ctx.exact3(b.get(0), &format!("{f}[0]"))?;
+        let hi = ctx.exact3(b.get(1), &format!("{f}[1]"))?;
+        if (0..3).any(|k| lo[k] >= hi[k]) {
+            return Err(ctx.err(&f, "expected [min, max] with min < max on every axis"));
+        }
+        let mut pts = Vec::new();
+        for i in 0..8 {
+            let c: [Rational; 3] = std::array::from_fn(|k| {
+                if i >> k & 1 == 1 {
+                    hi[k].clone()
+                } else {
+                    lo[k].clone()
+                }
+            });
+            pts.push(Point::from_rationals(&c));
+        }
+        pts
+    } else if let Some(g) = v.get("grain") {
+        let f = format!("{field}.grain");
+        let seed = match g.get("seed") {
+            Some(Value::Number(n)) => n.as_u64(),
+            Some(Value::String(s)) => s.parse().ok(),
+            _ => None,
+        }
+        .ok_or_else(|| ctx.err(&format!("{f}.seed"), "expected an integer in [0, 2^64)"))?;
+        let mut p = GrainParams::default();
+        if let Some(params) = g.get("params") {
+            if let Some(x) = params.get("l_min") {
+                p.l_min = ctx.exact(x, &format!("{f}.params.l_min"))?;
+            }
+            if let Some(x) = params.get("scale") {
+                p.scale = ctx.exact3(Some(x), &format!("{f}.params.scale"))?;
+            }
+            if let Some(x) = params.get("grading") {
+                let a = x
+                    .as_array()
+                    .filter(|a| a.len() == 2)
+                    .ok_or_else(|| ctx.err(&format!("{f}.params.grading"), "expected [lo, hi]"))?;
+                p.grading = Some([
+                    ctx.exact(&a[0], &format!("{f}.params.grading[0]"))?,
+                    ctx.exact(&a[1], &format!("{f}.params.grading[1]"))?,
+                ]);
+            }
+            if let Some(x) = params.get("max_rejections") {
+                p.max_rejections =
+                    x.as_u64()
+                        .and_then(|x| u32::try_from(x).ok())
+                        .ok_or_else(|| {
+                            ctx.err(
+                                &format!("{f}.params.max_rejections"),
+                                "expected an integer below 2^32",
+                            )
+                        })?;
+            }
+        }
+        let g = grain(seed, &p).map_err(|e| ctx.err(&format!("{f}.params"), e.to_string()))?;
+        g.polyhedron.vertices().to_vec()
+    } else {
+        return Err(ctx.err(
+            field,
+            "expected {\"vertices\": ...}, {\"box\": ...} or {\"grain\": ...}",
+        ));
+    };
+    let hull = ConvexPolyhedron::from_points(&points).map_err(|_| {
+        ctx.err(
+            field,
+            "the shape is flat (fewer than 4 affinely independent points)",
+        )
+    })?;
+    Ok(match v.get("offset") {
+        None => hull,
+        Some(o) => {
+            let t = ctx.exact3(Some(o), &format!("{field}.offset"))?;
+            hull.rigid_image(&Rotation::identity(), &t)
+        }
+    })
+}
+
+/// Reads a scene file's JSON.
+pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
+    let mut ctx = Ctx {
+        scene: "(unnamed)".into(),
+    };
+    if doc.get("format").and_then(Value::as_str) != Some(SCENE_FORMAT) {
+        return Err(ctx.err("format", format!("expected \"{SCENE_FORMAT}\"")));
+    }
+    let name = doc
+        .get("name")
+        .and_then(Value::as_str)
+        .ok_or_else(|| ctx.err("name", "expected a string"))?
+        .to_string();
+    ctx.scene = name.clone();
+    let precision = match doc.get("precision_bits") {
+        None => Precision::default(),
+        Some(v) => Precision(
+            v.as_u64()
+                .filter(|b| (53..=65536).contains(b))
+                .ok_or_else(|| ctx.err("precision_bits", "expected an integer in [53, 65536]"))?
+                as u32,
+        ),
+    };
+    let mats = doc
+        .get("materials")
+        .and_then(Value::as_array)
+        .filter(|a| !a.is_empty())
+        .ok_or_else(|| ctx.err("materials", "expected a non-empty array"))?;
+    let mut materials = Vec::new();
+    for (i, m) in mats.iter().enumerate() {
+        let f = |k: &str| format!("materials[{i}].{k}");
+        let name = m
+            .get("name")
+            .and_then(Value::as_str)
+            .ok_or_else(|| ctx.err(&f("name"), "expected a string"))?;
+        let mat = Material {
+            name: name.into(),
+            density: ctx.f64_at(m.get("density"), &f("density"))?,
+            k_n: ctx.f64_at(m.get("k_n"), &f("k_n"))?,
+            k_s: ctx.f64_or(m.get("k_s"), &f("k_s"), 0.0)?,
+            friction: ctx.f64_or(m.get("friction"), &f("friction"), 0.0)?,
+        };
+        if mat.density <= 0.0 || mat.k_n <= 0.0 || mat.k_s < 0.0 {
+            return Err(ctx.err(&f("density"), "density and k_n must be positive, k_s >= 0"));
+        }
+        if !(0.0..std::f64::consts::FRAC_PI_2).contains(&mat.friction) {
+            return Err(ctx.err(&f("friction"), "expected an angle in [0, pi/2) radians"));
+        }
+        if materials.iter().any(|x: &Material| x.name == mat.name) {
+            return Err(ctx.err(&f("name"), format!("duplicate material \"{name}\"")));
+        }
+        materials.push(mat);
+    }
+    let bs = doc
+        .get("bodies")
+        .and_then(Value::as_array)
+        .filter(|a| !a.is_empty())
+        .ok_or_else(|| ctx.err("bodies", "expected a non-empty array"))?;
+    let mut bodies = Vec::new();
+    for (i, b) in bs.iter().enumerate() {
+        let f = |k: &str| format!("bodies[{i}].{k}");
+        let bname = b
+            .get("name")
+            .and_then(Value::as_str)
+            .map(str::to_string)
+            .unwrap_or_else(|| format!("body{i}"));
+        let mname = b
+            .get("material")
+            .and_then(Value::as_str)
+            .ok_or_else(|| ctx.err(&f("material"), "expected a material name"))?;
+        let mi = materials
+            .iter()
+            .position(|m| m.name == mname)
+            .ok_or_else(|| ctx.err(&f("material"), format!("no material \"{mname}\"")))?;
+        let world = shape(&ctx, b.get("shape"), &f("shape"))?;
+        let mut body = Body::new(&bname, &world, materials[mi].density, mi, precision)
+            .map_err(|e| ctx.err(&f("shape"), e.to_string()))?;
+        body.motion = match b.get("motion").and_then(Value::as_str).unwrap_or("free") {
+            "free" => Motion::Free,
+            "fixed" => Motion::Fixed,
+            "prescribed" => Motion::Prescribed,
+            other => {
+                return Err(ctx.err(
+                    &f("motion"),
+                    format!("\"{other}\" is not free, fixed or prescribed"),
+                ));
+            }
+        };
+        if let Some(bl) = b.get("blocked") {
+            let s = bl
+                .as_str()
+                .ok_or_else(|| ctx.err(&f("blocked"), "expected a string of xyzXYZ"))?;
+            for c in s.chars() {
+                let k = "xyzXYZ"
+                    .find(c)
+                    .ok_or_else(|| ctx.err(&f("blocked"), format!("'{c}' is not one of xyzXYZ")))?;
+                body.blocked[k] = true;
+            }
+        }
+        body.state.vel = ctx.vec3_or(b.get("velocity"), &f("velocity"))?;
+        let w = ctx.vec3_or(b.get("angular_velocity"), &f("angular_velocity"))?;
+        body.set_angular_velocity(w);
+        body.external_force = ctx.vec3_or(b.get("force"), &f("force"))?;
+        bodies.push(body);
+    }
+    let dt = ctx.f64_at(doc.get("dt"), "dt")?;
+    if dt <= 0.0 {
+        return Err(ctx.err("dt", "must be positive"));
+    }
+    let steps = doc
+        .get("steps")
+        .and_then(Value::as_u64)
+        .ok_or_else(|| ctx.err("steps", "expected a non-negative integer"))?;
+    let damping = ctx.f64_or(doc.get("damping"), "damping", 0.2)?;
+    if !(0.0..1.0).contains(&damping) {
+        return Err(ctx.err("damping", "expected a value in [0, 1)"));
+    }
+    let every = |key: &str, default: u64| -> Result<u64, SceneError> {
+        match doc.get("output").and_then(|o| o.get(key)) {
+            None => Ok(default),
+            Some(v) => v
+                .as_u64()
+                .filter(|&x| x > 0)
+                .ok_or_else(|| ctx.err(&format!("output.{key}"), "expected a positive integer")),
+        }
+    };
+    let params = Params {
+        dt,
+        gravity: ctx.vec3_or(doc.get("gravity"), "gravity")?,
+        damping,
+        precision,
+    };
+    Ok(SceneFile {
+        name,
+        scene: Scene::new(bodies, materials, params),
+        steps,
+        output_every: every("every", 100)?,
+        checkpoint_every: every("checkpoint_every", 1000)?,
+        source: doc.clone(),
+    })
+}
+
+fn candidate_json(c: &Candidate) -> Value {
+    match c {
+        Candidate::FaceA(i) => json!({"kind": "face_a", "face": i}),
+        Candidate::FaceB(i) => json!({"kind": "face_b", "face": i}),
+        Candidate::Edges { a, b } => {
+            json!({"kind": "edges", "edge_a": [a.0, a.1], "edge_b": [b.0, b.1]})
+        }
+    }
+}
+
+fn candidate_from(v: &Value) -> Option<Candidate> {
+    let idx = |x: &Value| x.as_u64().map(|x| x as usize);
+    let pair = |x: &Value| Some((idx(x.get(0)?)?, idx(x.get(1)?)?));
+    Some(match v.get("kind")?.as_str()? {
+        "face_a" => Candidate::FaceA(idx(v.get("face")?)?),
+        "face_b" => Candidate::FaceB(idx(v.get("face")?)?),
+        "edges" => Candidate::Edges {
+            a: pair(v.get("edge_a")?)?,
+            b: pair(v.get("edge_b")?)?,
+        },
+        _ => return None,
+    })
+}
+
+/// The checkpoint of `scene` (run from `file`): everything that changes, f64 values as shortest
+/// round-trip decimals (read back bit for bit).
+pub fn checkpoint_json(file: &SceneFile, scene: &Scene) -> Value {
+    let bodies: Vec<Value> = scene
+        .bodies
+        .iter()
+        .map(|b| {
+            let s = &b.state;
+            json!({"pos": s.pos, "vel": s.vel, "ori": s.ori, "angvel": s.angvel, "angmom": s.angmom})
+        })
+        .collect();
+    let contacts: Vec<Value> = scene
+        .contacts
+        .iter()
+        .map(|(p, c)| json!({"pair": [p.0, p.1], "shear": c.shear, "normal": c.normal}))
+        .collect();
+    let hints: Vec<Value> = scene
+        .hints
+        .iter()
+        .map(|(p, c)| json!({"pair": [p.0, p.1], "hint": candidate_json(c)}))
+        .collect();
+    let e = &scene.energy;
+    json!({
+        "format": CHECKPOINT_FORMAT,
+        "scene": file.source,
+        "step": scene.step,
+        "time": scene.time,
+        "bodies": bodies,
+        "contacts": contacts,
+        "hints": hints,
+        "energy": {"contact_work": e.contact_work, "gravity_work": e.gravity_work,
+                   "external_work": e.external_work, "damping_work": e.damping_work,
+                   "friction": e.friction},
+    })
+}
+
+/// Restores a checkpoint: the scene file it came from, with the state at its step.
+pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
+    let ctx = Ctx {
+        scene: "(checkpoint)".into(),
+    };
+    if doc.get("format").and_then(Value::as_str) != Some(CHECKPOINT_FORMAT) {
+        return Err(ctx.err("format", format!("expected \"{CHECKPOINT_FORMAT}\"")));
+    }
+    let mut file = parse_scene(
+        doc.get("scene")
+            .ok_or_else(|| ctx.err("scene", "missing"))?,
+    )?;
+    let ctx = Ctx {
+        scene: file.name.clone(),
+    };
+    let s = &mut file.scene;
+    s.step = doc
+        .get("step")
+        .and_then(Value::as_u64)
+        .ok_or_else(|| ctx.err("step", "expected an integer"))?;
+    s.time = ctx.f64_at(doc.get("time"), "time")?;
+    let bodies = doc
+        .get("bodies")
+        .and_then(Value::as_array)
+        .filter(|a| a.len() == s.bodies.len())
+        .ok_or_else(|| ctx.err("bodies", "expected one state per body of the scene"))?;
+    for (i, (b, v)) in s.bodies.iter_mut().zip(bodies).enumerate() {
+        let f = |k: &str| format!("bodies[{i}].{k}");
+        b.state.pos = ctx.vec3(v.get("pos"), &f("pos"))?;
+        b.state.vel = ctx.vec3(v.get("vel"), &f("vel"))?;
+        b.state.angvel = ctx.vec3(v.get("angvel"), &f("angvel"))?;
+        b.state.angmom = ctx.vec3(v.get("angmom"), &f("angmom"))?;
+        let q = v
+            .get("ori")
+            .and_then(Value::as_array)
+            .filter(|a| a.len() == 4)
+            .ok_or_else(|| ctx.err(&f("ori"), "expected [w, x, y, z]"))?;
+        for k in 0..4 {
+            b.state.ori[k] = ctx.f64_at(q.get(k), &format!("{}[{k}]", f("ori")))?;
+        }
+    }
+    let n = s.bodies.len();
+    let pair = |v: &Value, field: &str| -> Result<(usize, usize), SceneError> {
+        let p = v.get("pair").and_then(Value::as_array);
+        let get = |k: usize| {
+            p.and_then(|p| p.get(k))
+                .and_then(Value::as_u64)
+                .map(|x| x as usize)
+        };
+        match (get(0), get(1)) {
+            (Some(i), Some(j)) if i < j && j < n => Ok((i, j)),
+            _ => Err(ctx.err(field, "expected a pair [i, j] of body indices, i < j")),
+        }
+    };
+    for (k, c) in doc
+        .get("contacts")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+        .enumerate()
+    {
+        let f = format!("contacts[{k}]");
+        let p = pair(c, &format!("{f}.pair"))?;
+        let state = super::law::ContactState {
+            shear: ctx.vec3(c.get("shear"), &format!("{f}.shear"))?,
+            normal: ctx.vec3(c.get("normal"), &format!("{f}.normal"))?,
+        };
+        s.contacts.insert(p, state);
+    }
+    for (k, h) in doc
+        .get("hints")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+        .enumerate()
+    {
+        let f = format!("hints[{k}]");
+        let p = pair(h, &format!("{f}.pair"))?;
+        let c = h.get("hint").and_then(candidate_from).ok_or_else(|| {
+            ctx.err(
+                &format!("{f}.hint"),
+                "expected a separating-plane candidate",
+            )
+        })?;
+        s.hints.insert(p, c);
+    }
+    let e = doc.get("energy");
+    let g = |k: &str| ctx.f64_at(e.and_then(|e| e.get(k)), &format!("energy.{k}"));
+    s.energy.contact_work = g("contact_work")?;
+    s.energy.gravity_work = g("gravity_work")?;
+    s.energy.external_work = g("external_work")?;
+    s.energy.damping_work = g("damping_work")?;
+    s.energy.friction = g("friction")?;
+    Ok(file)
+}

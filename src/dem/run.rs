@@ -1,0 +1,307 @@
+//! Running a scene: the step loop with outputs, checkpoints and resumption.
+//!
+//! Output directory (formats in golden/README.md, "Scenes"):
+//! - `series.csv`: one row per output step: step, time, kinetic energy, gravity potential, the
+//!   accumulated works (contacts, gravity, external, damping), friction dissipation, the energy
+//!   balance (kinetic - works, constant up to the rotation scheme and rounding), number of
+//!   contacts, largest intersection volume, sum of normal forces;
+//! - `bodies.csv`: per output step and body: position, velocity, angular velocity, quaternion;
+//! - `contacts.csv`: per output step and contact: pair, V_I, contact point, normal, F_n, F_s;
+//! - `vtk/NAME_STEP.vtk`: legacy VTK PolyData of every body's exact world shape rounded to f64
+//!   (one polygon per face; cell data: body id, velocity, grain stress tensor);
+//! - `checkpoint.json` (every `checkpoint_every` steps and at the end) and `final.json` (the
+//!   final checkpoint), written atomically. `--resume` continues from `checkpoint.json`: the CSV
+//!   rows after its step are dropped and the run goes on; the result is bit-identical to an
+//!   uninterrupted run (tested).
+
+use super::file::{SceneFile, checkpoint_json, restore_checkpoint};
+use super::scene::Scene;
+use super::vec::sub;
+use crate::exact::rational_to_f64;
+use crate::io::write_atomically;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Why a run stopped.
+#[derive(Debug)]
+pub enum RunError {
+    /// Bad scene or checkpoint.
+    Input(String),
+    /// A step failed.
+    Step(String),
+    /// Writing failed.
+    Io(PathBuf, std::io::Error),
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Input(m) | RunError::Step(m) => f.write_str(m),
+            RunError::Io(p, e) => write!(f, "{}: {e}", p.display()),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+const SERIES_HEAD: &str = "step,time,kinetic,gravity_potential,contact_work,gravity_work,external_work,damping_work,friction,balance,contacts,max_volume,sum_normal_force\n";
+const BODIES_HEAD: &str = "step,time,body,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz\n";
+const CONTACTS_HEAD: &str = "step,time,a,b,volume,px,py,pz,nx,ny,nz,f_n,fsx,fsy,fsz\n";
+
+/// The per-body stress of the last step's contacts: sigma = (1/V) sum sym(l F^T), l = contact
+/// point - body position, F the force on the body (paper eq. (2), symmetrised; tension positive).
+pub fn grain_stresses(scene: &Scene) -> Vec<[[f64; 3]; 3]> {
+    let mut s = vec![[[0.0; 3]; 3]; scene.bodies.len()];
+    for c in &scene.last_contacts {
+        for (body, sign) in [(c.pair.0, -1.0), (c.pair.1, 1.0)] {
+            let l = sub(c.forces.point, scene.bodies[body].state.pos);
+            let f = c.forces.force.map(|x| sign * x);
+            for i in 0..3 {
+                for j in 0..3 {
+                    s[body][i][j] += 0.5 * (l[i] * f[j] + l[j] * f[i]);
+                }
+            }
+        }
+    }
+    for (b, m) in scene.bodies.iter().zip(&mut s) {
+        let v = rational_to_f64(&b.volume);
+        for row in m.iter_mut() {
+            for x in row.iter_mut() {
+                *x /= v;
+            }
+        }
+    }
+    s
+}
+
+fn series_row(scene: &Scene) -> String {
+    let e = &scene.energy;
+    let ke = scene.kinetic_energy();
+    let balance = ke - e.contact_work - e.gravity_work - e.external_work - e.damping_work;
+    let maxv = scene
+        .last_contacts
+        .iter()
+        .map(|c| c.forces.volume)
+        .fold(0.0, f64::max);
+    let fsum = scene
+        .last_contacts
+        .iter()
+        .map(|c| c.forces.f_n)
+        .fold(0.0, |a, b| a + b);
+    format!(
+        "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e}\n",
+        scene.step,
+        scene.time,
+        ke,
+        scene.gravity_potential(),
+        e.contact_work,
+        e.gravity_work,
+        e.external_work,
+        e.damping_work,
+        e.friction,
+        balance,
+        scene.last_contacts.len(),
+        maxv,
+        fsum
+    )
+}
+
+fn bodies_rows(scene: &Scene) -> String {
+    let mut s = String::new();
+    for (i, b) in scene.bodies.iter().enumerate() {
+        let st = &b.state;
+        let _ = writeln!(
+            s,
+            "{},{:e},{i},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+            scene.step,
+            scene.time,
+            st.pos[0],
+            st.pos[1],
+            st.pos[2],
+            st.vel[0],
+            st.vel[1],
+            st.vel[2],
+            st.angvel[0],
+            st.angvel[1],
+            st.angvel[2],
+            st.ori[0],
+            st.ori[1],
+            st.ori[2],
+            st.ori[3]
+        );
+    }
+    s
+}
+
+fn contacts_rows(scene: &Scene) -> String {
+    let mut s = String::new();
+    for c in &scene.last_contacts {
+        let f = &c.forces;
+        let _ = writeln!(
+            s,
+            "{},{:e},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+            scene.step,
+            scene.time,
+            c.pair.0,
+            c.pair.1,
+            f.volume,
+            f.point[0],
+            f.point[1],
+            f.point[2],
+            f.normal[0],
+            f.normal[1],
+            f.normal[2],
+            f.f_n,
+            f.shear[0],
+            f.shear[1],
+            f.shear[2]
+        );
+    }
+    s
+}
+
+/// Legacy VTK PolyData of all bodies at the current state.
+pub fn vtk_text(scene: &Scene, title: &str) -> String {
+    let stresses = grain_stresses(scene);
+    let mut points = String::new();
+    let mut polys = String::new();
+    let (mut np, mut nf, mut size) = (0usize, 0usize, 0usize);
+    let mut cells = Vec::new();
+    for (i, b) in scene.bodies.iter().enumerate() {
+        let w = b.world_shape();
+        for v in w.vertices() {
+            let c = v.to_f64();
+            let _ = writeln!(points, "{:e} {:e} {:e}", c[0], c[1], c[2]);
+        }
+        for f in w.faces() {
+            let _ = write!(polys, "{}", f.corners.len());
+            for k in &f.corners {
+                let _ = write!(polys, " {}", np + k);
+            }
+            polys.push('\n');
+            nf += 1;
+            size += f.corners.len() + 1;
+            cells.push(i);
+        }
+        np += w.vertices().len();
+    }
+    let mut s = format!(
+        "# vtk DataFile Version 3.0\n{title}\nASCII\nDATASET POLYDATA\nPOINTS {np} double\n{points}POLYGONS {nf} {size}\n{polys}CELL_DATA {nf}\nSCALARS body_id int 1\nLOOKUP_TABLE default\n"
+    );
+    for &i in &cells {
+        let _ = writeln!(s, "{i}");
+    }
+    s.push_str("VECTORS velocity double\n");
+    for &i in &cells {
+        let v = scene.bodies[i].state.vel;
+        let _ = writeln!(s, "{:e} {:e} {:e}", v[0], v[1], v[2]);
+    }
+    s.push_str("TENSORS stress double\n");
+    for &i in &cells {
+        for row in &stresses[i] {
+            let _ = writeln!(s, "{:e} {:e} {:e}", row[0], row[1], row[2]);
+        }
+    }
+    s
+}
+
+fn append(path: &Path, text: &str) -> Result<(), RunError> {
+    let mut f = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(|e| RunError::Io(path.into(), e))?;
+    f.write_all(text.as_bytes())
+        .map_err(|e| RunError::Io(path.into(), e))
+}
+
+/// Keeps the header and the rows whose first column (step) is <= `step`.
+fn truncate_csv(path: &Path, head: &str, step: u64) -> Result<(), RunError> {
+    let old = std::fs::read_to_string(path).unwrap_or_default();
+    let mut out = String::from(head);
+    for line in old.lines().skip(1) {
+        let s: Option<u64> = line.split(',').next().and_then(|x| x.parse().ok());
+        if s.is_some_and(|s| s <= step) {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    write_atomically(path, &out).map_err(|e| RunError::Io(path.into(), e))
+}
+
+/// Runs `file` into `out` (or resumes from `out/checkpoint.json`), calling `progress(step,
+/// steps, time)` after every step. `stop_after`: stop at that step as if interrupted (after
+/// writing a checkpoint there; no `final.json`), for testing resumption.
+pub fn run(
+    file: SceneFile,
+    out: &Path,
+    resume: bool,
+    stop_after: Option<u64>,
+    mut progress: impl FnMut(u64, u64, f64),
+) -> Result<Scene, RunError> {
+    let io = |p: &Path| {
+        let p = p.to_path_buf();
+        move |e| RunError::Io(p.clone(), e)
+    };
+    std::fs::create_dir_all(out.join("vtk")).map_err(io(out))?;
+    let (series, bodies, contacts) = (
+        out.join("series.csv"),
+        out.join("bodies.csv"),
+        out.join("contacts.csv"),
+    );
+    let ckpt = out.join("checkpoint.json");
+    let mut file = file;
+    if resume {
+        let text = std::fs::read_to_string(&ckpt).map_err(io(&ckpt))?;
+        let doc: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| RunError::Input(format!("{}: {e}", ckpt.display())))?;
+        file = restore_checkpoint(&doc)
+            .map_err(|e| RunError::Input(format!("{}: {e}", ckpt.display())))?;
+        let step = file.scene.step;
+        truncate_csv(&series, SERIES_HEAD, step)?;
+        truncate_csv(&bodies, BODIES_HEAD, step)?;
+        truncate_csv(&contacts, CONTACTS_HEAD, step)?;
+    } else {
+        for (p, h) in [
+            (&series, SERIES_HEAD),
+            (&bodies, BODIES_HEAD),
+            (&contacts, CONTACTS_HEAD),
+        ] {
+            write_atomically(p, h).map_err(io(p))?;
+        }
+        let scene = &file.scene;
+        append(&series, &series_row(scene))?;
+        append(&bodies, &bodies_rows(scene))?;
+    }
+    let steps = file.steps;
+    let mut scene = file.scene.clone();
+    let write_ckpt = |scene: &Scene, path: &Path| -> Result<(), RunError> {
+        let text = serde_json::to_string(&checkpoint_json(&file, scene)).expect("JSON") + "\n";
+        write_atomically(path, &text).map_err(|e| RunError::Io(path.into(), e))
+    };
+    while scene.step < steps {
+        scene
+            .advance()
+            .map_err(|e| RunError::Step(format!("scene {}: {e}", file.name)))?;
+        if scene.step % file.output_every == 0 || scene.step == steps {
+            append(&series, &series_row(&scene))?;
+            append(&bodies, &bodies_rows(&scene))?;
+            append(&contacts, &contacts_rows(&scene))?;
+            let vtk = out
+                .join("vtk")
+                .join(format!("{}_{:08}.vtk", file.name, scene.step));
+            write_atomically(&vtk, &vtk_text(&scene, &file.name)).map_err(io(&vtk))?;
+        }
+        let stop = stop_after == Some(scene.step);
+        if scene.step % file.checkpoint_every == 0 || scene.step == steps || stop {
+            write_ckpt(&scene, &ckpt)?;
+        }
+        progress(scene.step, steps, scene.time);
+        if stop {
+            return Ok(scene);
+        }
+    }
+    write_ckpt(&scene, &out.join("final.json"))?;
+    Ok(scene)
+}

@@ -1,0 +1,225 @@
+//! Scenes: bodies, materials and parameters; the time step; checkpoints.
+//!
+//! A step (fixed order, so bit-reproducible):
+//! 1. the exact world shape of every body (fixed bodies once), its outward-rounded box, the
+//!    candidate pairs of the broad phase (never misses a touching pair);
+//! 2. per candidate pair (i < j, not both fixed or prescribed), in order: the exact contact with
+//!    the previous step's separating plane as the search hint; an overlap goes through the law
+//!    ([`super::law`]), anything else forgets the pair's shear (the contact ended) and keeps the
+//!    separating plane as the next hint;
+//! 3. forces and torques summed per body in pair order, the body's external force added
+//!    (gravity enters the integrator as an acceleration, as in YADE);
+//! 4. the integrator ([`super::integrator`]) moves free bodies; prescribed bodies move with their
+//!    velocities; time advances by dt.
+
+use super::body::{Body, Motion};
+use super::integrator::{Energy, integrate_body, move_prescribed};
+use super::law::{
+    ContactForces, ContactState, Kinematics, Material, PairProps, apply_law, pair_props,
+};
+use super::vec::{V3, add, cross, sub};
+use crate::exact::{Precision, rational_to_f64};
+use crate::geometry::ConvexPolyhedron;
+use crate::geometry::broad_phase::{Aabb, candidate_pairs};
+use crate::geometry::contact::{Candidate, ContactError, ContactOutcome, contact};
+use std::collections::BTreeMap;
+
+/// Global parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Time step, s.
+    pub dt: f64,
+    /// Gravity, m/s^2.
+    pub gravity: V3,
+    /// Local non-viscous damping coefficient (YADE's form), 0 <= d < 1.
+    pub damping: f64,
+    /// MPFR precision of the contact normals and body frames.
+    pub precision: Precision,
+}
+
+/// A contact as seen in the last step (for output).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactRecord {
+    /// Body indices, i < j.
+    pub pair: (usize, usize),
+    /// The forces.
+    pub forces: ContactForces,
+}
+
+/// A simulation.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// Bodies.
+    pub bodies: Vec<Body>,
+    /// Materials.
+    pub materials: Vec<Material>,
+    /// Parameters.
+    pub params: Params,
+    /// Steps done.
+    pub step: u64,
+    /// Simulated time, s (step * dt accumulated in f64).
+    pub time: f64,
+    /// Shear state of every overlapping pair.
+    pub contacts: BTreeMap<(usize, usize), ContactState>,
+    /// Separating plane of the last step per non-overlapping candidate pair (search hints).
+    pub hints: BTreeMap<(usize, usize), Candidate>,
+    /// Energy bookkeeping.
+    pub energy: Energy,
+    /// The contacts of the last step.
+    pub last_contacts: Vec<ContactRecord>,
+    fixed_shapes: Vec<Option<ConvexPolyhedron>>,
+}
+
+/// Why a step failed (an internal inconsistency of the exact contact: a bug, reported, not a
+/// panic).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StepError(pub String);
+
+impl std::fmt::Display for StepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for StepError {}
+
+impl Scene {
+    /// A scene at step 0.
+    pub fn new(bodies: Vec<Body>, materials: Vec<Material>, params: Params) -> Scene {
+        let fixed_shapes = bodies
+            .iter()
+            .map(|b| (b.motion == Motion::Fixed).then(|| b.world_shape()))
+            .collect();
+        Scene {
+            bodies,
+            materials,
+            params,
+            step: 0,
+            time: 0.0,
+            contacts: BTreeMap::new(),
+            hints: BTreeMap::new(),
+            energy: Energy::default(),
+            last_contacts: Vec::new(),
+            fixed_shapes,
+        }
+    }
+
+    fn props(&self, i: usize, j: usize) -> PairProps {
+        pair_props(
+            &self.materials[self.bodies[i].material],
+            &self.materials[self.bodies[j].material],
+        )
+    }
+
+    fn kinematics(&self, i: usize) -> Kinematics {
+        let s = &self.bodies[i].state;
+        Kinematics {
+            pos: s.pos,
+            vel: s.vel,
+            angvel: s.angvel,
+        }
+    }
+
+    /// One time step (module documentation).
+    pub fn advance(&mut self) -> Result<(), StepError> {
+        let n = self.bodies.len();
+        let shapes: Vec<ConvexPolyhedron> = (0..n)
+            .map(|i| match &self.fixed_shapes[i] {
+                Some(s) => s.clone(),
+                None => self.bodies[i].world_shape(),
+            })
+            .collect();
+        let boxes: Vec<Aabb> = shapes.iter().map(Aabb::of).collect();
+        let mut forces = vec![[0.0; 3]; n];
+        let mut torques = vec![[0.0; 3]; n];
+        let mut contacts = BTreeMap::new();
+        let mut hints = BTreeMap::new();
+        let mut records = Vec::new();
+        let dt = self.params.dt;
+        for (i, j) in candidate_pairs(&boxes) {
+            let (mi, mj) = (self.bodies[i].motion, self.bodies[j].motion);
+            if mi != Motion::Free && mj != Motion::Free {
+                continue;
+            }
+            let hint = self.hints.get(&(i, j)).cloned();
+            let c = contact(&shapes[i], &shapes[j], hint, self.params.precision).map_err(|e| {
+                let what = match e {
+                    ContactError::InvalidHint(m) | ContactError::Internal(m) => m,
+                };
+                StepError(format!(
+                    "step {}: contact of {} and {}: {what}",
+                    self.step, self.bodies[i].name, self.bodies[j].name
+                ))
+            })?;
+            match c.outcome {
+                ContactOutcome::Separated(p) => {
+                    hints.insert((i, j), p.candidate);
+                }
+                ContactOutcome::Touching { plane, .. } => {
+                    hints.insert((i, j), plane.candidate);
+                }
+                ContactOutcome::Overlap(o) => {
+                    let point = o.contact_point.clone().map(|x| rational_to_f64(&x));
+                    let normal = o.normal.clone().map(|x| x.to_f64());
+                    let props = self.props(i, j);
+                    let (f, state) = apply_law(
+                        &props,
+                        &o.volume,
+                        point,
+                        normal,
+                        &self.kinematics(i),
+                        &self.kinematics(j),
+                        self.contacts.get(&(i, j)),
+                        dt,
+                    );
+                    self.energy.friction += f.friction_dissipation;
+                    forces[j] = add(forces[j], f.force);
+                    forces[i] = sub(forces[i], f.force);
+                    let arm_j = sub(f.point, self.bodies[j].state.pos);
+                    let arm_i = sub(f.point, self.bodies[i].state.pos);
+                    torques[j] = add(torques[j], cross(arm_j, f.force));
+                    torques[i] = sub(torques[i], cross(arm_i, f.force));
+                    contacts.insert((i, j), state);
+                    records.push(ContactRecord {
+                        pair: (i, j),
+                        forces: f,
+                    });
+                }
+            }
+        }
+        for (i, b) in self.bodies.iter_mut().enumerate() {
+            match b.motion {
+                Motion::Fixed => {}
+                Motion::Prescribed => move_prescribed(b, dt),
+                Motion::Free => {
+                    let f = add(forces[i], b.external_force);
+                    integrate_body(b, f, torques[i], &self.params, &mut self.energy);
+                }
+            }
+        }
+        self.contacts = contacts;
+        self.hints = hints;
+        self.last_contacts = records;
+        self.step += 1;
+        self.time += dt;
+        Ok(())
+    }
+
+    /// Kinetic energy (translation + rotation) of the free and prescribed bodies, J.
+    pub fn kinetic_energy(&self) -> f64 {
+        self.bodies
+            .iter()
+            .filter(|b| b.motion != Motion::Fixed)
+            .map(super::integrator::kinetic)
+            .fold(0.0, |a, b| a + b)
+    }
+
+    /// Potential energy of gravity, -m g . x summed over free bodies, J.
+    pub fn gravity_potential(&self) -> f64 {
+        self.bodies
+            .iter()
+            .filter(|b| b.motion == Motion::Free)
+            .map(|b| -b.mass * super::vec::dot(self.params.gravity, b.state.pos))
+            .fold(0.0, |a, b| a + b)
+    }
+}

@@ -1,0 +1,242 @@
+//! The DEM engine: energy behaviour of a collision as dt shrinks, bit-identical reruns, exact
+//! resumption from a checkpoint, a grain coming to rest on a plate, and bad scenes.
+
+use polyoracle::dem::file::parse_scene;
+use polyoracle::dem::scene::Scene;
+use serde_json::{Value, json};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_polyoracle"))
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("polyoracle-dem-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Cubes of side 40 mm and 30 mm approaching head-on at 1 m/s on a common axis, no gravity,
+/// damping or friction. (The smaller one's face lies inside the larger one's: the shell curve is a
+/// planar square and the normal exact; equal aligned cubes would share side planes, a degenerate
+/// shell curve with a fallback normal.)
+fn head_on(dt: f64, steps: u64) -> Value {
+    json!({"format": "polyoracle-scene/1", "name": "head_on", "dt": dt, "steps": steps,
+        "gravity": [0, 0, 0], "damping": 0,
+        "materials": [{"name": "m", "density": 2600, "k_n": 1e10}],
+        "bodies": [
+            {"name": "a", "material": "m", "shape": {"box": [["-1/50", "-1/50", "-1/50"], ["1/50", "1/50", "1/50"]]}, "velocity": [0.5, 0, 0]},
+            {"name": "b", "material": "m", "shape": {"box": [["-3/200", "-3/200", "-3/200"], ["3/200", "3/200", "3/200"]], "offset": ["36/1000", 0, 0]}, "velocity": [-0.5, 0, 0]}]})
+}
+
+fn run_to_end(doc: &Value) -> Scene {
+    let mut s = parse_scene(doc).unwrap();
+    for _ in 0..s.steps {
+        s.scene.advance().unwrap();
+    }
+    s.scene
+}
+
+/// Without damping and friction the collision of two cubes (face to face, the normal force a
+/// function of the gap only) is elastic: the kinetic energy after separation equals the one
+/// before up to the integration error, which must shrink at least linearly with dt (measured:
+/// second order). The bookkeeping identity (kinetic - works) holds to rounding at every dt.
+#[test]
+fn collision_energy_error_shrinks_with_dt() {
+    let ke0 = parse_scene(&head_on(1e-5, 0))
+        .unwrap()
+        .scene
+        .kinetic_energy();
+    let mut errors = Vec::new();
+    for k in 0..4 {
+        let dt = 4e-5 / f64::from(1 << k);
+        let steps = (6e-3 / dt) as u64;
+        let s = run_to_end(&head_on(dt, steps));
+        assert!(s.last_contacts.is_empty(), "still in contact at dt {dt}");
+        let ke = s.kinetic_energy();
+        let balance = ke - s.energy.contact_work;
+        assert!(
+            (balance - ke0).abs() <= 1e-12 * ke0,
+            "bookkeeping at dt {dt}: {balance}"
+        );
+        // The cubes bounced: velocities reversed.
+        assert!(s.bodies[0].state.vel[0] < 0.0 && s.bodies[1].state.vel[0] > 0.0);
+        errors.push((ke - ke0).abs() / ke0);
+    }
+    let orders: Vec<f64> = errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    eprintln!("relative energy errors {errors:?}, observed orders {orders:?}");
+    assert!(errors[0] > errors[3], "{errors:?}");
+    assert!(
+        orders.iter().all(|&o| o > 0.9),
+        "convergence order below 1: {orders:?}"
+    );
+}
+
+/// An oblique, rotating, frictional collision of two grains with gravity and damping: two runs
+/// give the same bits; a run interrupted at a checkpoint and resumed gives the same bits as the
+/// uninterrupted one (through the CLI, as a user would).
+#[test]
+fn reruns_and_resumption_are_bit_identical() {
+    let scene = json!({"format": "polyoracle-scene/1", "name": "oblique", "dt": 2e-6, "steps": 160,
+        "gravity": [0, 0, -9.81], "damping": 0.2, "output": {"every": 10, "checkpoint_every": 50},
+        "materials": [{"name": "m", "density": 2600, "k_n": 1e9, "k_s": 1e6, "friction": 0.5}],
+        "bodies": [
+            {"name": "a", "material": "m", "shape": {"grain": {"seed": 3, "params": {"grading": ["3/80", "1/20"]}}},
+             "velocity": [0.3, 0.05, 0], "angular_velocity": [1, -2, 3]},
+            {"name": "b", "material": "m", "shape": {"grain": {"seed": 4, "params": {"grading": ["3/80", "1/20"]}}, "offset": ["37/1000", "1/200", 0]},
+             "velocity": [-0.3, 0, 0.02], "angular_velocity": [0, 4, -1]}]});
+    let dir = scratch("resume");
+    let file = dir.join("scene.json");
+    std::fs::write(&file, scene.to_string()).unwrap();
+    let go = |out: &str, extra: &[&str]| {
+        let o = bin()
+            .args(["run", file.to_str().unwrap(), "--quiet", "-o"])
+            .arg(dir.join(out))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    go("one", &[]);
+    go("two", &[]);
+    go("cut", &["--stop-after", "100"]);
+    assert!(!dir.join("cut/final.json").exists());
+    go("cut", &["--resume"]);
+    let read = |p: &str| std::fs::read_to_string(dir.join(p)).unwrap();
+    let contacts = read("one/contacts.csv");
+    assert!(
+        contacts.lines().count() > 5,
+        "the grains never touched:\n{contacts}"
+    );
+    for f in ["final.json", "series.csv", "bodies.csv", "contacts.csv"] {
+        assert_eq!(
+            read(&format!("one/{f}")),
+            read(&format!("two/{f}")),
+            "rerun differs: {f}"
+        );
+        assert_eq!(
+            read(&format!("one/{f}")),
+            read(&format!("cut/{f}")),
+            "resumed run differs: {f}"
+        );
+    }
+    let shear_seen = contacts.lines().skip(1).any(|l| {
+        let c: Vec<f64> = l.split(',').skip(12).map(|x| x.parse().unwrap()).collect();
+        c.iter().any(|x| *x != 0.0)
+    });
+    assert!(shear_seen, "no shear force in a frictional collision");
+    assert!(dir.join("one/vtk/oblique_00000160.vtk").exists());
+}
+
+/// A spinning brick dropped onto a fixed steel plate with YADE's default damping (0.2) comes to
+/// rest on it: small velocity, in contact, its weight carried by the contact forces.
+#[test]
+fn a_brick_dropped_on_a_plate_comes_to_rest() {
+    let doc = json!({"format": "polyoracle-scene/1", "name": "drop", "dt": 2e-5, "steps": 5000,
+        "gravity": [0, 0, -9.81], "damping": 0.2,
+        "materials": [{"name": "ballast", "density": 2600, "k_n": 1e9, "k_s": 1e6, "friction": 0.5},
+                      {"name": "steel", "density": 7800, "k_n": 1e10, "k_s": 1e7, "friction": 0.5}],
+        "bodies": [
+            {"name": "plate", "material": "steel", "motion": "fixed", "shape": {"box": [["-1/10", "-1/10", "-1/50"], ["1/10", "1/10", 0]]}},
+            {"name": "brick", "material": "ballast", "shape": {"box": [["-1/50", "-3/200", "-1/100"], ["1/50", "3/200", "1/100"]], "offset": [0, 0, "3/100"]},
+             "angular_velocity": [0, 3, 0]}]});
+    let mut file = parse_scene(&doc).unwrap();
+    // Lift the body so that its lowest vertex is 1 mm above the plate.
+    let low = file.scene.bodies[1]
+        .world_shape()
+        .vertices()
+        .iter()
+        .map(|v| v.to_f64()[2])
+        .fold(f64::INFINITY, f64::min);
+    file.scene.bodies[1].state.pos[2] += 1e-3 - low;
+    let mut s = file.scene;
+    let mut touched = false;
+    for _ in 0..file.steps {
+        s.advance().unwrap();
+        touched |= !s.last_contacts.is_empty();
+    }
+    assert!(touched);
+    let g = &s.bodies[1];
+    let speed = polyoracle::dem::vec::norm(g.state.vel);
+    assert!(!s.last_contacts.is_empty(), "not in contact with the plate");
+    assert!(speed < 0.02, "still moving at {speed} m/s");
+    let fz: f64 = s.last_contacts.iter().map(|c| c.forces.force[2]).sum();
+    let weight = g.mass * 9.81;
+    assert!(
+        (fz.abs() - weight).abs() < 0.2 * weight,
+        "support {fz} N vs weight {weight} N"
+    );
+}
+
+#[test]
+fn bad_scenes_exit_2_naming_the_field() {
+    let dir = scratch("bad");
+    let mut base = head_on(1e-5, 10);
+    let cases: Vec<(Value, &str)> = vec![
+        (
+            {
+                let mut v = base.clone();
+                v["dt"] = json!(-1);
+                v
+            },
+            "field dt",
+        ),
+        (
+            {
+                let mut v = base.clone();
+                v["bodies"][1]["material"] = json!("steel");
+                v
+            },
+            "field bodies[1].material",
+        ),
+        (
+            {
+                let mut v = base.clone();
+                v["materials"][0]["k_n"] = json!("x");
+                v
+            },
+            "field materials[0].k_n",
+        ),
+        (
+            {
+                let mut v = base.clone();
+                v["bodies"][0]["shape"] = json!({"vertices": [[0,0,0],[1,0,0],[0,1,0]]});
+                v
+            },
+            "field bodies[0].shape",
+        ),
+        (
+            {
+                let mut v = base.clone();
+                v["bodies"][0]["blocked"] = json!("xq");
+                v
+            },
+            "field bodies[0].blocked",
+        ),
+        (
+            {
+                let mut v = base.clone();
+                v["format"] = json!("nope");
+                v
+            },
+            "field format",
+        ),
+    ];
+    base["name"] = json!("unused");
+    for (doc, want) in cases {
+        let f = dir.join("s.json");
+        std::fs::write(&f, doc.to_string()).unwrap();
+        let o = bin()
+            .args(["run", f.to_str().unwrap(), "--quiet", "-o"])
+            .arg(dir.join("out"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{want}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(want) && err.lines().count() == 1,
+            "{want}: {err}"
+        );
+    }
+}
