@@ -240,3 +240,27 @@ fn bad_scenes_exit_2_naming_the_field() {
         );
     }
 }
+
+/// `"dt": {"auto": s}` is s sqrt(m / (k_n pi r_eq^2)) for the stiffest pair (analytic for one
+/// cube against a steel floor).
+#[test]
+fn automatic_time_step_follows_its_formula() {
+    let doc = json!({"format": "polyoracle-scene/1", "name": "dt", "dt": {"auto": 0.1}, "steps": 0,
+        "materials": [{"name": "b", "density": 2000, "k_n": 1e9}, {"name": "s", "density": 7800, "k_n": 1e10}],
+        "bodies": [
+            {"name": "floor", "material": "s", "motion": "fixed", "shape": {"box": [[-1, -1, -1], [1, 1, 0]]}},
+            {"name": "cube", "material": "b", "shape": {"box": [[0, 0, 0], ["1/10", "1/10", "1/10"]]}}]});
+    let dt = parse_scene(&doc).unwrap().scene.params.dt;
+    let (m, v, k) = (2.0, 1e-3, 1e9 * 1e10 / 1.1e10);
+    let r = (3.0 * v / (4.0 * std::f64::consts::PI)).cbrt();
+    let want = 0.1 * (m / (k * std::f64::consts::PI * r * r)).sqrt();
+    assert!((dt - want).abs() < 1e-12 * want, "{dt} vs {want}");
+    let mut bad = doc.clone();
+    bad["dt"] = json!({"auto": 2});
+    assert!(
+        parse_scene(&bad)
+            .unwrap_err()
+            .to_string()
+            .contains("field dt.auto")
+    );
+}

@@ -319,7 +319,18 @@ pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
         body.external_force = ctx.vec3_or(b.get("force"), &f("force"))?;
         bodies.push(body);
     }
-    let dt = ctx.f64_at(doc.get("dt"), "dt")?;
+    let dt = match doc.get("dt") {
+        Some(Value::Object(o)) => {
+            let safety = ctx.f64_at(o.get("auto"), "dt.auto")?;
+            if !(safety > 0.0 && safety <= 1.0) {
+                return Err(ctx.err("dt.auto", "expected a safety factor in (0, 1]"));
+            }
+            safety
+                * critical_time_step(&bodies, &materials)
+                    .ok_or_else(|| ctx.err("dt", "no free body to estimate a time step from"))?
+        }
+        v => ctx.f64_at(v, "dt")?,
+    };
     if dt <= 0.0 {
         return Err(ctx.err("dt", "must be positive"));
     }
@@ -354,6 +365,33 @@ pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
         checkpoint_every: every("checkpoint_every", 1000)?,
         source: doc.clone(),
     })
+}
+
+/// The time-step estimate of `"dt": {"auto": s}` (before the safety factor s): the smallest
+/// sqrt(m / (k_n A)) over free bodies, A = pi r_eq^2 the cross-section of the body's
+/// equivalent sphere and k_n the stiffest pair k_n the body can form with any material of the
+/// scene: the period / (2 pi) of the body on a volumetric spring pressed over a whole
+/// cross-section (a face-to-face contact: F = k_n A depth). Ours: YADE's PWaveTimeStep only
+/// considers spheres (it returns 1 s for polyhedra), and its GlobalStiffnessTimeStepper misreads
+/// polyhedral contacts. Every operation is IEEE (sqrt correctly rounded; the cube root through
+/// MPFR at 53 bits), so the estimate is the same on every machine.
+pub fn critical_time_step(bodies: &[Body], materials: &[Material]) -> Option<f64> {
+    bodies
+        .iter()
+        .filter(|b| b.motion == Motion::Free)
+        .map(|b| {
+            let own = &materials[b.material];
+            let k = materials
+                .iter()
+                .map(|m| super::law::pair_props(own, m).k_n)
+                .fold(0.0, f64::max);
+            let v = crate::exact::rational_to_f64(&b.volume);
+            let r = rug::Float::with_val(53, 3.0 * v / (4.0 * std::f64::consts::PI))
+                .cbrt()
+                .to_f64();
+            (b.mass / (k * std::f64::consts::PI * r * r)).sqrt()
+        })
+        .reduce(f64::min)
 }
 
 fn candidate_json(c: &Candidate) -> Value {
