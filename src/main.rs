@@ -328,18 +328,11 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 seed,
                 params,
             };
-            let bar = if quiet {
-                ProgressBar::hidden()
-            } else {
-                ProgressBar::new(count)
-            };
-            bar.set_style(
-                ProgressStyle::with_template(
-                    "{elapsed_precise} [{bar:40}] {pos}/{len} grains ({per_sec}, ETA {eta})",
-                )
-                .map_err(|e| (1, e.to_string()))?
-                .progress_chars("=> "),
-            );
+            let bar = progress_bar(
+                count,
+                quiet,
+                "{elapsed_precise} [{bar:40}] {pos}/{len} grains ({per_sec}, ETA {eta})",
+            )?;
             let started = Instant::now();
             let mut collected = Vec::new();
             write_library(&output, &spec, Precision(precision), |_, g| {
@@ -438,18 +431,11 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 }
             }
             let steps = file.steps;
-            let bar = if quiet {
-                ProgressBar::hidden()
-            } else {
-                ProgressBar::new(steps)
-            };
-            bar.set_style(
-                ProgressStyle::with_template(
-                    "{elapsed_precise} [{bar:40}] step {pos}/{len} t = {msg} s ({per_sec}, ETA {eta})",
-                )
-                .map_err(|e| (1, e.to_string()))?
-                .progress_chars("=> "),
-            );
+            let bar = progress_bar(
+                steps,
+                quiet,
+                "{elapsed_precise} [{bar:40}] step {pos}/{len} t = {msg} s ({per_sec}, ETA {eta})",
+            )?;
             let started = Instant::now();
             let name = file.name.clone();
             let end = run_scene(file, &output_dir, resume, stop_after, |step, _, t| {
@@ -522,6 +508,21 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// A progress bar on standard error (drawn only on a terminal; hidden with `quiet`).
+fn progress_bar(len: u64, quiet: bool, template: &str) -> Result<ProgressBar, (u8, String)> {
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(len)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(template)
+            .map_err(|e| (1, e.to_string()))?
+            .progress_chars("=> "),
+    );
+    Ok(bar)
 }
 
 /// Grain parameters from the `grains` arguments (lengths: grading in mm, written in m).

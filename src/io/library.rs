@@ -7,7 +7,7 @@
 //! temporary file beside the target, then renamed: an interrupted run leaves no partial library
 //! and an existing file is replaced only by a complete one.
 
-use super::results::{Overflow, block, grain_generator_json};
+use super::results::{Overflow, block, grain_generator_json, temporary_beside};
 use crate::exact::Precision;
 use crate::exact::num::rational_string;
 use crate::exact::rng::splitmix64_output;
@@ -90,15 +90,7 @@ pub fn write_library(
     prec: Precision,
     mut each: impl FnMut(u64, &Grain),
 ) -> Result<(), LibraryError> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+    let tmp = temporary_beside(path);
     let io = |e: std::io::Error| LibraryError::Io(path.to_path_buf(), e);
     let result = (|| {
         let file = std::fs::File::create(&tmp).map_err(io)?;

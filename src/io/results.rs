@@ -409,9 +409,9 @@ pub fn results_text(results: &[Value]) -> String {
     s
 }
 
-/// Writes `text` to `path` atomically: a temporary file in the same directory, then a rename, so
-/// a reader never sees a half-written file and an old file is replaced only by a complete one.
-pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+/// The temporary file used to write `path` atomically: `.NAME.tmpPID` in the same directory (so
+/// that the final rename stays on one file system).
+pub fn temporary_beside(path: &Path) -> std::path::PathBuf {
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -420,7 +420,13 @@ pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+    dir.join(format!(".{name}.tmp{}", std::process::id()))
+}
+
+/// Writes `text` to `path` atomically: a temporary file in the same directory, then a rename, so
+/// a reader never sees a half-written file and an old file is replaced only by a complete one.
+pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+    let tmp = temporary_beside(path);
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(text.as_bytes())?;
