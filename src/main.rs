@@ -2,7 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use polyoracle::dem::file::parse_scene;
+use polyoracle::dem::file::{parse_scene, restore_checkpoint, scene_at};
 use polyoracle::dem::run::{RunError, run as run_scene};
 use polyoracle::exact::num::parse_decimal_exact;
 use polyoracle::exact::{Point, Precision};
@@ -163,6 +163,18 @@ enum Command {
         /// Stop at this step after writing a checkpoint, as if interrupted (to test --resume).
         #[arg(long, value_name = "STEP")]
         stop_after: Option<u64>,
+    },
+    /// Turn a checkpoint into a new scene file whose bodies are the exact world shapes at that
+    /// state (with their velocities): the same packing for another run or another engine.
+    SceneAt {
+        /// A checkpoint (checkpoint.json or final.json of a run).
+        checkpoint: PathBuf,
+        /// Steps of the new scene.
+        #[arg(long, default_value_t = 1000)]
+        steps: u64,
+        /// Output scene file (written atomically).
+        #[arg(short, long)]
+        output: PathBuf,
     },
     /// Evaluate the embedded example cases and print a summary (the README's first command).
     Demo {
@@ -454,6 +466,50 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 end.last_contacts.len(),
                 started.elapsed().as_secs_f64(),
                 output_dir.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::SceneAt {
+            checkpoint,
+            steps,
+            output,
+        } => {
+            let text = std::fs::read_to_string(&checkpoint)
+                .map_err(|e| (2, format!("{}: cannot read: {e}", checkpoint.display())))?;
+            let doc: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| (2, format!("{}: not JSON: {e}", checkpoint.display())))?;
+            let file = restore_checkpoint(&doc)
+                .map_err(|e| (2, format!("{}: {e}", checkpoint.display())))?;
+            let scene = scene_at(&file, &file.scene, steps);
+            let mut text = String::from("{");
+            let obj = scene.as_object().expect("a scene is an object");
+            for (i, (k, v)) in obj.iter().enumerate() {
+                let sep = if i + 1 < obj.len() { "," } else { "" };
+                if k == "bodies" {
+                    let bodies: Vec<String> = v
+                        .as_array()
+                        .into_iter()
+                        .flatten()
+                        .map(|b| b.to_string())
+                        .collect();
+                    text.push_str(&format!(
+                        "\n \"bodies\": [\n  {}\n ]{sep}",
+                        bodies.join(",\n  ")
+                    ));
+                } else {
+                    text.push_str(&format!(
+                        "\n {}: {v}{sep}",
+                        serde_json::Value::String(k.clone())
+                    ));
+                }
+            }
+            text.push_str("}\n");
+            write_atomically(&output, &text)
+                .map_err(|e| (1, format!("{}: {e}", output.display())))?;
+            say!(
+                "scene {} written to {}",
+                scene["name"].as_str().unwrap_or(""),
+                output.display()
             );
             Ok(ExitCode::SUCCESS)
         }

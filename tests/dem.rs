@@ -127,6 +127,38 @@ fn reruns_and_resumption_are_bit_identical() {
     });
     assert!(shear_seen, "no shear force in a frictional collision");
     assert!(dir.join("one/vtk/oblique_00000160.vtk").exists());
+    // The final state as a new scene: the same world shapes, exactly, and it runs.
+    let at = dir.join("at.json");
+    let o = bin()
+        .args([
+            "scene-at",
+            dir.join("one/final.json").to_str().unwrap(),
+            "--steps",
+            "3",
+            "-o",
+        ])
+        .arg(&at)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let final_doc: Value = serde_json::from_str(&read("one/final.json")).unwrap();
+    let before = polyoracle::dem::file::restore_checkpoint(&final_doc).unwrap();
+    let after = parse_scene(&serde_json::from_str(&std::fs::read_to_string(&at).unwrap()).unwrap())
+        .unwrap();
+    for (a, b) in before.scene.bodies.iter().zip(&after.scene.bodies) {
+        assert_eq!(a.world_shape(), b.world_shape(), "{}", a.name);
+        assert_eq!(a.state.vel, b.state.vel);
+    }
+    go_scene(&at, &dir.join("at-out"));
+}
+
+fn go_scene(scene: &std::path::Path, out: &std::path::Path) {
+    let o = bin()
+        .args(["run", scene.to_str().unwrap(), "--quiet", "-o"])
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
 /// A spinning brick dropped onto a fixed steel plate with YADE's default damping (0.2) comes to

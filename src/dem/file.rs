@@ -454,6 +454,36 @@ pub fn checkpoint_json(file: &SceneFile, scene: &Scene) -> Value {
     })
 }
 
+/// The scene of `file` at the state of `scene`, as a new scene file running `steps` steps: every
+/// body's shape becomes its exact world-frame vertices at that state (no offset), with its
+/// velocity and angular velocity; everything else is copied. (A new scene, not a resumption: the
+/// body frames are derived again from the world shapes, so the continuation agrees with the
+/// original run only up to rounding.) Used to give other engines the same packing.
+pub fn scene_at(file: &SceneFile, scene: &Scene, steps: u64) -> Value {
+    let mut doc = file.source.clone();
+    doc["name"] = json!(format!("{}-at-{}", file.name, scene.step));
+    doc["steps"] = json!(steps);
+    if let Some(bodies) = doc.get_mut("bodies").and_then(Value::as_array_mut) {
+        for (b, body) in bodies.iter_mut().zip(&scene.bodies) {
+            let verts: Vec<Vec<String>> = body
+                .world_shape()
+                .vertices()
+                .iter()
+                .map(|v| {
+                    v.coords()
+                        .iter()
+                        .map(crate::exact::rational_string)
+                        .collect()
+                })
+                .collect();
+            b["shape"] = json!({"vertices": verts});
+            b["velocity"] = json!(body.state.vel);
+            b["angular_velocity"] = json!(body.state.angvel);
+        }
+    }
+    doc
+}
+
 /// Restores a checkpoint: the scene file it came from, with the state at its step.
 pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
     let ctx = Ctx {
