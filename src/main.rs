@@ -12,7 +12,7 @@ use polyoracle::io::{
     Case, Op, evaluate, evaluate_all, parse_cases, results_text, write_atomically,
 };
 use polyoracle::report::grain_stats::{GrainSet, GrainStat, markdown, read_grains, stats_json};
-use polyoracle::report::plot::grain_histograms;
+use polyoracle::report::plot::{csv_series, grain_histograms, line_chart};
 use polyoracle::{ContactOutcome, ConvexPolyhedron, Intersection, contact};
 use rug::Rational;
 use std::path::{Path, PathBuf};
@@ -173,6 +173,33 @@ enum Command {
         #[arg(long, default_value_t = 1000)]
         steps: u64,
         /// Output scene file (written atomically).
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Plot columns of CSV files (e.g. a run's bodies.csv beside YADE's) as lines in one PNG.
+    ///
+    /// Example: `polyoracle plot out/bodies.csv golden/yade/scenes/drop.csv --x time --y z
+    /// --where body=1 --labels polyoracle,YADE -o drop-z.png`.
+    Plot {
+        /// CSV files with a header row, one series each.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Column for the horizontal axis.
+        #[arg(long, default_value = "time")]
+        x: String,
+        /// Column to plot.
+        #[arg(long)]
+        y: String,
+        /// Keep only rows with COLUMN=VALUE (repeatable).
+        #[arg(long = "where", value_name = "COLUMN=VALUE")]
+        filters: Vec<String>,
+        /// Comma-separated labels, one per file (default: the file names).
+        #[arg(long)]
+        labels: Option<String>,
+        /// Chart title (default: the y column).
+        #[arg(long)]
+        title: Option<String>,
+        /// Output PNG.
         #[arg(short, long)]
         output: PathBuf,
     },
@@ -388,23 +415,7 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             labels,
             output_dir,
         } => {
-            let labels: Vec<String> = match labels {
-                Some(l) => l.split(',').map(str::to_string).collect(),
-                None => files
-                    .iter()
-                    .map(|f| f.file_name().unwrap_or_default().to_string_lossy().into())
-                    .collect(),
-            };
-            if labels.len() != files.len() {
-                return Err((
-                    2,
-                    format!(
-                        "--labels: {} labels for {} files",
-                        labels.len(),
-                        files.len()
-                    ),
-                ));
-            }
+            let labels = labels_for(&files, labels)?;
             let mut sets = Vec::new();
             for (f, label) in files.iter().zip(labels) {
                 let grains = read_grains(f).map_err(|e| (2, e))?;
@@ -513,6 +524,33 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             );
             Ok(ExitCode::SUCCESS)
         }
+        Command::Plot {
+            files,
+            x,
+            y,
+            filters,
+            labels,
+            title,
+            output,
+        } => {
+            let filters: Vec<(String, String)> = filters
+                .iter()
+                .map(|f| {
+                    f.split_once('=')
+                        .map(|(a, b)| (a.to_string(), b.to_string()))
+                        .ok_or_else(|| (2, format!("--where: expected COLUMN=VALUE, got {f:?}")))
+                })
+                .collect::<Result<_, _>>()?;
+            let labels = labels_for(&files, labels)?;
+            let mut series = Vec::new();
+            for (f, label) in files.iter().zip(labels) {
+                series.push((label, csv_series(f, &x, &y, &filters).map_err(|e| (2, e))?));
+            }
+            let title = title.unwrap_or_else(|| y.clone());
+            line_chart(&output, &title, &x, &y, &series).map_err(|e| (1, e))?;
+            say!("plot written to {}", output.display());
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Demo { output } => {
             let cases =
                 parse_cases(DEMO_CASES).map_err(|e| (1, format!("embedded demo cases: {e}")))?;
@@ -564,6 +602,28 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// One label per file: `--labels a,b,...` or the file names.
+fn labels_for(files: &[PathBuf], labels: Option<String>) -> Result<Vec<String>, (u8, String)> {
+    let labels: Vec<String> = match labels {
+        Some(l) => l.split(',').map(str::to_string).collect(),
+        None => files
+            .iter()
+            .map(|f| f.file_name().unwrap_or_default().to_string_lossy().into())
+            .collect(),
+    };
+    if labels.len() != files.len() {
+        return Err((
+            2,
+            format!(
+                "--labels: {} labels for {} files",
+                labels.len(),
+                files.len()
+            ),
+        ));
+    }
+    Ok(labels)
 }
 
 /// A progress bar on standard error (drawn only on a terminal; hidden with `quiet`).

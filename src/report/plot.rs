@@ -131,3 +131,118 @@ pub fn grain_histograms(path: &Path, title: &str, sets: &[GrainSet]) -> Result<(
     }
     root.present().map_err(|e| at(e.to_string()))
 }
+
+/// A line chart (PNG) of labelled series of (x, y) points, one colour each; non-finite points
+/// are left out.
+pub fn line_chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<(), String> {
+    let at = |e: String| format!("{}: {e}", path.display());
+    let pts = || {
+        series
+            .iter()
+            .flat_map(|s| s.1.iter())
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+    };
+    let (x0, x1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+        (a.0.min(p.0), a.1.max(p.0))
+    });
+    let (y0, y1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+        (a.0.min(p.1), a.1.max(p.1))
+    });
+    if !x0.is_finite() {
+        return Err(at("nothing to plot".into()));
+    }
+    let pad = |lo: f64, hi: f64| {
+        let d = if hi > lo {
+            (hi - lo) * 0.05
+        } else {
+            lo.abs().max(1.0) * 0.05
+        };
+        (lo - d, hi + d)
+    };
+    let ((x0, x1), (y0, y1)) = (pad(x0, x1), pad(y0, y1));
+    let root = BitMapBackend::new(path, (1000, 650)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| at(e.to_string()))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| at(e.to_string()))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(|e| at(e.to_string()))?;
+    for (k, (label, p)) in series.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let style = ShapeStyle::from(&colour).stroke_width(if k == 0 { 3 } else { 2 });
+        chart
+            .draw_series(LineSeries::new(
+                p.iter()
+                    .copied()
+                    .filter(|p| p.0.is_finite() && p.1.is_finite()),
+                style,
+            ))
+            .map_err(|e| at(e.to_string()))?
+            .label(label.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(|e| at(e.to_string()))?;
+    root.present().map_err(|e| at(e.to_string()))
+}
+
+/// Reads `column` against `x` from a CSV file with a header row, keeping the rows where every
+/// `(column, value)` filter matches (values compared as text). Errors name the file and column.
+pub fn csv_series(
+    path: &Path,
+    x: &str,
+    column: &str,
+    filters: &[(String, String)],
+) -> Result<Vec<(f64, f64)>, String> {
+    let at = |m: String| format!("{}: {m}", path.display());
+    let text = std::fs::read_to_string(path).map_err(|e| at(format!("cannot read: {e}")))?;
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let idx = |c: &str| {
+        head.iter()
+            .position(|h| *h == c)
+            .ok_or_else(|| at(format!("no column {c:?} (columns: {})", head.join(", "))))
+    };
+    let (ix, iy) = (idx(x)?, idx(column)?);
+    let fs: Vec<(usize, &str)> = filters
+        .iter()
+        .map(|(c, v)| idx(c).map(|i| (i, v.as_str())))
+        .collect::<Result<_, _>>()?;
+    let mut out = Vec::new();
+    for (n, line) in lines.enumerate() {
+        let cells: Vec<&str> = line.split(',').collect();
+        if fs.iter().any(|&(i, v)| cells.get(i) != Some(&v)) {
+            continue;
+        }
+        let num = |i: usize| {
+            cells
+                .get(i)
+                .and_then(|c| c.parse::<f64>().ok())
+                .ok_or_else(|| at(format!("row {}: column {i} is not a number", n + 2)))
+        };
+        out.push((num(ix)?, num(iy)?));
+    }
+    Ok(out)
+}
