@@ -5,7 +5,8 @@
 //!   accumulated works (contacts, gravity, external, damping), friction dissipation, the energy
 //!   balance (kinetic - works, constant up to the rotation scheme and rounding), number of
 //!   contacts, largest intersection volume, sum of normal forces;
-//! - `bodies.csv`: per output step and body: position, velocity, angular velocity, quaternion;
+//! - `bodies.csv`: per output step and body: position, velocity, angular velocity, quaternion,
+//!   total contact force (for fixed and prescribed bodies the reaction: the load on a plate);
 //! - `contacts.csv`: per output step and contact: pair, V_I, contact point, normal, F_n, F_s;
 //! - `vtk/NAME_STEP.vtk`: legacy VTK PolyData of every body's exact world shape rounded to f64
 //!   (one polygon per face; cell data: body id, velocity, grain stress tensor);
@@ -46,7 +47,7 @@ impl std::fmt::Display for RunError {
 impl std::error::Error for RunError {}
 
 const SERIES_HEAD: &str = "step,time,kinetic,gravity_potential,contact_work,gravity_work,external_work,damping_work,friction,balance,contacts,max_volume,sum_normal_force\n";
-const BODIES_HEAD: &str = "step,time,body,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz\n";
+const BODIES_HEAD: &str = "step,time,body,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz,fx,fy,fz\n";
 const CONTACTS_HEAD: &str = "step,time,a,b,volume,px,py,pz,nx,ny,nz,f_n,fsx,fsy,fsz\n";
 
 /// The per-body stress of the last step's contacts: sigma = (1/V) sum sym(l F^T), l = contact
@@ -113,7 +114,7 @@ fn bodies_rows(scene: &Scene) -> String {
         let st = &b.state;
         let _ = writeln!(
             s,
-            "{},{:e},{i},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+            "{},{:e},{i},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
             scene.step,
             scene.time,
             st.pos[0],
@@ -128,7 +129,10 @@ fn bodies_rows(scene: &Scene) -> String {
             st.ori[0],
             st.ori[1],
             st.ori[2],
-            st.ori[3]
+            st.ori[3],
+            scene.last_forces[i][0],
+            scene.last_forces[i][1],
+            scene.last_forces[i][2]
         );
     }
     s

@@ -67,6 +67,9 @@ pub struct Scene {
     pub energy: Energy,
     /// The contacts of the last step.
     pub last_contacts: Vec<ContactRecord>,
+    /// The total contact force on every body in the last step (N; for fixed and prescribed
+    /// bodies the reaction, e.g. the load on a plate).
+    pub last_forces: Vec<V3>,
     fixed_shapes: Vec<Option<ConvexPolyhedron>>,
 }
 
@@ -86,6 +89,7 @@ impl std::error::Error for StepError {}
 impl Scene {
     /// A scene at step 0.
     pub fn new(bodies: Vec<Body>, materials: Vec<Material>, params: Params) -> Scene {
+        let n_bodies = bodies.len();
         let fixed_shapes = bodies
             .iter()
             .map(|b| (b.motion == Motion::Fixed).then(|| b.world_shape()))
@@ -100,6 +104,7 @@ impl Scene {
             hints: BTreeMap::new(),
             energy: Energy::default(),
             last_contacts: Vec::new(),
+            last_forces: vec![[0.0; 3]; n_bodies],
             fixed_shapes,
         }
     }
@@ -200,6 +205,7 @@ impl Scene {
         self.contacts = contacts;
         self.hints = hints;
         self.last_contacts = records;
+        self.last_forces = forces;
         self.step += 1;
         self.time += dt;
         Ok(())
