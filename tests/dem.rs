@@ -296,3 +296,42 @@ fn automatic_time_step_follows_its_formula() {
             .contains("field dt.auto")
     );
 }
+
+/// Separating-plane hints survive motion: a grain spinning fast beside another (separated, so
+/// the hint is used every step) reorders its canonical vertices all the time; the hint is kept
+/// in local indices, so every step's hint names the same feature (a stale world index would name
+/// no edge and stop the run: found in a 100-grain settling run at step 2012).
+#[test]
+fn hints_follow_spinning_bodies() {
+    let doc = json!({"format": "polyoracle-scene/1", "name": "spin", "dt": 1e-4, "steps": 300,
+        "gravity": [0, 0, 0], "damping": 0,
+        "materials": [{"name": "m", "density": 2600, "k_n": 1e9}],
+        "bodies": [
+            {"name": "a", "material": "m", "shape": {"grain": {"seed": 8, "params": {"grading": ["3/80", "1/20"]}}},
+             "angular_velocity": [40, 25, -30]},
+            {"name": "b", "material": "m", "shape": {"grain": {"seed": 9, "params": {"grading": ["3/80", "1/20"]}}, "offset": ["11/200", 0, 0]},
+             "angular_velocity": [-20, 35, 10]}]});
+    let mut file = parse_scene(&doc).unwrap();
+    let mut hinted = 0;
+    for _ in 0..file.steps {
+        file.scene.advance().unwrap();
+        for (&(i, j), h) in &file.scene.hints {
+            // The stored hint is a valid candidate of the local shapes.
+            let (a, b) = (&file.scene.bodies[i].local, &file.scene.bodies[j].local);
+            let ok = match h {
+                polyoracle::geometry::contact::Candidate::FaceA(f) => *f < a.faces().len(),
+                polyoracle::geometry::contact::Candidate::FaceB(f) => *f < b.faces().len(),
+                polyoracle::geometry::contact::Candidate::Edges { a: ea, b: eb } => {
+                    polyoracle::geometry::contact::edges(a).contains(ea)
+                        && polyoracle::geometry::contact::edges(b).contains(eb)
+                }
+            };
+            assert!(ok, "hint {h:?} is not a candidate of the local shapes");
+            hinted += 1;
+        }
+    }
+    assert!(
+        hinted >= 100,
+        "the pair was rarely a separated broad-phase candidate: {hinted}"
+    );
+}

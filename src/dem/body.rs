@@ -240,13 +240,18 @@ impl Body {
 
     /// The exact world-frame shape at the current state.
     pub fn world_shape(&self) -> ConvexPolyhedron {
+        self.world_shape_mapped().0
+    }
+
+    /// [`Self::world_shape`] with the maps from local to world vertex and face indices.
+    pub fn world_shape_mapped(&self) -> (ConvexPolyhedron, Vec<usize>, Vec<usize>) {
         let r = Rotation::from_f64_quaternion(self.state.ori)
             .expect("the integrator keeps the orientation finite and non-zero");
         let t = self
             .state
             .pos
             .map(|x| Rational::from_f64(x).expect("finite"));
-        self.local.rigid_image(&r, &t)
+        self.local.rigid_image_mapped(&r, &t)
     }
 }
 

@@ -61,7 +61,9 @@ pub struct Scene {
     pub time: f64,
     /// Shear state of every overlapping pair.
     pub contacts: BTreeMap<(usize, usize), ContactState>,
-    /// Separating plane of the last step per non-overlapping candidate pair (search hints).
+    /// Separating plane of the last step per non-overlapping candidate pair (search hints), in
+    /// the bodies' local vertex and face indices (world indices change with the canonical
+    /// ordering as a body moves; the local ones do not).
     pub hints: BTreeMap<(usize, usize), Candidate>,
     /// Energy bookkeeping.
     pub energy: Energy,
@@ -70,7 +72,37 @@ pub struct Scene {
     /// The total contact force on every body in the last step (N; for fixed and prescribed
     /// bodies the reaction, e.g. the load on a plate).
     pub last_forces: Vec<V3>,
-    fixed_shapes: Vec<Option<ConvexPolyhedron>>,
+    fixed_shapes: Vec<Option<Mapped>>,
+}
+
+/// A world shape and the maps from local to world vertex and face indices.
+type Mapped = (ConvexPolyhedron, Vec<usize>, Vec<usize>);
+
+/// A candidate with its vertex and face indices mapped through (vertex map, face map) of A and
+/// of B; edges re-sorted.
+fn map_candidate(c: &Candidate, a: (&[usize], &[usize]), b: (&[usize], &[usize])) -> Candidate {
+    let edge = |m: &[usize], e: (usize, usize)| {
+        let (x, y) = (m[e.0], m[e.1]);
+        (x.min(y), x.max(y))
+    };
+    match c {
+        Candidate::FaceA(f) => Candidate::FaceA(a.1[*f]),
+        Candidate::FaceB(f) => Candidate::FaceB(b.1[*f]),
+        Candidate::Edges { a: ea, b: eb } => Candidate::Edges {
+            a: edge(a.0, *ea),
+            b: edge(b.0, *eb),
+        },
+    }
+}
+
+fn inverse(m: &[usize]) -> Vec<usize> {
+    let mut inv = vec![usize::MAX; m.len()];
+    for (i, &j) in m.iter().enumerate() {
+        if j < inv.len() {
+            inv[j] = i;
+        }
+    }
+    inv
 }
 
 /// Why a step failed (an internal inconsistency of the exact contact: a bug, reported, not a
@@ -92,7 +124,7 @@ impl Scene {
         let n_bodies = bodies.len();
         let fixed_shapes = bodies
             .iter()
-            .map(|b| (b.motion == Motion::Fixed).then(|| b.world_shape()))
+            .map(|b| (b.motion == Motion::Fixed).then(|| b.world_shape_mapped()))
             .collect();
         Scene {
             bodies,
@@ -128,13 +160,18 @@ impl Scene {
     /// One time step (module documentation).
     pub fn advance(&mut self) -> Result<(), StepError> {
         let n = self.bodies.len();
-        let shapes: Vec<ConvexPolyhedron> = (0..n)
+        let mapped: Vec<Mapped> = (0..n)
             .map(|i| match &self.fixed_shapes[i] {
                 Some(s) => s.clone(),
-                None => self.bodies[i].world_shape(),
+                None => self.bodies[i].world_shape_mapped(),
             })
             .collect();
-        let boxes: Vec<Aabb> = shapes.iter().map(Aabb::of).collect();
+        let inverses: Vec<(Vec<usize>, Vec<usize>)> = mapped
+            .iter()
+            .map(|(_, v, f)| (inverse(v), inverse(f)))
+            .collect();
+        let shapes: Vec<&ConvexPolyhedron> = mapped.iter().map(|m| &m.0).collect();
+        let boxes: Vec<Aabb> = shapes.iter().map(|s| Aabb::of(s)).collect();
         let mut forces = vec![[0.0; 3]; n];
         let mut torques = vec![[0.0; 3]; n];
         let mut contacts = BTreeMap::new();
@@ -146,8 +183,30 @@ impl Scene {
             if mi != Motion::Free && mj != Motion::Free {
                 continue;
             }
-            let hint = self.hints.get(&(i, j)).cloned();
-            let c = contact(&shapes[i], &shapes[j], hint, self.params.precision).map_err(|e| {
+            // The hint, from local to this step's world indices.
+            let hint = self.hints.get(&(i, j)).map(|h| {
+                map_candidate(
+                    h,
+                    (&mapped[i].1, &mapped[i].2),
+                    (&mapped[j].1, &mapped[j].2),
+                )
+            });
+            let to_local = |c: &Candidate| {
+                map_candidate(
+                    c,
+                    (&inverses[i].0, &inverses[i].1),
+                    (&inverses[j].0, &inverses[j].1),
+                )
+            };
+            // A hint that names no candidate (only possible from an edited or foreign
+            // checkpoint: motions keep the combinatorics) is dropped, not fatal.
+            let c = match contact(shapes[i], shapes[j], hint, self.params.precision) {
+                Err(ContactError::InvalidHint(_)) => {
+                    contact(shapes[i], shapes[j], None, self.params.precision)
+                }
+                other => other,
+            }
+            .map_err(|e| {
                 let what = match e {
                     ContactError::InvalidHint(m) | ContactError::Internal(m) => m,
                 };
@@ -158,10 +217,10 @@ impl Scene {
             })?;
             match c.outcome {
                 ContactOutcome::Separated(p) => {
-                    hints.insert((i, j), p.candidate);
+                    hints.insert((i, j), to_local(&p.candidate));
                 }
                 ContactOutcome::Touching { plane, .. } => {
-                    hints.insert((i, j), plane.candidate);
+                    hints.insert((i, j), to_local(&plane.candidate));
                 }
                 ContactOutcome::Overlap(o) => {
                     let point = o.contact_point.clone().map(|x| rational_to_f64(&x));

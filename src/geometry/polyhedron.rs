@@ -45,18 +45,38 @@ impl ConvexPolyhedron {
     /// The image under the exact rigid motion `x -> R x + t`: the same faces, with vertices and
     /// planes mapped exactly (no hull is recomputed), in canonical form.
     pub fn rigid_image(&self, r: &Rotation, t: &[Rational; 3]) -> ConvexPolyhedron {
+        self.rigid_image_mapped(r, t).0
+    }
+
+    /// [`Self::rigid_image`] with the index maps: `vertex_map[i]` is the index in the image of
+    /// this polyhedron's vertex i, `face_map[f]` that of face f (canonical ordering changes with
+    /// the motion; the combinatorics do not).
+    pub fn rigid_image_mapped(
+        &self,
+        r: &Rotation,
+        t: &[Rational; 3],
+    ) -> (ConvexPolyhedron, Vec<usize>, Vec<usize>) {
         let vertices = self.vertices.iter().map(|v| r.apply(v, t)).collect();
         let faces = self
             .faces
             .iter()
             .map(|f| (r.apply_plane(&f.plane, t), f.corners.clone()))
             .collect();
-        ConvexPolyhedron::from_parts(vertices, faces)
+        ConvexPolyhedron::from_parts_mapped(vertices, faces)
     }
 
     /// Builds the canonical form from any vertex list and faces indexing into it. Vertices no face
     /// uses are dropped. The caller guarantees the geometry (tests call [`Self::validate`]).
     pub(crate) fn from_parts(vertices: Vec<Point>, faces: Vec<(Plane, Vec<usize>)>) -> Self {
+        Self::from_parts_mapped(vertices, faces).0
+    }
+
+    /// [`Self::from_parts`] with the maps from input vertex and face indices to canonical ones
+    /// (`usize::MAX` for a dropped vertex).
+    pub(crate) fn from_parts_mapped(
+        vertices: Vec<Point>,
+        faces: Vec<(Plane, Vec<usize>)>,
+    ) -> (Self, Vec<usize>, Vec<usize>) {
         let mut used: Vec<usize> = faces.iter().flat_map(|f| f.1.iter().copied()).collect();
         used.sort_unstable();
         used.dedup();
@@ -70,20 +90,29 @@ impl ConvexPolyhedron {
             .iter()
             .map(|&i| std::mem::replace(&mut vertices[i], dummy()))
             .collect();
-        let mut faces: Vec<Face> = faces
+        let mut faces: Vec<(usize, Face)> = faces
             .into_iter()
-            .map(|(plane, corners)| {
+            .enumerate()
+            .map(|(f, (plane, corners))| {
                 let mut c: Vec<usize> = corners.iter().map(|&i| remap[i]).collect();
                 let k = (0..c.len()).min_by_key(|&i| c[i]).unwrap_or(0);
                 c.rotate_left(k);
-                Face { plane, corners: c }
+                (f, Face { plane, corners: c })
             })
             .collect();
-        faces.sort_by(|a, b| a.corners.cmp(&b.corners));
-        ConvexPolyhedron {
-            vertices: sorted,
-            faces,
+        faces.sort_by(|a, b| a.1.corners.cmp(&b.1.corners));
+        let mut face_map = vec![usize::MAX; faces.len()];
+        for (new, (old, _)) in faces.iter().enumerate() {
+            face_map[*old] = new;
         }
+        (
+            ConvexPolyhedron {
+                vertices: sorted,
+                faces: faces.into_iter().map(|(_, f)| f).collect(),
+            },
+            remap,
+            face_map,
+        )
     }
 
     /// Checks every invariant exactly; `Err` names the first violation.
