@@ -81,8 +81,8 @@ const HEAD_ON: &[(Check, f64)] = &[
     (FinalVx, 5e-5),
     // Measured 1.5e-5.
     (KineticEndRel, 1e-4),
-    // Both engines gain energy: 2.5e-4 (ours) and 2.4e-4 (YADE) of the kinetic energy; 2.0e-4
-    // of it is the leapfrog's error at omega dt = 0.098 (it shrinks with dt), about 4.5e-5 the
+    // Both engines gain energy: 2.5e-4 (ours) and 2.4e-4 (YADE) of the kinetic energy; 2.1e-4
+    // of ours is the leapfrog's error at omega dt = 0.098 (it shrinks with dt), about 4.5e-5 the
     // sideways and spin energy the tilted normal puts in, which does not shrink with dt (the
     // normal is not the gradient direction of V_I there: the force is not conservative).
     (EnergyChange, 1e-3),
@@ -117,8 +117,9 @@ const DROP: &[(Check, f64)] = &[
     (Intervals, 1.0),    // measured 0 (the same 11 intervals)
     // Measured 2.2e-9 m and 6.7e-6 m/s. The runs agree to 1e-15 m until step 3721, the last
     // step of the 7th impact: the intersection is a slab 2.9e-10 m thin and YADE's volume is
-    // 83 % off (its interior point, the previous contact point, lies outside it); that force
-    // error (2.6e-4 N for one step) changes v by 1e-7 m/s, and the later impacts amplify it.
+    // 83 % off (its first choice of interior point, the previous contact point, lies outside
+    // the slab, and its fallback is ill-conditioned); that force error (2.6e-4 N for one step)
+    // changes v by 1e-7 m/s, and the four later impacts amplify it.
     (Position, 1e-7),
     (Velocity, 1e-4),
     (ForceSeriesRel, 1e-3), // measured 9.1e-5, the same cause
