@@ -195,8 +195,34 @@ def scene_info(path):
     return doc, free
 
 
-def run_ours(binary, scene_path, work):
-    """Our engine on the scene with output at every step; (Run with kinetic energies, seconds)."""
+# What each scene's picture shows: (column of bodies.csv, body index, axis label).
+PLOTS = {
+    "head_on": ("vx", 1, "velocity x of b (m/s)"),
+    "head_on_unequal": ("vx", 1, "velocity x of b (m/s)"),
+    "drop": ("z", 1, "height of the brick's centre (m)"),
+    "drop_spin": ("z", 1, "height of the brick's centre (m)"),
+}
+
+
+def plot(binary, name, ours_csv, yade_csv, out_dir):
+    """Our and YADE's trajectories of PLOTS[name] in one PNG (polyoracle plot)."""
+    col, body, label = PLOTS[name]
+    png = os.path.join(out_dir, "%s-%s.png" % (name, col))
+    p = subprocess.run([binary, "plot", ours_csv, yade_csv, "--y", col, "--where", "body=%d" % body,
+                        "--labels", "polyoracle,YADE", "--title", "%s: %s" % (name, label), "-o", png],
+                       capture_output=True, text=True)
+    if p.returncode != 0:
+        fail("%s plot failed: %s" % (binary, p.stderr.strip()))
+
+
+def plot_link(name):
+    col = PLOTS[name][0]
+    return "![%s: %s, polyoracle and YADE](scenes/plots/%s-%s.png)" % (name, PLOTS[name][2], name, col)
+
+
+def run_ours(binary, scene_path, work, plots=None, yade_dir=None):
+    """Our engine on the scene with output at every step; (Run with kinetic energies, seconds).
+    With `plots` (a directory), also draws our and YADE's trajectories there."""
     with open(scene_path) as fh:
         doc = json.load(fh)
     doc["output"] = {"every": 1, "checkpoint_every": doc["steps"] + 1}
@@ -209,6 +235,9 @@ def run_ours(binary, scene_path, work):
     if p.returncode != 0:
         fail("%s run %s failed: %s" % (binary, scene_path, p.stderr.strip()))
     run = Run(read_csv(os.path.join(out, "bodies.csv")), read_csv(os.path.join(out, "contacts.csv")))
+    if plots:
+        os.makedirs(plots, exist_ok=True)
+        plot(binary, name, os.path.join(out, "bodies.csv"), os.path.join(yade_dir, name + ".csv"), plots)
     for r in read_csv(os.path.join(out, "series.csv")):
         run.kinetic[r["step"]] = r["kinetic"]
     shutil.rmtree(out, ignore_errors=True)  # 1 VTK file per step
@@ -448,7 +477,7 @@ def section(doc, entry, m, rows):
     lines.append("Peak intersection volume (m^3): polyoracle %s, YADE %s." % (g(m["peak_volume"][0]), g(m["peak_volume"][1])))
     lines.append("V_I at YADE's first step of each contact, relative difference (step: difference): %s." % (
         ", ".join("%d: %s" % (s, g(r)) for s, r in m["first_steps"]) or "none"))
-    lines.append("")
+    lines += ["", plot_link(name), ""]
     return lines
 
 
@@ -459,6 +488,7 @@ def main():
     ap.add_argument("--yade", default=os.path.join(ROOT, "golden", "yade", "scenes"))
     ap.add_argument("--out", default=os.path.join(ROOT, "golden", "yade", "SCENES.md"))
     ap.add_argument("--verify", help="also check the YADE output in this directory; exit 1 on a failure")
+    ap.add_argument("--plots", help="also draw our and YADE's trajectories (PNG) into this directory")
     a = ap.parse_args()
     if not os.access(a.polyoracle, os.X_OK):
         fail("%s is missing: cargo build --release" % a.polyoracle)
@@ -495,7 +525,7 @@ def main():
                 fail("scene %s has no tolerances in scenes_report.py (and tests/yade_scenes.rs)" % entry["name"])
             path = os.path.join(a.scene_dir, entry["scene_file"])
             doc, free = scene_info(path)
-            ours = run_ours(a.polyoracle, path, work)
+            ours = run_ours(a.polyoracle, path, work, a.plots, a.yade)
             m = compare(doc, free, entry, ours, read_yade(a.yade, entry, free))
             rows = checks(entry["name"], m)
             failures += ["%s: %s" % (entry["name"], r[0]) for r in rows if not r[5]]
