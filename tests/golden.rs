@@ -215,6 +215,20 @@ fn exact_results_agree_with_cgal() {
                     compare_block(p, q, &format!("{at} {key}"));
                 }
             }
+            // Split: the four pieces (CGAL's two levels of clips, scripts/cgal/split_cases.py).
+            assert_eq!(
+                x.get("pieces").is_some(),
+                y.get("pieces").is_some(),
+                "{at}: pieces present in one only"
+            );
+            if let (Some(p), Some(q)) = (x.get("pieces"), y.get("pieces")) {
+                let (p, q) = (p.as_array().unwrap(), q.as_array().unwrap());
+                assert_eq!(p.len(), 4, "{at}: pieces");
+                assert_eq!(q.len(), 4, "{at}: CGAL pieces");
+                for (k, (a, b)) in p.iter().zip(q).enumerate() {
+                    compare_block(a, b, &format!("{at} pieces[{k}]"));
+                }
+            }
             // Contact: the touching set and the contact point.
             for key in ["touching", "contact_point"] {
                 assert_eq!(
@@ -393,5 +407,112 @@ fn golden_grains_keep_the_generator_contract() {
     assert!(
         graded >= 35 && cubes >= 3,
         "graded {graded}, single-nucleus {cubes}"
+    );
+}
+
+fn exact_rational(v: &Value) -> rug::Rational {
+    polyoracle::exact::parse_rational_string(v.as_str().unwrap()).unwrap()
+}
+
+/// The golden splits against what follows from the definitions without the eigen-solver: the
+/// decision is the one `scripts/gen_cases.py --check` derived exactly (the note's "expect:"),
+/// sigma_e and f_t are certified, both planes contain the grain's exact centroid and are
+/// perpendicular to within rounding, the pieces' exact volumes and first moments sum exactly to
+/// the grain's, and CGAL's pieces (two levels of clips from the same planes) are the same blocks.
+#[test]
+fn golden_splits_add_up_and_agree_with_cgal() {
+    use polyoracle::exact::{Plane, Point};
+    use polyoracle::io::Op;
+    use rug::{Integer, Rational};
+    let text = std::fs::read_to_string(golden_dir().join("cases/split.json")).unwrap();
+    let cases = parse_cases(&text).unwrap();
+    let raw = read_json(&golden_dir().join("cases/split.json"));
+    let results = read_json(&golden_dir().join("exact/split.json"));
+    let cgal = read_json(&golden_dir().join("cgal/split.json"));
+    let results = results["results"].as_array().unwrap();
+    let cgal = cgal["results"].as_array().unwrap();
+    assert!(cases.len() >= 100, "only {} split cases", cases.len());
+    assert_eq!(results.len(), cases.len());
+    assert_eq!(cgal.len(), cases.len());
+    let (mut split, mut intact, mut repeated) = (0, 0, 0);
+    for ((case, r), (rc, cg)) in cases
+        .iter()
+        .zip(results)
+        .zip(raw["cases"].as_array().unwrap().iter().zip(cgal))
+    {
+        let id = case.id.as_str();
+        assert_eq!(r["id"], id);
+        assert_eq!(cg["id"], id);
+        let expect = rc["note"]
+            .as_str()
+            .unwrap()
+            .rsplit("expect: ")
+            .next()
+            .unwrap();
+        let Op::Split { vertices, .. } = &case.op else {
+            panic!("{id}: not a split case")
+        };
+        if expect == "degenerate" {
+            assert_eq!(r["status"], "degenerate", "{id}");
+            continue;
+        }
+        assert_eq!(r["status"], "ok", "{id}");
+        assert_eq!(r["split"], expect == "split", "{id}: decision");
+        for key in ["sigma_e", "f_t"] {
+            assert_eq!(r[key]["correctly_rounded"], true, "{id}: {key}");
+        }
+        if r["principal"]["repeated"] != "none" {
+            repeated += 1;
+        }
+        let pts: Vec<Point> = vertices.iter().map(Point::from_rationals).collect();
+        let grain = polyoracle::ConvexPolyhedron::from_points(&pts).unwrap();
+        let (v, c) = grain.volume_centroid();
+        assert_eq!(exact_rational(&r["grain"]["volume"]["exact"]), v, "{id}");
+        let centre = Point::from_rationals(&c);
+        let normals: Vec<[f64; 3]> = r["planes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|pl| {
+                let k: [Integer; 4] =
+                    std::array::from_fn(|i| pl[i].as_str().unwrap().parse().unwrap());
+                let plane = Plane::from_integers(k.clone()).unwrap();
+                assert_eq!(plane.value(&centre), 0, "{id}: a plane misses the centroid");
+                [0, 1, 2].map(|i| k[i].to_f64())
+            })
+            .collect();
+        let len = |n: &[f64; 3]| n.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let cos = (0..3).map(|i| normals[0][i] * normals[1][i]).sum::<f64>()
+            / (len(&normals[0]) * len(&normals[1]));
+        assert!(cos.abs() < 1e-15, "{id}: planes at cos {cos}");
+        let Some(pieces) = r.get("pieces") else {
+            assert_eq!(r["split"], false, "{id}");
+            assert!(cg.get("pieces").is_none(), "{id}");
+            intact += 1;
+            continue;
+        };
+        let mut vs = Rational::new();
+        let mut ms: [Rational; 3] = Default::default();
+        for (k, p) in pieces.as_array().unwrap().iter().enumerate() {
+            assert!(
+                !p.is_null(),
+                "{id}: piece {k} is empty (both planes cut through the centroid)"
+            );
+            let pv = exact_rational(&p["volume"]["exact"]);
+            for (i, m) in ms.iter_mut().enumerate() {
+                *m += Rational::from(&pv * &exact_rational(&p["centroid"]["exact"][i]));
+            }
+            vs += pv;
+            compare_block(p, &cg["pieces"][k], &format!("split.json {id} pieces[{k}]"));
+        }
+        assert_eq!(vs, v, "{id}: the pieces' volumes do not sum to the grain's");
+        for i in 0..3 {
+            assert_eq!(ms[i], Rational::from(&v * &c[i]), "{id}: first moment {i}");
+        }
+        split += 1;
+    }
+    assert!(
+        split >= 50 && intact >= 50 && repeated >= 30,
+        "split {split}, intact {intact}, repeated {repeated}"
     );
 }

@@ -9,6 +9,7 @@ pub mod hull;
 pub mod mass;
 pub mod polyhedron;
 pub mod sieve;
+pub mod split;
 pub mod voronoi;
 
 pub use contact::{Contact, ContactError, ContactOutcome, contact};

@@ -5,6 +5,7 @@
 use crate::exact::num::{NumberError, parse_json_number, parse_rational_string};
 use crate::geometry::contact::Candidate;
 use crate::geometry::grain::GrainParams;
+use crate::geometry::split::{ContactLoad, Criterion, Strength};
 use rug::Rational;
 use serde_json::Value;
 use std::collections::HashSet;
@@ -66,6 +67,17 @@ pub enum Op {
         /// A separating-plane candidate to try first.
         hint: Option<Candidate>,
     },
+    /// The crushing criterion of a loaded grain and, if it fails, its four pieces.
+    Split {
+        /// The vertices (the grain is their hull).
+        vertices: Vec<[Rational; 3]>,
+        /// The contact forces on the grain.
+        contacts: Vec<ContactLoad>,
+        /// The failure criterion.
+        criterion: Criterion,
+        /// The size-dependent strength.
+        strength: Strength,
+    },
 }
 
 impl Op {
@@ -79,6 +91,7 @@ impl Op {
             Op::Contact { .. } => "contact",
             Op::VoronoiCell { .. } => "voronoi_cell",
             Op::Grain { .. } => "grain",
+            Op::Split { .. } => "split",
         }
     }
 }
@@ -285,6 +298,94 @@ impl Ctx<'_> {
         }))
     }
 
+    /// `contacts`: an array of `{"point": [x, y, z], "force": [fx, fy, fz]}` (no other keys).
+    fn contacts(&self, obj: &Value) -> Result<Vec<ContactLoad>, InputError> {
+        let v = obj
+            .get("contacts")
+            .ok_or_else(|| self.err("contacts", "missing"))?;
+        let a = v
+            .as_array()
+            .ok_or_else(|| self.err("contacts", "expected an array"))?;
+        a.iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let at = format!("contacts[{i}]");
+                let o = c.as_object().ok_or_else(|| {
+                    self.err(
+                        &at,
+                        "expected an object {\"point\": [...], \"force\": [...]}",
+                    )
+                })?;
+                if let Some(k) = o.keys().find(|k| *k != "point" && *k != "force") {
+                    return Err(self.err(&format!("{at}.{k}"), "unknown key (known: point, force)"));
+                }
+                let get = |key: &str| -> Result<[Rational; 3], InputError> {
+                    let path = format!("{at}.{key}");
+                    let v = o.get(key).ok_or_else(|| self.err(&path, "missing"))?;
+                    self.tuple::<3>(v, &path)
+                };
+                Ok(ContactLoad {
+                    point: get("point")?,
+                    force: get("force")?,
+                })
+            })
+            .collect()
+    }
+
+    fn criterion(&self, obj: &Value) -> Result<Criterion, InputError> {
+        match obj.get("criterion") {
+            None => Ok(Criterion::Paper),
+            Some(Value::String(s)) => match s.as_str() {
+                "paper" => Ok(Criterion::Paper),
+                "yade_von_mises" => Ok(Criterion::YadeVonMises),
+                "tau_max" => Err(self.err(
+                    "criterion",
+                    "\"tau_max\" is not implemented yet (known: paper, yade_von_mises)",
+                )),
+                other => Err(self.err(
+                    "criterion",
+                    format!("unknown criterion \"{other}\" (known: paper, yade_von_mises)"),
+                )),
+            },
+            Some(_) => Err(self.err("criterion", "expected a string")),
+        }
+    }
+
+    fn strength(&self, obj: &Value) -> Result<Strength, InputError> {
+        let mut s = Strength::default();
+        let Some(v) = obj.get("strength") else {
+            return Ok(s);
+        };
+        let o = v
+            .as_object()
+            .ok_or_else(|| self.err("strength", "expected an object"))?;
+        if let Some(k) = o
+            .keys()
+            .find(|k| !["f0", "r0", "alpha"].contains(&k.as_str()))
+        {
+            return Err(self.err(
+                &format!("strength.{k}"),
+                "unknown key (known: f0, r0, alpha)",
+            ));
+        }
+        if let Some(x) = o.get("f0") {
+            s.f0 = self.number(x, "strength.f0")?;
+        }
+        if let Some(x) = o.get("r0") {
+            s.r0 = self.number(x, "strength.r0")?;
+        }
+        if let Some(x) = o.get("alpha") {
+            s.alpha = self.number(x, "strength.alpha")?;
+        }
+        if s.f0 <= 0 {
+            return Err(self.err("strength.f0", "must be positive"));
+        }
+        if s.r0 <= 0 {
+            return Err(self.err("strength.r0", "must be positive"));
+        }
+        Ok(s)
+    }
+
     fn single<const N: usize>(&self, obj: &Value, key: &str) -> Result<[Rational; N], InputError> {
         let v = obj.get(key).ok_or_else(|| self.err(key, "missing"))?;
         self.tuple::<N>(v, key)
@@ -386,6 +487,12 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
                     hint: ctx.hint(c)?,
                 }
             }
+            "split" => Op::Split {
+                vertices: ctx.list::<3>(c, "vertices")?,
+                contacts: ctx.contacts(c)?,
+                criterion: ctx.criterion(c)?,
+                strength: ctx.strength(c)?,
+            },
             "grain" => Op::Grain {
                 seed: ctx.u64_at(c.get("seed"), "seed")?,
                 params: ctx.grain_params(c)?,
@@ -426,7 +533,7 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
                 return Err(ctx.err(
                     "op",
                     format!(
-                        "unknown op \"{other}\" (known: hull, halfspaces, mass, clip, contact, voronoi_cell, grain)"
+                        "unknown op \"{other}\" (known: hull, halfspaces, mass, clip, contact, voronoi_cell, grain, split)"
                     ),
                 ));
             }
@@ -484,6 +591,41 @@ mod tests {
         assert!(err("{").starts_with("field (file): malformed JSON"));
         assert!(err(r#"{"format":"x","cases":[]}"#).starts_with("field format"));
         assert!(err(&format!(r#"{head}{{"id":"q","op":"voronoi"}}]}}"#)).contains("unknown op"));
+        let cube = r#""vertices":[[0,0,0],[1,0,0],[0,1,0],[0,0,1]]"#;
+        assert_eq!(
+            err(&format!(
+                r#"{head}{{"id":"s","op":"split",{cube},"contacts":[{{"point":[0,0,0]}}]}}]}}"#
+            )),
+            "case s: field contacts[0].force: missing"
+        );
+        assert_eq!(
+            err(&format!(r#"{head}{{"id":"s","op":"split",{cube}}}]}}"#)),
+            "case s: field contacts: missing"
+        );
+        assert_eq!(
+            err(&format!(
+                r#"{head}{{"id":"s","op":"split",{cube},"contacts":[],"criterion":"tau_max"}}]}}"#
+            )),
+            "case s: field criterion: \"tau_max\" is not implemented yet (known: paper, yade_von_mises)"
+        );
+        assert!(
+            err(&format!(
+                r#"{head}{{"id":"s","op":"split",{cube},"contacts":[],"criterion":"mohr"}}]}}"#
+            ))
+            .starts_with("case s: field criterion: unknown criterion")
+        );
+        assert_eq!(
+            err(&format!(
+                r#"{head}{{"id":"s","op":"split",{cube},"contacts":[],"strength":{{"r0":0}}}}]}}"#
+            )),
+            "case s: field strength.r0: must be positive"
+        );
+        assert_eq!(
+            err(&format!(
+                r#"{head}{{"id":"s","op":"split",{cube},"contacts":[{{"point":[0,0,0],"force":[1,2]}}]}}]}}"#
+            )),
+            "case s: field contacts[0].force: expected 3 numbers, found 2"
+        );
         assert!(
             err(&format!(
                 r#"{head}{{"id":"q","op":"hull","points":[[true,0,0]]}}]}}"#

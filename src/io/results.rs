@@ -7,6 +7,7 @@ use crate::geometry::contact::{
     Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind,
 };
 use crate::geometry::grain::{Grain, grain};
+use crate::geometry::split::{Decision, Reported, SplitAnalysis, split};
 use crate::geometry::voronoi::{VoronoiError, voronoi_cell};
 use crate::geometry::{ContactError, Intersection, contact};
 use crate::geometry::{ConvexPolyhedron, HalfspaceError, HullError};
@@ -138,8 +139,12 @@ impl From<&'static str> for NotOk {
     }
 }
 
+/// The result keys of the four pieces of a `split` (their order in `pieces`).
+pub const SPLIT_PIECE_KEYS: [&str; 4] = ["pieces[0]", "pieces[1]", "pieces[2]", "pieces[3]"];
+
 /// The polyhedra a case produces, each under its result key (`polyhedron`; `below` and `above`;
-/// `intersection` for a contact), `None` for an empty piece, or why there are none.
+/// `intersection` for a contact; [`SPLIT_PIECE_KEYS`] for a split that splits, at the default
+/// precision), `None` for an empty piece, or why there are none.
 pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron>)>, NotOk> {
     match &case.op {
         Op::Hull { points: pts } | Op::Mass { vertices: pts } => {
@@ -178,6 +183,24 @@ pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron
                 message: Some(e.to_string()),
             }),
         },
+        Op::Split {
+            vertices,
+            contacts,
+            criterion,
+            strength,
+        } => {
+            let g = hull(vertices)?;
+            match split(&g, contacts, *criterion, strength, Precision::default()) {
+                Ok(a) => Ok(a
+                    .pieces
+                    .map(|p| SPLIT_PIECE_KEYS.into_iter().zip(p).collect())
+                    .unwrap_or_default()),
+                Err(_) => Err(NotOk {
+                    status: "error",
+                    message: Some(OUT_OF_RANGE.into()),
+                }),
+            }
+        }
         Op::Contact { a, b, .. } => match hull(a)?.intersection(&hull(b)?) {
             Intersection::Solid(p) => Ok(vec![("intersection", Some(p))]),
             _ => Ok(vec![("intersection", None)]),
@@ -214,12 +237,11 @@ fn status_only(case: &Case, status: &str) -> Map<String, Value> {
     out
 }
 
+const OUT_OF_RANGE: &str = "a value's f64 rounding overflows (beyond f64::MAX)";
+
 fn overflow_result(case: &Case) -> Value {
     let mut out = status_only(case, "error");
-    out.insert(
-        "error".into(),
-        Value::String("a value's f64 rounding overflows (beyond f64::MAX)".into()),
-    );
+    out.insert("error".into(), Value::String(OUT_OF_RANGE.into()));
     Value::Object(out)
 }
 
@@ -241,6 +263,22 @@ pub fn evaluate(case: &Case, prec: Precision) -> Result<Value, InputError> {
         })?;
         return Ok(contact_json(case, &c, k_n.as_ref(), prec)
             .unwrap_or_else(|Overflow| overflow_result(case)));
+    }
+    if let Op::Split {
+        vertices,
+        contacts,
+        criterion,
+        strength,
+    } = &case.op
+    {
+        let g = match hull(vertices) {
+            Ok(g) => g,
+            Err(_) => return Ok(Value::Object(status_only(case, "degenerate"))),
+        };
+        return Ok(match split(&g, contacts, *criterion, strength, prec) {
+            Ok(a) => split_json(case, &a, prec).unwrap_or_else(|Overflow| overflow_result(case)),
+            Err(_) => overflow_result(case),
+        });
     }
     if let Op::Grain { seed, params } = &case.op {
         // The grain, and how it was made.
@@ -390,6 +428,86 @@ fn contact_json(
             out
         }
     };
+    Ok(Value::Object(out))
+}
+
+fn reported_json(r: &Reported) -> Result<Value, Overflow> {
+    Ok(json!({
+        "exact": r.exact.as_ref().map(rational_string),
+        "f64": f64_json(r.f64)?,
+        "correctly_rounded": r.correctly_rounded,
+    }))
+}
+
+fn matrix_json(m: &[[Rational; 3]; 3]) -> Result<Value, Overflow> {
+    let exact: Vec<Value> = m
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|q| Value::String(rational_string(q)))
+                .collect()
+        })
+        .collect();
+    let f: Vec<Value> = m
+        .iter()
+        .map(|row| row.iter().map(f64_value).collect::<Result<_, _>>())
+        .collect::<Result<_, _>>()?;
+    Ok(json!({"exact": exact, "f64": f}))
+}
+
+fn split_json(case: &Case, a: &SplitAnalysis, prec: Precision) -> Result<Value, Overflow> {
+    let status = if a.decision == Decision::Undecided {
+        "undecided"
+    } else {
+        "ok"
+    };
+    let mut out = status_only(case, status);
+    out.insert(
+        "grain".into(),
+        json!({"volume": exact_and_f64(&a.volume)?, "centroid": triple(&a.centroid)?}),
+    );
+    out.insert("stress".into(), matrix_json(&a.stress)?);
+    let values: Vec<Value> = a
+        .principal
+        .values
+        .iter()
+        .map(|&x| f64_json(x))
+        .collect::<Result<_, _>>()?;
+    let directions: Vec<Value> = a
+        .principal
+        .directions
+        .iter()
+        .map(|d| d.iter().map(|&x| f64_json(x)).collect::<Result<_, _>>())
+        .collect::<Result<_, _>>()?;
+    out.insert(
+        "principal".into(),
+        json!({"values": values, "directions": directions,
+               "repeated": a.principal.repeated.label(), "precision_bits": prec.bits()}),
+    );
+    out.insert("sigma_e".into(), reported_json(&a.sigma_e)?);
+    out.insert("f_t".into(), reported_json(&a.f_t)?);
+    out.insert(
+        "split".into(),
+        match a.decision {
+            Decision::Split => Value::Bool(true),
+            Decision::Intact => Value::Bool(false),
+            Decision::Undecided => Value::Null,
+        },
+    );
+    out.insert(
+        "planes".into(),
+        Value::Array(a.planes.iter().map(plane_strings).collect()),
+    );
+    if let Some(pieces) = &a.pieces {
+        let blocks: Vec<Value> = pieces
+            .iter()
+            .map(|p| match p {
+                None => Ok(Value::Null),
+                Some(p) => block(p, prec),
+            })
+            .collect::<Result<_, _>>()?;
+        out.insert("pieces".into(), Value::Array(blocks));
+    }
     Ok(Value::Object(out))
 }
 
