@@ -59,6 +59,37 @@ enum Check {
     Drift,
     /// Largest |w| of a free body over the output steps, each engine (rad/s).
     DriftSpin,
+    /// |contact steps at the Coulomb cap (|F_s| >= (1 - 1e-9) tan(phi) |F_n|), ours - YADE's|
+    /// (a count of (step, contact) pairs).
+    CapSteps,
+    /// The pairs of bodies that touched: the same set in both, and the largest shift of a pair's
+    /// first contact step (steps).
+    PairFirsts,
+    /// Largest position difference over the output steps up to the given step (m).
+    EarlyPosition(u64),
+    /// Largest angular velocity difference over the output steps up to the given step (rad/s).
+    EarlyAngularVelocity(u64),
+    /// Largest |mean height of the free bodies, ours - YADE's| over the output steps (m).
+    MeanHeight,
+    /// Largest |kinetic energy, ours - YADE's| over the output steps / our largest.
+    KineticEnvelopeRel,
+    /// Largest |number of contacts, ours - YADE's| over the output steps.
+    ContactCount,
+    /// Largest |load on the fixed bodies (their contact force along gravity), ours - YADE's|
+    /// over the output steps / the weight of the free bodies.
+    LoadRel,
+    /// |E_lost ours - E_lost YADE| / E_lost ours, E_lost the kinetic + gravity potential energy
+    /// lost from step 0 to the end.
+    EnergyLostRel,
+    /// Largest displacement across gravity of a free body at rest at step 0, over the output
+    /// steps, ours (m).
+    RestDrift,
+    /// The same for YADE, which must be at least the value (its shared shear force).
+    RestDriftYadeAtLeast,
+    /// Largest |F_s| / (tan(phi) |F_n|) on the contacts of the bodies at rest at step 0, ours.
+    RestShear,
+    /// The same for YADE, at least the value.
+    RestShearYadeAtLeast,
 }
 use Check::*;
 
@@ -151,12 +182,125 @@ const DROP_SPIN: &[(Check, f64)] = &[
     (SupportRel, 0.02),      // measured 7.5e-7 (ours), 8.4e-7 (YADE)
 ];
 
+/// An oblique collision of two ballast grains with friction (`scripts/scenes/oblique.json`,
+/// `scripts/scenes/make_oblique.py`): grain a at 0.5 m/s, grain b at rest with its centroid 10 mm
+/// off a's path; no gravity, no damping, k_n 1e9 N/m^3, k_s 1e6 N/m, friction 0.5. Two contact
+/// intervals (the spinning grains touch again), 649 of 1117 contact steps at the Coulomb cap,
+/// sticking between; separated at the end. The engines agree to rounding, except that YADE
+/// misses the first step (its first-step defect).
+const OBLIQUE: &[(Check, f64)] = &[
+    // Measured 1: at step 114 our V_I is 1.6e-15 m^3 (F_n 8.2e-7 N); YADE's Ig2 made no
+    // usable geometry on that first evaluation (the interior-point defect of a new contact,
+    // golden/yade/README.md), Law2 dropped the interaction, and step 115 made it again.
+    (FirstContact, 1.0),
+    (Intervals, 1.0), // measured 1 (114-482, 946-1693; YADE 115-482, 946-1693)
+    // The missed step changes the velocities by 8e-11 m/s; the shear is at the cap on the
+    // following steps in both, which erases the history. Measured 2.9e-12 m, 1.0e-9 m/s,
+    // 1.2e-7 rad/s (spin 18 rad/s), 3.6e-10 rad.
+    (Position, 1e-10),
+    (Velocity, 1e-7),
+    (AngularVelocity, 1e-5),
+    (Rotation, 1e-8),
+    (ForceSeriesRel, 1e-6), // measured 4.5e-8, the missed step 114
+    (ShearRel, 1e-6),       // measured 3.0e-8
+    (PeakForceRel, 1e-8),   // measured 7.9e-10
+    (KineticEndRel, 1e-8),  // measured 2.8e-10 (3.9 % of the kinetic energy lost to friction)
+    (CapSteps, 2.0),        // measured 1 (649 of 1117, YADE 648 of 1116: the missed step)
+];
+
+/// A brick sliding at 0.2 m/s on a fixed plate until friction stops it
+/// (`scripts/scenes/slide.json`; the control for slide_two: one frictional contact).
+const SLIDE: &[(Check, f64)] = &[
+    // Placed at its resting overlap: contact from step 1. Measured 0 and 0.
+    (FirstContact, 1.0),
+    (Intervals, 1.0),
+    (Position, 1e-10),       // m; measured 2.5e-13
+    (Velocity, 1e-7),        // m/s; measured 1.3e-9
+    (AngularVelocity, 1e-6), // rad/s; measured 1.0e-8
+    (Rotation, 1e-9),        // rad; measured 3.8e-12
+    (ForceSeriesRel, 1e-5),  // measured 6.1e-7
+    (ShearRel, 1e-6),        // measured 9.6e-8
+    (CapSteps, 2.0),         // measured 0 (1556 of 2000 in both)
+    (FinalHeight, 1e-10),    // m; measured 1.2e-13
+];
+
+/// The sliding brick of slide.json and a second brick at rest on the same plate 0.1 m away
+/// (`scripts/scenes/slide_two.json`). The bricks never touch: in our engine the brick at rest
+/// stays put and its contact has no shear; YADE's Law2 keeps one shear force for all contacts
+/// (a member of the functor), so the brick at rest inherits the slider's friction force, at the
+/// Coulomb cap, and is dragged (golden/yade/README.md, "Scenes"). Our engine is the reference.
+const SLIDE_TWO: &[(Check, f64)] = &[
+    (FirstContact, 1.0), // measured 0
+    (Intervals, 1.0),    // measured 0 (1-2000)
+    // Ours: measured 1.3e-89 m and |F_s| / cap 1.8e-82 (MPFR residues of the normal).
+    (RestDrift, 1e-12),
+    (RestShear, 1e-12),
+    // YADE: measured 5.3e-4 m (dragged at up to 0.0184 m/s = mu m g / (k_s dt)) and 1.0 (the
+    // slider's shear force, at the cap, from step 2 on).
+    (RestDriftYadeAtLeast, 1e-4),
+    (RestShearYadeAtLeast, 0.5),
+];
+
+/// Box20's floor and its first grain alone (`scripts/scenes/box20_grain0.json`, 5000 steps):
+/// the grain lands on a vertex, rocks and bounces (three contact intervals, 1191 of 1988
+/// contact steps at the Coulomb cap). One contact at a time: the engines agree to rounding, so
+/// the divergence of box20_short is YADE's shared shear force, not chaos (our grain 0 in box20
+/// is bit for bit this grain: contacts are independent in our engine).
+const BOX20_GRAIN0: &[(Check, f64)] = &[
+    (FirstContact, 1.0),     // measured 0 (step 799)
+    (Intervals, 1.0),        // measured 0
+    (Position, 1e-12),       // m; measured 6.6e-15 (in three YADE heap layouts)
+    (Velocity, 1e-10),       // m/s; measured 9.8e-13
+    (AngularVelocity, 1e-8), // rad/s; measured 6.1e-11
+    (Rotation, 1e-11),       // rad; measured 1.8e-13
+    (ForceSeriesRel, 1e-9),  // measured 6.2e-12
+    (ShearRel, 1e-9),        // measured 8.5e-12
+    (PeakForceRel, 1e-10),   // measured 6.4e-13
+    (CapSteps, 2.0),         // measured 0
+];
+
+/// The first 2000 steps of box20 (`scripts/scenes/box20_short.json`, from box20.json by
+/// derive_scene.py; 5000 steps would take our engine 4.5 min): 20 ballast grains dropped 1 mm
+/// onto the steel floor of a box, damping 0.2, friction 0.5. Every grain lands on step 799 and
+/// touches only the floor (no grain or wall contact in either engine); about 15 frictional
+/// contacts at a time. YADE's Law2 shares one shear force among them, so from step 800 on each
+/// contact starts from another grain's shear force: the grains' rotations differ by 0.17 rad/s
+/// after 100 steps and 3.8 rad/s after 600 (ours: the same grain alone, box20_grain0, agrees
+/// with YADE to 6e-11 rad/s). So only the fall, the first impacts and statistics are compared;
+/// the statistics' tolerances measure the effect of YADE's defect (four YADE runs, different
+/// heap layouts, which change how the shear leaks: the spread is quoted), not an accuracy.
+/// YADE writes contact rows only at its output steps and on the first step of each contact.
+const BOX20_SHORT: &[(Check, f64)] = &[
+    // The same 20 (floor, grain) pairs, all first on step 799; measured 0.
+    (PairFirsts, 1.0),
+    // Identical up to the step after the first impacts: 1.2e-16 m (YADE's centroids of the f64
+    // vertices), 1.3e-11 to 1.4e-11 rad/s (the first shear forces).
+    (EarlyPosition(800), 1e-12),
+    (EarlyAngularVelocity(800), 1e-9),
+    // Mean height of the grains (25.4 mm at the end); measured 2.8e-4 to 3.1e-4 m.
+    (MeanHeight, 1e-3),
+    // Measured 0.12 to 0.14 of our peak 0.0242 J.
+    (KineticEnvelopeRel, 0.3),
+    // Measured 4 to 5 (at the end ours has all 20 grains in the air, YADE 4 or 5 on the floor).
+    (ContactCount, 8.0),
+    // The floor's load, up to 4.5 times the weight at the first impacts; measured 0.41 to 0.43.
+    (LoadRel, 1.0),
+    // Ours loses 0.0179 J (damping; friction 1.7e-9 J: our grains stick), YADE 0.36 to 0.46
+    // more (its leaked shear forces slide at the cap).
+    (EnergyLostRel, 1.0),
+];
+
 /// The scenes and their checks, in the order of golden/yade/scenes/index.json.
 const SCENES: &[(&str, &[(Check, f64)])] = &[
     ("head_on", HEAD_ON),
     ("head_on_unequal", HEAD_ON_UNEQUAL),
     ("drop", DROP),
     ("drop_spin", DROP_SPIN),
+    ("oblique", OBLIQUE),
+    ("slide", SLIDE),
+    ("slide_two", SLIDE_TWO),
+    ("box20_grain0", BOX20_GRAIN0),
+    ("box20_short", BOX20_SHORT),
 ];
 
 fn root() -> PathBuf {
@@ -179,6 +323,8 @@ struct BodyRow {
     vel: V3,
     angvel: V3,
     ori: [f64; 4],
+    /// The total contact force on the body in that step (for a fixed body the reaction).
+    force: V3,
 }
 
 /// A contact at a step (volumes and normals are compared in SCENES.md, not asserted).
@@ -198,8 +344,13 @@ struct Run {
     contacts: BTreeMap<u64, Vec<ContactRow>>,
     /// Kinetic energy of the free bodies at the output steps.
     kinetic: BTreeMap<u64, f64>,
+    /// Gravity potential of the free bodies at the output steps.
+    potential: BTreeMap<u64, f64>,
     /// Masses (kg).
     mass: Vec<f64>,
+    /// The contact rows are complete at every step (else, YADE's many-body scenes, only at the
+    /// output steps and on the first step of each contact).
+    every_step: bool,
 }
 
 impl Run {
@@ -220,21 +371,25 @@ fn run_ours(name: &str) -> (Value, Vec<usize>, Run) {
         .collect();
     let mut run = Run {
         mass: file.scene.bodies.iter().map(|b| b.mass).collect(),
+        every_step: true,
         ..Run::default()
     };
     let record = |s: &polyoracle::dem::scene::Scene, run: &mut Run| {
         let rows = s
             .bodies
             .iter()
-            .map(|b| BodyRow {
+            .enumerate()
+            .map(|(i, b)| BodyRow {
                 pos: b.state.pos,
                 vel: b.state.vel,
                 angvel: b.state.angvel,
                 ori: b.state.ori,
+                force: s.last_forces.get(i).copied().unwrap_or([0.0; 3]),
             })
             .collect();
         run.bodies.insert(s.step, rows);
         run.kinetic.insert(s.step, s.kinetic_energy());
+        run.potential.insert(s.step, s.gravity_potential());
     };
     record(&file.scene, &mut run);
     while file.scene.step < file.steps {
@@ -287,7 +442,7 @@ fn v3(r: &BTreeMap<String, f64>, k: [&str; 3]) -> V3 {
 
 /// YADE's run of the scene (golden/yade/scenes/), with its kinetic energies computed from its
 /// masses and principal inertia (index.json).
-fn run_yade(name: &str, free: &[usize]) -> Run {
+fn run_yade(name: &str, free: &[usize], gravity: V3) -> Run {
     let dir = root().join("golden/yade/scenes");
     let index: Value =
         serde_json::from_str(&read(&dir.join("index.json"), "scripts/yade/run")).unwrap();
@@ -302,6 +457,7 @@ fn run_yade(name: &str, free: &[usize]) -> Run {
     let bodies = entry["bodies"].as_array().unwrap();
     let mut run = Run {
         mass: bodies.iter().map(|b| b["mass"].as_f64().unwrap()).collect(),
+        every_step: entry["contact_rows"].as_str().unwrap_or("every step") == "every step",
         ..Run::default()
     };
     for r in csv(&dir.join(entry["files"]["bodies"].as_str().unwrap())) {
@@ -310,6 +466,7 @@ fn run_yade(name: &str, free: &[usize]) -> Run {
             vel: v3(&r, ["vx", "vy", "vz"]),
             angvel: v3(&r, ["wx", "wy", "wz"]),
             ori: [r["qw"], r["qx"], r["qy"], r["qz"]],
+            force: v3(&r, ["fx", "fy", "fz"]),
         };
         let rows = run.bodies.entry(r["step"] as u64).or_default();
         assert_eq!(
@@ -320,7 +477,7 @@ fn run_yade(name: &str, free: &[usize]) -> Run {
         rows.push(row);
     }
     for (&step, rows) in &run.bodies {
-        let mut ke = 0.0;
+        let (mut ke, mut pe) = (0.0, 0.0);
         for &i in free {
             let b = &rows[i];
             let inertia: Vec<f64> = bodies[i]["inertia"]
@@ -332,8 +489,10 @@ fn run_yade(name: &str, free: &[usize]) -> Run {
             let wb = mat_t_vec(&quat_matrix(b.ori), b.angvel);
             ke += 0.5 * run.mass[i] * dot(b.vel, b.vel);
             ke += 0.5 * (0..3).map(|k| inertia[k] * wb[k] * wb[k]).sum::<f64>();
+            pe -= run.mass[i] * dot(gravity, b.pos);
         }
         run.kinetic.insert(step, ke);
+        run.potential.insert(step, pe);
     }
     for r in csv(&dir.join(entry["files"]["contacts"].as_str().unwrap())) {
         run.contacts
@@ -346,6 +505,13 @@ fn run_yade(name: &str, free: &[usize]) -> Run {
             });
     }
     run
+}
+
+/// The scene's gravity (m/s^2; default 0).
+fn doc_gravity(doc: &Value) -> V3 {
+    doc.get("gravity")
+        .and_then(Value::as_array)
+        .map_or([0.0; 3], |a| [0, 1, 2].map(|k| a[k].as_f64().unwrap()))
 }
 
 fn intervals(steps: impl Iterator<Item = u64>) -> Vec<(u64, u64)> {
@@ -401,10 +567,18 @@ fn evaluate(
         assert_eq!(yade.bodies[s].len(), n, "{name}: step {s}: YADE's bodies");
         assert_eq!(ours.bodies[s].len(), n);
     }
+    // YADE's contact rows are complete at every step, or (many bodies) at the output steps
+    // (plus the first step of each contact); per-step comparisons use the complete steps.
+    let outs: BTreeSet<u64> = steps.iter().copied().collect();
+    let complete = |s: &u64| yade.every_step || outs.contains(s);
     let io = intervals(ours.contacts.keys().copied());
-    let iy = intervals(yade.contacts.keys().copied());
+    let iy = yade
+        .every_step
+        .then(|| intervals(yade.contacts.keys().copied()));
     let mut max = [0.0f64; 4]; // position, velocity, angular velocity, rotation
+    let mut per_step: BTreeMap<u64, [f64; 4]> = BTreeMap::new();
     for s in &steps {
+        let ps = per_step.entry(*s).or_default();
         for &i in free {
             let (o, y) = (ours.bodies[s][i], yade.bodies[s][i]);
             let ro = qmul(o.ori, qconj(ours.bodies[&0][i].ori));
@@ -417,12 +591,14 @@ fn evaluate(
             ];
             for k in 0..4 {
                 max[k] = max[k].max(d[k]);
+                ps[k] = ps[k].max(d[k]);
             }
         }
     }
     let peak = |r: &Run| {
         r.contacts
             .keys()
+            .filter(|s| r.every_step || outs.contains(s))
             .map(|&s| r.force_sum(s))
             .fold(0.0, f64::max)
     };
@@ -431,6 +607,7 @@ fn evaluate(
         .contacts
         .keys()
         .chain(yade.contacts.keys())
+        .filter(|s| complete(s))
         .copied()
         .collect();
     let force_series = all
@@ -456,18 +633,110 @@ fn evaluate(
         yade.kinetic[&0],
         yade.kinetic[&last],
     );
-    let g = norm(
-        doc.get("gravity")
-            .and_then(Value::as_array)
-            .map_or([0.0; 3], |a| [0, 1, 2].map(|k| a[k].as_f64().unwrap())),
-    );
+    let g = norm(doc_gravity(doc));
+    // Friction coefficient of a pair: tan(min(phi_a, phi_b)) of the scene's materials.
+    let phi: Vec<f64> = doc["bodies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| {
+            doc["materials"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|m| m["name"] == b["material"])
+                .and_then(|m| m["friction"].as_f64())
+                .unwrap_or(0.0)
+        })
+        .collect();
+    let mu = |(a, b): (usize, usize)| phi[a].min(phi[b]).tan();
+    // A contact at the Coulomb cap (within rounding: the engines' tan may differ by an ulp).
+    let at_cap = |r: &ContactRow| norm(r.shear) >= (1.0 - 1e-9) * mu(r.pair) * r.f_n;
+    let cap_steps = |r: &Run| {
+        r.contacts
+            .iter()
+            .filter(|(s, _)| r.every_step || outs.contains(s))
+            .map(|(_, c)| c.iter().filter(|x| at_cap(x)).count())
+            .sum::<usize>() as f64
+    };
+    let pair_firsts = |r: &Run| {
+        let mut f: BTreeMap<(usize, usize), u64> = BTreeMap::new();
+        for (&s, c) in &r.contacts {
+            for x in c {
+                f.entry(x.pair).or_insert(s);
+            }
+        }
+        f
+    };
+    // The free bodies at rest at step 0: displacement across gravity, shear on their contacts.
+    let zero = |v: &Value| {
+        v.as_array()
+            .is_none_or(|a| a.iter().all(|x| x.as_f64() == Some(0.0)))
+    };
+    let resting: Vec<usize> = free
+        .iter()
+        .copied()
+        .filter(|&i| {
+            zero(&doc["bodies"][i]["velocity"]) && zero(&doc["bodies"][i]["angular_velocity"])
+        })
+        .collect();
+    let across = |d: V3| {
+        if g == 0.0 {
+            return norm(d);
+        }
+        let gv = doc_gravity(doc);
+        let along = dot(d, gv) / g;
+        norm(std::array::from_fn(|k| d[k] - along * gv[k] / g))
+    };
+    let rest_drift = |r: &Run| {
+        steps
+            .iter()
+            .flat_map(|s| resting.iter().map(move |&i| (s, i)))
+            .map(|(s, i)| across(sub(r.bodies[s][i].pos, r.bodies[&0][i].pos)))
+            .fold(0.0, f64::max)
+    };
+    let rest_shear = |r: &Run| {
+        r.contacts
+            .iter()
+            .filter(|(s, _)| r.every_step || outs.contains(s))
+            .flat_map(|(_, c)| c.iter())
+            .filter(|x| {
+                (resting.contains(&x.pair.0) || resting.contains(&x.pair.1)) && mu(x.pair) > 0.0
+            })
+            .map(|x| norm(x.shear) / (mu(x.pair) * x.f_n))
+            .fold(0.0, f64::max)
+    };
+    // Statistics at the output steps: mean height of the free bodies, kinetic energy, number of
+    // contacts, load on the fixed bodies (contact force along gravity) / weight (YADE's masses).
+    let fixed: Vec<usize> = (0..n).filter(|i| !free.contains(i)).collect();
+    let weight = g * free.iter().map(|&i| yade.mass[i]).sum::<f64>();
+    let stats = |r: &Run, s: u64| {
+        let b = &r.bodies[&s];
+        let gv = doc_gravity(doc);
+        [
+            free.iter().map(|&i| b[i].pos[2]).sum::<f64>() / free.len() as f64,
+            r.kinetic[&s],
+            r.contacts.get(&s).map_or(0, Vec::len) as f64,
+            fixed.iter().map(|&i| dot(b[i].force, gv)).sum::<f64>() / (g * weight),
+        ]
+    };
+    let stat_diff = |k: usize| {
+        steps
+            .iter()
+            .map(|&s| (stats(ours, s)[k] - stats(yade, s)[k]).abs())
+            .fold(0.0, f64::max)
+    };
+    let ke_peak = steps.iter().map(|s| ours.kinetic[s]).fold(0.0, f64::max);
+    let lost = |r: &Run| r.kinetic[&0] + r.potential[&0] - r.kinetic[&last] - r.potential[&last];
     let mut lines = Vec::new();
     let mut failures = Vec::new();
-    let mut add = |what: String, diff: Option<f64>, tol: f64| {
-        let ok = diff.is_some_and(|d| d <= tol);
+    let mut push = |what: String, diff: Option<f64>, tol: f64, at_least: bool| {
+        // at_least: a defect of YADE that the checked-in run must show.
+        let ok = diff.is_some_and(|d| if at_least { d >= tol } else { d <= tol });
         let line = format!(
-            "{name}: {what}: {} (allowed {tol:e}){}",
+            "{name}: {what}: {} ({} {tol:e}){}",
             diff.map_or("numbers differ".to_string(), |d| format!("{d:e}")),
+            if at_least { "at least" } else { "allowed" },
             if ok { "" } else { "  FAILS" }
         );
         if !ok {
@@ -477,14 +746,16 @@ fn evaluate(
     };
     let fin = |r: &Run, i: usize| r.bodies[&last][i];
     for &(check, tol) in checks {
+        let at_least = matches!(check, RestDriftYadeAtLeast | RestShearYadeAtLeast);
+        let mut add = |what: String, diff: Option<f64>, tol: f64| push(what, diff, tol, at_least);
         match check {
             FirstContact => add(
                 format!(
                     "first step with a contact force, ours {:?}, YADE {:?}",
                     io.first().map(|x| x.0),
-                    iy.first().map(|x| x.0)
+                    iy.as_ref().and_then(|iy| iy.first()).map(|x| x.0)
                 ),
-                match (io.first(), iy.first()) {
+                match (io.first(), iy.as_ref().and_then(|iy| iy.first())) {
                     (Some(a), Some(b)) => Some(a.0.abs_diff(b.0) as f64),
                     _ => None,
                 },
@@ -492,13 +763,13 @@ fn evaluate(
             ),
             Intervals => add(
                 format!(
-                    "contact intervals: {} (ours), {} (YADE); largest shift of an end",
+                    "contact intervals: {} (ours), {:?} (YADE); largest shift of an end",
                     io.len(),
-                    iy.len()
+                    iy.as_ref().map(Vec::len)
                 ),
-                (io.len() == iy.len()).then(|| {
+                iy.as_ref().filter(|iy| iy.len() == io.len()).map(|iy| {
                     io.iter()
-                        .zip(&iy)
+                        .zip(iy)
                         .map(|(a, b)| a.0.abs_diff(b.0).max(a.1.abs_diff(b.1)) as f64)
                         .fold(0.0, f64::max)
                 }),
@@ -620,6 +891,99 @@ fn evaluate(
                     }
                 }
             }
+            CapSteps => {
+                let (co, cy) = (cap_steps(ours), cap_steps(yade));
+                add(
+                    format!("contact steps at the Coulomb cap, ours {co}, YADE {cy}"),
+                    Some((co - cy).abs()),
+                    tol,
+                );
+            }
+            PairFirsts => {
+                let (fo, fy) = (pair_firsts(ours), pair_firsts(yade));
+                let same = fo.keys().eq(fy.keys());
+                add(
+                    format!(
+                        "pairs that touched, ours {}, YADE {} (same: {same}); largest shift of a first step",
+                        fo.len(),
+                        fy.len()
+                    ),
+                    same.then(|| {
+                        fo.iter()
+                            .map(|(p, &s)| s.abs_diff(fy[p]) as f64)
+                            .fold(0.0, f64::max)
+                    }),
+                    tol,
+                );
+            }
+            EarlyPosition(until) | EarlyAngularVelocity(until) => {
+                let k = if matches!(check, EarlyPosition(_)) {
+                    0
+                } else {
+                    2
+                };
+                let v = per_step
+                    .range(..=until)
+                    .map(|(_, d)| d[k])
+                    .fold(0.0, f64::max);
+                add(format!("{check:?}: largest difference"), Some(v), tol);
+            }
+            MeanHeight => add(
+                "largest mean height difference (m)".into(),
+                Some(stat_diff(0)),
+                tol,
+            ),
+            KineticEnvelopeRel => add(
+                format!("largest kinetic energy difference / our peak {ke_peak:e} J"),
+                Some(stat_diff(1) / ke_peak),
+                tol,
+            ),
+            ContactCount => add(
+                "largest difference of the number of contacts".into(),
+                Some(stat_diff(2)),
+                tol,
+            ),
+            LoadRel => add(
+                "largest difference of the load on the fixed bodies / weight".into(),
+                Some(stat_diff(3)),
+                tol,
+            ),
+            EnergyLostRel => {
+                let (lo, ly) = (lost(ours), lost(yade));
+                add(
+                    format!("energy lost, ours {lo:e} J, YADE {ly:e} J, relative"),
+                    Some((lo - ly).abs() / lo),
+                    tol,
+                );
+            }
+            RestDrift | RestDriftYadeAtLeast => {
+                let r = if matches!(check, RestDrift) {
+                    ours
+                } else {
+                    yade
+                };
+                add(
+                    format!(
+                        "{check:?}: largest displacement across gravity of a body at rest at step 0 (m)"
+                    ),
+                    Some(rest_drift(r)),
+                    tol,
+                );
+            }
+            RestShear | RestShearYadeAtLeast => {
+                let r = if matches!(check, RestShear) {
+                    ours
+                } else {
+                    yade
+                };
+                add(
+                    format!(
+                        "{check:?}: largest |F_s| / (tan(phi) |F_n|) on the contacts of a body at rest"
+                    ),
+                    Some(rest_shear(r)),
+                    tol,
+                );
+            }
         }
     }
     (lines, failures)
@@ -632,7 +996,7 @@ fn compare(name: &str) {
         .expect("a scene of SCENES")
         .1;
     let (doc, free, ours) = run_ours(name);
-    let yade = run_yade(name, &free);
+    let yade = run_yade(name, &free, doc_gravity(&doc));
     let (lines, failures) = evaluate(name, &doc, &free, &ours, &yade, checks);
     for l in &lines {
         eprintln!("{l}");
@@ -658,6 +1022,53 @@ fn drop() {
 #[test]
 fn drop_spin() {
     compare("drop_spin");
+}
+
+#[test]
+fn oblique() {
+    compare("oblique");
+}
+
+#[test]
+fn slide() {
+    compare("slide");
+}
+
+#[test]
+fn slide_two() {
+    compare("slide_two");
+}
+
+#[test]
+fn box20_grain0() {
+    compare("box20_grain0");
+}
+
+#[test]
+fn box20_short() {
+    compare("box20_short");
+}
+
+/// box20_short and box20_grain0 are box20 (scripts/scenes/derive_scene.py): the same parameters
+/// and materials, all its bodies or its floor and first grain.
+#[test]
+fn derived_scenes_are_box20() {
+    let load = |n: &str| -> Value {
+        let p = root().join("scripts/scenes").join(format!("{n}.json"));
+        serde_json::from_str(&read(&p, "scripts/scenes/derive_scene.py")).unwrap()
+    };
+    let src = load("box20");
+    for (name, bodies) in [("box20_short", None), ("box20_grain0", Some([0usize, 5]))] {
+        let d = load(name);
+        for k in ["format", "dt", "gravity", "damping", "materials"] {
+            assert_eq!(d[k], src[k], "{name}: {k}");
+        }
+        let want: Vec<Value> = match bodies {
+            None => src["bodies"].as_array().unwrap().clone(),
+            Some(ix) => ix.iter().map(|&i| src["bodies"][i].clone()).collect(),
+        };
+        assert_eq!(d["bodies"].as_array().unwrap(), &want, "{name}: bodies");
+    }
 }
 
 /// The YADE index lists exactly the scenes checked here, in this order.

@@ -17,7 +17,10 @@
 #     step,time,a,b,new,volume,px,py,pz,nx,ny,nz,f_n,fsx,fsy,fsz; a < b the bodies (scene order),
 #     new 1 when the pair had no force on the previous step (YADE's first step of a contact, with
 #     its interior-point defect), YADE's penetration volume, contact point and normal (turned to
-#     point towards b), |F_n| and the shear force on b;
+#     point towards b), |F_n| and the shear force on b. A scene with more than
+#     EVERY_STEP_MAX_FREE free bodies (box20: 15 contacts a step, 16 MB for 5000 steps) gets rows
+#     only at its output steps and on the first step of each contact (new 1); index.json's
+#     `contact_rows` says which ("every step" or "output steps and new contacts");
 #   - OUT.json (format polyoracle-yade-scenes/1, golden/yade/README.md): per scene the files, what
 #     YADE made of each body (volume, mass, principal inertia, initial position and orientation)
 #     and of each pair of bodies that came into contact (first step, kn, ks, tan(phi)).
@@ -90,6 +93,9 @@ LAW2_DEPTH_MIN = 1e-18
 # polyhedra_utils.polyhedra seeds Python's random module (for a random colour) from os.urandom
 # unless given a seed and a colour: give both, so that no entropy enters the process.
 GREY = [0.5, 0.5, 0.5]
+# Contact rows at every step up to this many free bodies; beyond, at the output steps and on the
+# first step of each contact only (the header, "contact_rows").
+EVERY_STEP_MAX_FREE = 4
 BODIES_HEAD = "step,time,body,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz,fx,fy,fz\n"
 CONTACTS_HEAD = "step,time,a,b,new,volume,px,py,pz,nx,ny,nz,f_n,fsx,fsy,fsz\n"
 # Scene and body fields this script maps; anything else is refused.
@@ -394,23 +400,28 @@ def run_scene(sc, stage):
     crows = [CONTACTS_HEAD]
     pairs = {}
     before = set()
+    every_step = sum(1 for bd in sc["bodies"] if not bd["fixed"]) <= EVERY_STEP_MAX_FREE
     stage("stepping")
     t0 = time.perf_counter()
     for step in range(1, sc["steps"] + 1):
         O.step()
         act = active_contacts()
+        output = step % sc["every"] == 0 or step == sc["steps"]
         for p, sign, i in act:
-            crows.append(contact_row(step, p, sign, int(p not in before), i))
+            if every_step or output or p not in before:
+                crows.append(contact_row(step, p, sign, int(p not in before), i))
             if p not in pairs:
                 pairs[p] = {"bodies": list(p), "first_step": step, "kn": fval(i.phys.kn),
                             "ks": fval(i.phys.ks), "tan_friction": fval(i.phys.tangensOfFrictionAngle)}
         before = {p for p, _, _ in act}
-        if step % sc["every"] == 0 or step == sc["steps"]:
+        if output:
             rows.append(body_rows(step, bodies))
     seconds = time.perf_counter() - t0
     return {"name": sc["name"], "bodies_csv": "".join(rows), "contacts_csv": "".join(crows),
             "info": {"name": sc["name"], "scene_file": sc["file"], "steps": sc["steps"], "dt": sc["dt"],
-                     "output_every": sc["every"], "bodies": info,
+                     "output_every": sc["every"],
+                     "contact_rows": "every step" if every_step else "output steps and new contacts",
+                     "bodies": info,
                      "pairs": [pairs[p] for p in sorted(pairs)],
                      "files": {"bodies": sc["name"] + ".csv", "contacts": sc["name"] + ".contacts.csv"}},
             "seconds": seconds}

@@ -90,6 +90,71 @@ TOL = {
         "final_height": 1e-8,       # m; measured 5.3e-14
         "support_rel": 0.02,        # each engine; measured 7.5e-7, 8.4e-7
     },
+    # Two ballast grains, oblique impact with friction (make_oblique.py): agreement to rounding,
+    # except YADE's missed first step (its interior-point defect on a new contact: our V_I
+    # 1.6e-15 m^3 at step 114, YADE's first force at step 115).
+    "oblique": {
+        "first_contact": 1, "intervals": 1,  # measured 1, 1 (the missed step)
+        "position": 1e-10,          # m; measured 2.9e-12
+        "velocity": 1e-7,           # m/s; measured 1.0e-9
+        "angular_velocity": 1e-5,   # rad/s; measured 1.2e-7 (spin up to 18 rad/s)
+        "rotation": 1e-8,           # rad; measured 3.6e-10
+        "force_series_rel": 1e-6,   # measured 4.5e-8 (step 114)
+        "shear_rel": 1e-6,          # measured 3.0e-8
+        "peak_force_rel": 1e-8,     # measured 7.9e-10
+        "kinetic_end_rel": 1e-8,    # measured 2.8e-10
+        "cap_steps": 2,             # contact steps at the Coulomb cap; measured 1 (649, 648)
+    },
+    # A brick sliding on the plate until friction stops it: one contact, at the cap on 1556 of
+    # its 2000 steps; the control for slide_two.
+    "slide": {
+        "first_contact": 1, "intervals": 1,  # measured 0, 0
+        "position": 1e-10,          # m; measured 2.5e-13
+        "velocity": 1e-7,           # m/s; measured 1.3e-9
+        "angular_velocity": 1e-6,   # rad/s; measured 1.0e-8
+        "rotation": 1e-9,           # rad; measured 3.8e-12
+        "force_series_rel": 1e-5,   # measured 6.1e-7
+        "shear_rel": 1e-6,          # measured 9.6e-8
+        "cap_steps": 2,             # measured 0
+        "final_height": 1e-10,      # m; measured 1.2e-13
+    },
+    # The sliding brick and a second one at rest 0.1 m away: YADE's Law2 holds one shear force
+    # for all contacts, so the brick at rest inherits the slider's (at the Coulomb cap) and is
+    # dragged; ours stays put. "_yade_at_least": the defect the checked-in run must show.
+    "slide_two": {
+        "first_contact": 1, "intervals": 1,  # measured 0, 0
+        "rest_drift": 1e-12,        # m, across gravity, ours; measured 1.3e-89
+        "rest_drift_yade_at_least": 1e-4,    # m; measured 5.3e-4
+        "rest_shear": 1e-12,        # |F_s| / cap on its contact, ours; measured 1.8e-82
+        "rest_shear_yade_at_least": 0.5,     # measured 1.0 (from step 2 on)
+    },
+    # Box20's floor and first grain alone: one contact at a time, agreement to rounding (three
+    # YADE heap layouts), so box20_short's divergence is YADE's shared shear force.
+    "box20_grain0": {
+        "first_contact": 1, "intervals": 1,  # measured 0, 0
+        "position": 1e-12,          # m; measured 6.6e-15
+        "velocity": 1e-10,          # m/s; measured 9.8e-13
+        "angular_velocity": 1e-8,   # rad/s; measured 6.1e-11
+        "rotation": 1e-11,          # rad; measured 1.8e-13
+        "force_series_rel": 1e-9,   # measured 6.2e-12
+        "shear_rel": 1e-9,          # measured 8.5e-12
+        "peak_force_rel": 1e-10,    # measured 6.4e-13
+        "cap_steps": 2,             # measured 0 (1191 of 1988)
+    },
+    # The first 2000 steps of box20: ~15 frictional floor contacts at a time, so YADE's shared
+    # shear force corrupts every grain's friction from step 800 on. Compared: the pairs and their
+    # first steps, the trajectories up to the step after the first impacts, and statistics whose
+    # tolerances measure YADE's defect (spread over four YADE heap layouts quoted), not accuracy.
+    "box20_short": {
+        "pair_firsts": 1,           # the same 20 (floor, grain) pairs, all first at step 799; 0
+        "early_position": (800, 1e-12),          # m up to step 800; measured 1.2e-16
+        "early_angular_velocity": (800, 1e-9),   # rad/s; measured 1.3e-11 to 1.4e-11
+        "mean_height": 1e-3,        # m; measured 2.8e-4 to 3.1e-4 (grain size ~43 mm)
+        "kinetic_envelope_rel": 0.3,  # / our peak kinetic energy; measured 0.12 to 0.14
+        "contact_count": 8,         # measured 4 to 5 (of 20)
+        "reaction_rel": 1.0,        # load on the floor / weight; measured 0.41 to 0.43
+        "energy_lost_rel": 1.0,     # YADE loses 0.36 to 0.46 more than ours (0.0179 J)
+    },
 }
 
 
@@ -157,19 +222,23 @@ def to_body(q, v):
 
 
 class Run:
-    """bodies[step][i]: (pos, vel, angvel, ori); contacts[step]: list of contact rows;
-    kinetic[step] (where known)."""
+    """bodies[step][i]: (pos, vel, angvel, ori); forces[step][i]: the total contact force on body
+    i in that step; contacts[step]: list of contact rows; kinetic[step], potential[step] (gravity)
+    where known."""
 
     def __init__(self, body_rows, contact_rows):
         self.bodies = {}
+        self.forces = {}
         for r in body_rows:
             self.bodies.setdefault(r["step"], {})[r["body"]] = (
                 [r["x"], r["y"], r["z"]], [r["vx"], r["vy"], r["vz"]], [r["wx"], r["wy"], r["wz"]],
                 [r["qw"], r["qx"], r["qy"], r["qz"]])
+            self.forces.setdefault(r["step"], {})[r["body"]] = [r["fx"], r["fy"], r["fz"]]
         self.contacts = {}
         for r in contact_rows:
             self.contacts.setdefault(r["step"], []).append(r)
         self.kinetic = {}
+        self.potential = {}
 
     def force_sum(self, step):
         return sum(r["f_n"] for r in self.contacts.get(step, []))
@@ -201,6 +270,11 @@ PLOTS = {
     "head_on_unequal": ("vx", 1, "velocity x of b (m/s)"),
     "drop": ("z", 1, "height of the brick's centre (m)"),
     "drop_spin": ("z", 1, "height of the brick's centre (m)"),
+    "oblique": ("vy", 1, "velocity y of b, the grain that was at rest (m/s)"),
+    "slide": ("x", 1, "x of the sliding brick (m)"),
+    "slide_two": ("x", 2, "x of the brick at rest (m)"),
+    "box20_grain0": ("z", 1, "height of the grain's centroid (m)"),
+    "box20_short": ("wy", 5, "angular velocity y of the first grain (rad/s)"),
 }
 
 
@@ -240,27 +314,46 @@ def run_ours(binary, scene_path, work, plots=None, yade_dir=None):
         plot(binary, name, os.path.join(out, "bodies.csv"), os.path.join(yade_dir, name + ".csv"), plots)
     for r in read_csv(os.path.join(out, "series.csv")):
         run.kinetic[r["step"]] = r["kinetic"]
+        run.potential[r["step"]] = r["gravity_potential"]
     shutil.rmtree(out, ignore_errors=True)  # 1 VTK file per step
     return run
 
 
-def read_yade(ydir, entry, free):
+def read_yade(ydir, entry, free, gravity):
     run = Run(read_csv(os.path.join(ydir, entry["files"]["bodies"])),
               read_csv(os.path.join(ydir, entry["files"]["contacts"])))
     for step, bodies in run.bodies.items():
-        ke = 0.0
+        ke = pe = 0.0
         for i in free:
             pos, vel, w, q = bodies[i]
             b = entry["bodies"][i]
             wb = to_body(q, w)
             ke += 0.5 * b["mass"] * sum(x * x for x in vel)
             ke += 0.5 * sum(b["inertia"][k] * wb[k] ** 2 for k in range(3))
+            pe -= b["mass"] * sum(gk * xk for gk, xk in zip(gravity, pos))
         run.kinetic[step] = ke
+        run.potential[step] = pe
     return run
 
 
 # ---------------------------------------------------------------------------------------------
 # the comparison
+
+
+def pair_mu(doc):
+    """tan(min(phi_a, phi_b)) for a pair of bodies (i, j) of the scene, as a function."""
+    mats = {m["name"]: m.get("friction", 0.0) for m in doc["materials"]}
+    phi = [mats[b["material"]] for b in doc["bodies"]]
+    return lambda i, j: math.tan(min(phi[i], phi[j]))
+
+
+# A contact is at the Coulomb cap when |F_s| >= (1 - CAP_SLACK) tan(phi) |F_n| (the engines' tan
+# may differ by an ulp; a capped force is within rounding of the cap).
+CAP_SLACK = 1e-9
+
+
+def at_cap(r, mu):
+    return norm([r["fsx"], r["fsy"], r["fsz"]]) >= (1 - CAP_SLACK) * mu * r["f_n"]
 
 
 def compare(doc, free, entry, ours, yade):
@@ -277,28 +370,42 @@ def compare(doc, free, entry, ours, yade):
         if sorted(yade.bodies[s]) != list(range(n)) or sorted(ours.bodies.get(s, {})) != list(range(n)):
             fail("%s: step %d: not one row per body in both runs" % (name, s))
     m = {"steps": steps, "last": last}
+    # YADE's contact rows: at every step, or (many bodies) at the output steps and on the first
+    # step of each contact (scenes.py). Per-step comparisons use the steps where YADE's rows are
+    # complete; the first steps of the contacts are complete either way.
+    full = entry.get("contact_rows", "every step") == "every step"
+    m["full_rows"] = full
+    outs = set(steps)
+    ycomplete = {s: r for s, r in yade.contacts.items() if full or s in outs}
     m["intervals_ours"] = intervals(ours.contacts)
-    m["intervals_yade"] = intervals(yade.contacts)
-    # Trajectories at the output steps, free bodies.
+    m["intervals_yade"] = intervals(yade.contacts) if full else None
+    # Trajectories at the output steps, free bodies; the largest differences and, per output
+    # step, the largest over the bodies (for the early-window checks).
     d = {"position": (0.0, 0, 0), "velocity": (0.0, 0, 0), "angular_velocity": (0.0, 0, 0),
          "rotation": (0.0, 0, 0)}
+    per_step = {}
     for s in steps:
+        ps = [0.0] * 4
         for i in free:
             po, vo, wo, qo = ours.bodies[s][i]
             py, vy, wy, qy = yade.bodies[s][i]
             ro = qmul(qo, qconj(ours.bodies[0][i][3]))
             ry = qmul(qy, qconj(yade.bodies[0][i][3]))
-            for k, v in (("position", norm(sub(po, py))), ("velocity", norm(sub(vo, vy))),
-                         ("angular_velocity", norm(sub(wo, wy))), ("rotation", qangle(qmul(ro, qconj(ry))))):
+            for j, (k, v) in enumerate((("position", norm(sub(po, py))), ("velocity", norm(sub(vo, vy))),
+                                        ("angular_velocity", norm(sub(wo, wy))),
+                                        ("rotation", qangle(qmul(ro, qconj(ry)))))):
+                ps[j] = max(ps[j], v)
                 if v > d[k][0]:
                     d[k] = (v, s, i)
+        per_step[s] = ps
     m["max"] = d
-    # Contact forces at every step.
-    allsteps = set(ours.contacts) | set(yade.contacts)
+    m["per_step"] = per_step
+    # Contact forces at every step (where YADE's rows are complete).
+    allsteps = set(s for s in ours.contacts if full or s in outs) | set(ycomplete)
     peak_f = max((ours.force_sum(s) for s in ours.contacts), default=0.0)
     peak_v = max((ours.volume_sum(s) for s in ours.contacts), default=0.0)
-    m["peak_force"] = (peak_f, max((yade.force_sum(s) for s in yade.contacts), default=0.0))
-    m["peak_volume"] = (peak_v, max((yade.volume_sum(s) for s in yade.contacts), default=0.0))
+    m["peak_force"] = (peak_f, max((yade.force_sum(s) for s in ycomplete), default=0.0))
+    m["peak_volume"] = (peak_v, max((yade.volume_sum(s) for s in ycomplete), default=0.0))
     fdiff = max(((abs(ours.force_sum(s) - yade.force_sum(s)), s) for s in allsteps), default=(0.0, 0))
     m["force_series"] = (fdiff[0] / peak_f if peak_f else 0.0, fdiff[1])
     # Contacts present in both at the same step (by pair): YADE's first step of a contact (new)
@@ -331,6 +438,65 @@ def compare(doc, free, entry, ours, yade):
     m["volume_rel"] = vol
     m["normal_angle"] = angles
     m["shear"] = shear
+    # The first step of every pair's contact, each engine (the pairs that touched).
+    pf = []
+    for run in (ours, yade):
+        f = {}
+        for st in sorted(run.contacts):
+            for r in run.contacts[st]:
+                f.setdefault((r["a"], r["b"]), st)
+        pf.append(f)
+    m["pair_firsts"] = tuple(pf)
+    # Contact steps at the Coulomb cap, each engine (complete rows only).
+    mu = pair_mu(doc)
+    m["cap_steps"] = tuple(sum(1 for st, rows in run.items() for r in rows if at_cap(r, mu(r["a"], r["b"])))
+                           for run in (ours.contacts, ycomplete))
+    m["contact_steps"] = tuple(sum(len(rows) for rows in run.values()) for run in (ours.contacts, ycomplete))
+    # Bodies at rest at the start (free, no velocity): the largest displacement from the start
+    # across gravity (they settle along it by the rounding of their initial overlap) over the
+    # output steps, and the largest |F_s| / (tan(phi) |F_n|) on their contacts, each engine.
+    grav = doc.get("gravity", [0, 0, 0])
+    gn = norm(grav)
+    resting = [i for i in free if not any(doc["bodies"][i].get("velocity", [0, 0, 0]))
+               and not any(doc["bodies"][i].get("angular_velocity", [0, 0, 0]))]
+    m["resting"] = resting
+
+    def across(d):
+        if gn == 0:
+            return norm(d)
+        along = sum(a * b for a, b in zip(d, grav)) / gn
+        return norm([x - along * gk / gn for x, gk in zip(d, grav)])
+    m["rest_drift"] = tuple(max((across(sub(run.bodies[st][i][0], run.bodies[0][i][0])) for st in steps for i in resting),
+                                default=0.0) for run in (ours, yade))
+    m["rest_shear"] = tuple(
+        max((norm([r["fsx"], r["fsy"], r["fsz"]]) / (mu(r["a"], r["b"]) * r["f_n"])
+             for rows in run.values() for r in rows
+             if (r["a"] in resting or r["b"] in resting) and mu(r["a"], r["b"]) > 0), default=0.0)
+        for run in (ours.contacts, ycomplete))
+    # Statistics at the output steps (free bodies): mean height, kinetic energy, number of
+    # contacts, the load on the fixed bodies (their total contact force along gravity) / the
+    # weight of the free ones (YADE's masses).
+    fixed = [i for i, b in enumerate(doc["bodies"]) if b.get("motion", "free") == "fixed"]
+    weight = gn * sum(entry["bodies"][i]["mass"] for i in free)
+    stats = {}
+    for st in steps:
+        stats[st] = tuple((sum(run.bodies[st][i][0][2] for i in free) / len(free), run.kinetic[st],
+                           len(run.contacts.get(st, [])),
+                           sum(sum(f * gk for f, gk in zip(run.forces[st][i], grav)) for i in fixed) / (gn * weight)
+                           if weight else 0.0)
+                          for run in (ours, yade))
+    m["stats"] = stats
+    m["weight"] = weight
+    m["mean_height"] = max(((abs(o[0] - y[0]), st) for st, (o, y) in stats.items()), default=(0.0, 0))
+    ke_peak = max(ours.kinetic[st] for st in steps)
+    m["kinetic_peak"] = ke_peak
+    m["kinetic_envelope"] = max(((abs(o[1] - y[1]) / ke_peak if ke_peak else 0.0, st) for st, (o, y) in stats.items()),
+                                default=(0.0, 0))
+    m["contact_count"] = max(((abs(o[2] - y[2]), st) for st, (o, y) in stats.items()), default=(0, 0))
+    m["reaction"] = max(((abs(o[3] - y[3]), st) for st, (o, y) in stats.items()), default=(0.0, 0))
+    # Mechanical energy (kinetic + gravity potential) lost from step 0 to the end, each engine.
+    m["energy_lost"] = tuple(run.kinetic[0] + run.potential[0] - run.kinetic[last] - run.potential[last]
+                             for run in (ours, yade))
     m["kinetic"] = ((ours.kinetic[0], ours.kinetic[last]), (yade.kinetic[0], yade.kinetic[last]))
     m["final"] = {i: (ours.bodies[last][i], yade.bodies[last][i]) for i in free}
     m["drift"] = {}
@@ -340,9 +506,8 @@ def compare(doc, free, entry, ours, yade):
             (max(max(abs(run.bodies[s][i][0][0]), abs(run.bodies[s][i][0][1])) for s in steps),
              max(norm(run.bodies[s][i][2]) for s in steps)) for run in (ours, yade))
     m["support"] = {}
-    g = norm(doc.get("gravity", [0, 0, 0]))
     for i in free:
-        w = entry["bodies"][i]["mass"] * g
+        w = entry["bodies"][i]["mass"] * gn
         m["support"][i] = (w, ours.force_sum(last), yade.force_sum(last))
     return m
 
@@ -362,15 +527,17 @@ def checks(name, m):
     io, iy = m["intervals_ours"], m["intervals_yade"]
     out = []
 
-    def add(what, o, y, diff, tol):
-        out.append((what, o, y, diff, tol, diff is not None and diff <= tol))
+    def add(what, o, y, diff, tol, at_least=False):
+        # at_least: a defect of YADE the checked-in run must show (diff >= tol).
+        ok = diff is not None and (diff >= tol if at_least else diff <= tol)
+        out.append((what, o, y, diff, tol, ok, at_least))
 
     if "first_contact" in t:
         add("first step with a contact force", io[0][0] if io else None, iy[0][0] if iy else None,
             abs(io[0][0] - iy[0][0]) if io and iy else None, t["first_contact"])
     if "intervals" in t:
-        add("contact intervals: how many; largest shift of an end (steps)", len(io), len(iy),
-            interval_shift(io, iy), t["intervals"])
+        add("contact intervals: how many; largest shift of an end (steps)", len(io), len(iy) if iy is not None else None,
+            interval_shift(io, iy) if iy is not None else None, t["intervals"])
     for k, unit in (("position", "m"), ("velocity", "m/s"), ("angular_velocity", "rad/s"), ("rotation", "rad")):
         if k in t:
             add("largest %s difference (%s)" % (k.replace("_", " "), unit), None, None, m["max"][k][0], t[k])
@@ -416,6 +583,55 @@ def checks(name, m):
             add("largest \\|x\\|, \\|y\\| of body %d (m), YADE" % i, None, xy, xy, t["drift"])
             add("largest \\|w\\| of body %d (rad/s), polyoracle" % i, wo, None, wo, t["drift_spin"])
             add("largest \\|w\\| of body %d (rad/s), YADE" % i, None, wy, wy, t["drift_spin"])
+    if "cap_steps" in t:
+        (co, cy), (no, ny) = m["cap_steps"], m["contact_steps"]
+        add("contact steps at the Coulomb cap (of %d, %d)" % (no, ny), co, cy, abs(co - cy), t["cap_steps"])
+    if "pair_firsts" in t:
+        fo, fy = m["pair_firsts"]
+        shift = max((abs(fo[p] - fy[p]) for p in fo), default=0) if set(fo) == set(fy) else None
+        add("pairs that touched; largest shift of a pair's first contact step", len(fo), len(fy), shift,
+            t["pair_firsts"])
+    for k, j, unit in (("early_position", 0, "m"), ("early_angular_velocity", 2, "rad/s")):
+        if k in t:
+            until, tol = t[k]
+            v = max(ps[j] for st, ps in m["per_step"].items() if st <= until)
+            add("largest %s difference up to step %d (%s)" % (k[6:].replace("_", " "), until, unit), None, None, v, tol)
+    if "mean_height" in t:
+        v, st = m["mean_height"]
+        o, y = m["stats"][st]
+        add("largest difference of the mean height of the free bodies (m; at step %d)" % st, o[0], y[0], v,
+            t["mean_height"])
+    if "kinetic_envelope_rel" in t:
+        v, st = m["kinetic_envelope"]
+        o, y = m["stats"][st]
+        add("largest kinetic energy difference / our peak %s J (at step %d)" % (g(m["kinetic_peak"]), st),
+            o[1], y[1], v, t["kinetic_envelope_rel"])
+    if "contact_count" in t:
+        v, st = m["contact_count"]
+        o, y = m["stats"][st]
+        add("largest difference of the number of contacts (at step %d)" % st, o[2], y[2], v, t["contact_count"])
+    if "reaction_rel" in t:
+        v, st = m["reaction"]
+        o, y = m["stats"][st]
+        add("largest difference of the load on the fixed bodies / weight (at step %d)" % st, o[3], y[3], v,
+            t["reaction_rel"])
+    if "energy_lost_rel" in t:
+        lo, ly = m["energy_lost"]
+        add("kinetic + gravity potential energy lost by the end (J), relative difference", lo, ly,
+            abs(lo - ly) / lo, t["energy_lost_rel"])
+    if "rest_drift" in t:
+        do, dy = m["rest_drift"]
+        add("largest displacement across gravity of a body at rest at the start (m), polyoracle", do, None, do,
+            t["rest_drift"])
+    if "rest_drift_yade_at_least" in t:
+        do, dy = m["rest_drift"]
+        add("the same, YADE (its shared shear force; at least)", None, dy, dy, t["rest_drift_yade_at_least"], True)
+    if "rest_shear" in t:
+        so, sy = m["rest_shear"]
+        add("largest \\|F_s\\| / (tan(phi) \\|F_n\\|) on its contacts, polyoracle", so, None, so, t["rest_shear"])
+    if "rest_shear_yade_at_least" in t:
+        so, sy = m["rest_shear"]
+        add("the same, YADE (at least)", None, sy, sy, t["rest_shear_yade_at_least"], True)
     return out
 
 
@@ -450,9 +666,10 @@ def section(doc, entry, m, rows):
                      entry["output_every"]))
     lines += ["", "| check (tests/yade_scenes.rs) | polyoracle | YADE | difference | allowed | |",
               "|---|---|---|---|---|---|"]
-    for what, o, y, diff, tol, ok in rows:
+    for what, o, y, diff, tol, ok, at_least in rows:
         lines.append("| %s | %s | %s | %s | %s | %s |" % (what, g(o), g(y), "numbers differ" if diff is None else g(diff),
-                                                        g(tol), "ok" if ok else "**FAILS**"))
+                                                        (">= " if at_least else "") + g(tol),
+                                                        "ok" if ok else "**FAILS**"))
     d = m["max"]
     lines += ["", "Largest differences over the run (output steps, free bodies; at step):", "",
               "| quantity | largest difference | at step |", "|---|---|---|"]
@@ -460,7 +677,8 @@ def section(doc, entry, m, rows):
                     ("rotation", "rad, angle between the rotations since step 0")):
         lines.append("| %s (%s) | %s | %d |" % (k.replace("_", " "), unit, g(d[k][0]), d[k][1]))
     fr, fs = m["force_series"]
-    lines.append("| sum of \\|F_n\\| at a step, / our peak %s N (every step) | %s | %d |" % (g(m["peak_force"][0]), g(fr), fs))
+    lines.append("| sum of \\|F_n\\| at a step, / our peak %s N (%s) | %s | %d |" % (
+        g(m["peak_force"][0]), "every step" if m["full_rows"] else "YADE's output steps", g(fr), fs))
     sh, shs = m["shear"]
     lines.append("| shear force on b, / our peak sum of \\|F_n\\| | %s | %s |" % (g(sh), shs or ""))
     v, vs = m["volume_rel"]["new"]
@@ -471,12 +689,38 @@ def section(doc, entry, m, rows):
         a, as_ = m["normal_angle"][key]
         lines.append("| normal (rad), %s | %s | %s |" % (what, g(a), as_ or ""))
     (ko0, ko1), (ky0, ky1) = m["kinetic"]
-    lines += ["", "Contact intervals (steps with a contact force): polyoracle %s; YADE %s." % (
-        gi(m["intervals_ours"]), gi(m["intervals_yade"]))]
+    if m["intervals_yade"] is not None:
+        lines += ["", "Contact intervals (steps with a contact force): polyoracle %s; YADE %s." % (
+            gi(m["intervals_ours"]), gi(m["intervals_yade"]))]
+    else:
+        lines += ["", "Contact intervals (steps with a contact force): polyoracle %s; YADE's contact rows are at "
+                  "its output steps and the first step of each contact only (%d free bodies)." % (
+                      gi(m["intervals_ours"]), len(m["final"]))]
+    fo, fy = m["pair_firsts"]
+    if len(fo) > 2 or len(fy) > 2:
+        def by_step(f):
+            c = {}
+            for st in f.values():
+                c[st] = c.get(st, 0) + 1
+            return ", ".join("%d (%d)" % (st, k) for st, k in sorted(c.items())) or "none"
+        lines.append("Pairs that touched, by first contact step (step (pairs)): polyoracle %s; YADE %s." % (
+            by_step(fo), by_step(fy)))
     lines.append("Kinetic energy (J), start and end: polyoracle %s, %s; YADE %s, %s." % (g(ko0), g(ko1), g(ky0), g(ky1)))
     lines.append("Peak intersection volume (m^3): polyoracle %s, YADE %s." % (g(m["peak_volume"][0]), g(m["peak_volume"][1])))
     lines.append("V_I at YADE's first step of each contact, relative difference (step: difference): %s." % (
         ", ".join("%d: %s" % (s, g(r)) for s, r in m["first_steps"]) or "none"))
+    if "mean_height" in TOL[name]:
+        every = max(1, m["last"] // 20)
+        lines += ["", "Statistics of the free bodies (polyoracle / YADE; largest differences over the bodies):", "",
+                  "| step | mean height (m) | kinetic energy (J) | contacts | load on the fixed bodies / weight | position difference (m) "
+                  "| angular velocity difference (rad/s) |", "|---|---|---|---|---|---|---|"]
+        for st in m["steps"]:
+            if st % every and st != m["last"]:
+                continue
+            o, y = m["stats"][st]
+            ps = m["per_step"][st]
+            lines.append("| %d | %s / %s | %s / %s | %d / %d | %s / %s | %s | %s |" % (
+                st, g(o[0]), g(y[0]), g(o[1]), g(y[1]), o[2], y[2], g(o[3]), g(y[3]), g(ps[0]), g(ps[2])))
     lines += ["", plot_link(name), ""]
     return lines
 
@@ -526,7 +770,8 @@ def main():
             path = os.path.join(a.scene_dir, entry["scene_file"])
             doc, free = scene_info(path)
             ours = run_ours(a.polyoracle, path, work, a.plots, a.yade)
-            m = compare(doc, free, entry, ours, read_yade(a.yade, entry, free))
+            grav = doc.get("gravity", [0, 0, 0])
+            m = compare(doc, free, entry, ours, read_yade(a.yade, entry, free, grav))
             rows = checks(entry["name"], m)
             failures += ["%s: %s" % (entry["name"], r[0]) for r in rows if not r[5]]
             lines += section(doc, entry, m, rows)
@@ -535,7 +780,7 @@ def main():
                 if "yade_error" in fe:
                     failures.append("%s (fresh run): %s" % (entry["name"], fe["yade_error"]))
                     continue
-                mf = compare(doc, free, fe, ours, read_yade(a.verify, fe, free))
+                mf = compare(doc, free, fe, ours, read_yade(a.verify, fe, free, grav))
                 failures += ["%s (fresh run): %s" % (entry["name"], r[0]) for r in checks(entry["name"], mf) if not r[5]]
     finally:
         shutil.rmtree(work, ignore_errors=True)

@@ -2,7 +2,7 @@
 //! moments (correctly rounded f64) and principal axes (MPFR).
 
 use super::polyhedron::ConvexPolyhedron;
-use crate::exact::num::over_common_denominator;
+use super::sturm::{Characteristic, Eigenvalues};
 use crate::exact::{Point, Precision, rational_to_f64};
 use rug::{Float, Integer, Rational};
 use std::cmp::Ordering;
@@ -194,302 +194,31 @@ fn tree_sum(mut v: Vec<Rational>) -> Rational {
     v.pop().unwrap()
 }
 
-/// A polynomial with integer coefficients, lowest degree first (no trailing zeros except for the
-/// zero polynomial `[0]`), evaluated exactly at dyadic rationals `m 2^e` (every f64, and every
-/// midpoint of two f64s, is one).
-#[derive(Clone, Debug)]
-struct IntPoly(Vec<Integer>);
-
-/// A dyadic rational `m 2^e`.
-#[derive(Clone, Debug)]
-struct Dyadic {
-    m: Integer,
-    e: i32,
-}
-
-impl Dyadic {
-    fn of_f64(x: f64) -> Dyadic {
-        let q = Rational::from_f64(x).expect("finite");
-        let k = q.denom().significant_bits() as i32 - 1; // denominator is 2^k
-        Dyadic {
-            m: q.numer().clone(),
-            e: -k,
-        }
-    }
-    /// The midpoint of two dyadics.
-    fn midpoint(a: &Dyadic, b: &Dyadic) -> Dyadic {
-        let e = a.e.min(b.e);
-        let m = Integer::from(&a.m << (a.e - e) as u32) + Integer::from(&b.m << (b.e - e) as u32);
-        Dyadic { m, e: e - 1 }
-    }
-}
-
-impl IntPoly {
-    fn trim(mut self) -> IntPoly {
-        while self.0.len() > 1 && self.0.last().is_some_and(|c| *c == 0) {
-            self.0.pop();
-        }
-        self
-    }
-    fn is_zero(&self) -> bool {
-        self.0.len() == 1 && self.0[0] == 0
-    }
-    fn derivative(&self) -> IntPoly {
-        let d: Vec<Integer> = (1..self.0.len())
-            .map(|i| Integer::from(&self.0[i] * i as u32))
-            .collect();
-        if d.is_empty() {
-            IntPoly(vec![Integer::new()])
-        } else {
-            IntPoly(d).trim()
-        }
-    }
-    /// A positive multiple of the remainder of `self` divided by `b` (pseudo-division with the
-    /// multiplier |lc(b)| at each step, so signs are kept), divided by its content.
-    fn positive_rem(&self, b: &IntPoly) -> IntPoly {
-        let db = b.degree();
-        let lb = &b.0[db];
-        let abs_lb = Integer::from(lb.abs_ref());
-        let neg = *lb < 0;
-        let mut r = self.0.clone();
-        while r.len() > db && !(r.len() == 1 && r[0] == 0) {
-            let k = r.len() - 1 - db;
-            let lr = r[r.len() - 1].clone();
-            for c in r.iter_mut() {
-                *c *= &abs_lb;
-            }
-            for i in 0..=db {
-                let t = Integer::from(&lr * &b.0[i]);
-                if neg { r[k + i] += t } else { r[k + i] -= t }
-            }
-            r.pop();
-            if r.is_empty() {
-                r.push(Integer::new());
-            }
-            while r.len() > 1 && r.last().is_some_and(|c| *c == 0) {
-                r.pop();
-            }
-        }
-        let mut g = Integer::new();
-        for c in &r {
-            g.gcd_mut(c);
-        }
-        if g > 1 {
-            for c in r.iter_mut() {
-                c.div_exact_mut(&g);
-            }
-        }
-        IntPoly(r)
-    }
-
-    fn degree(&self) -> usize {
-        self.0.len() - 1
-    }
-    /// The sign of the polynomial at `x`, in integers only: for `x = m / 2^k` it is the sign of
-    /// `sum c_i m^i 2^(k (deg - i))`, by homogeneous Horner.
-    fn sign_at(&self, x: &Dyadic) -> Ordering {
-        let n = self.degree();
-        let mut acc = self.0[n].clone();
-        if x.e >= 0 {
-            let xv = Integer::from(&x.m << x.e as u32);
-            for i in (0..n).rev() {
-                acc *= &xv;
-                acc += &self.0[i];
-            }
-        } else {
-            let k = (-x.e) as u32;
-            for i in (0..n).rev() {
-                acc *= &x.m;
-                acc += Integer::from(&self.0[i] << (k * (n - i) as u32));
-            }
-        }
-        acc.cmp0()
-    }
-}
-
-/// The Sturm chain of `p` (p, p', then negated remainders, each scaled by a positive constant),
-/// ending at the last non-zero member, which is gcd(p, p') up to a constant.
-fn sturm_chain(p: &IntPoly) -> Vec<IntPoly> {
-    let mut chain = vec![p.clone(), p.derivative()];
-    loop {
-        let n = chain.len();
-        if chain[n - 1].is_zero() {
-            chain.pop();
-            break;
-        }
-        if chain[n - 1].degree() == 0 {
-            break;
-        }
-        let r = chain[n - 2].positive_rem(&chain[n - 1]);
-        if r.is_zero() {
-            break;
-        }
-        chain.push(IntPoly(r.0.into_iter().map(|c| -c).collect()));
-    }
-    chain
-}
-
-fn sign_changes(values: impl Iterator<Item = Ordering>) -> usize {
-    let mut last = Ordering::Equal;
-    let mut n = 0;
-    for s in values.filter(|s| *s != Ordering::Equal) {
-        if last != Ordering::Equal && s != last {
-            n += 1;
-        }
-        last = s;
-    }
-    n
-}
-
-/// Exact root counting for a square-free polynomial through its Sturm chain.
-struct RootCounter {
-    chain: Vec<IntPoly>,
-    at_minus_inf: usize,
-    /// The polynomial's roots are `scale` times the values being rounded.
-    scale: Integer,
-}
-
-impl RootCounter {
-    fn new(chain: Vec<IntPoly>, scale: Integer) -> RootCounter {
-        let at_minus_inf = sign_changes(chain.iter().map(|p| {
-            let lead = p.0[p.degree()].cmp0();
-            if p.degree() % 2 == 1 {
-                lead.reverse()
-            } else {
-                lead
-            }
-        }));
-        RootCounter {
-            chain,
-            at_minus_inf,
-            scale,
-        }
-    }
-    /// (number of distinct roots <= x, whether x is a root).
-    fn at_most(&self, x: &Dyadic) -> (usize, bool) {
-        let x = Dyadic {
-            m: Integer::from(&x.m * &self.scale),
-            e: x.e,
-        };
-        let signs: Vec<Ordering> = self.chain.iter().map(|p| p.sign_at(&x)).collect();
-        (
-            self.at_minus_inf - sign_changes(signs.iter().copied()),
-            signs[0] == Ordering::Equal,
-        )
-    }
-    /// Number of distinct roots < x.
-    fn below(&self, x: &Dyadic) -> usize {
-        let (n, root) = self.at_most(x);
-        n - usize::from(root)
-    }
-
-    /// Whether the `k`-th smallest root (0-based) rounds to the positive finite f64 `f` under
-    /// round to nearest, ties to even: it lies in f's rounding interval, whose ends (midpoints to
-    /// the neighbours) belong to it when f's significand is even.
-    fn rounds_to(&self, k: usize, f: f64) -> bool {
-        if !(f > 0.0 && f.next_up().is_finite()) {
-            return false;
-        }
-        let d = Dyadic::of_f64(f);
-        let lo = Dyadic::midpoint(&Dyadic::of_f64(f.next_down()), &d);
-        let hi = Dyadic::midpoint(&d, &Dyadic::of_f64(f.next_up()));
-        let even = f.to_bits() & 1 == 0;
-        let above_lo = if even {
-            self.below(&lo) <= k
-        } else {
-            self.at_most(&lo).0 <= k
-        };
-        let below_hi = if even {
-            self.at_most(&hi).0 > k
-        } else {
-            self.below(&hi) > k
-        };
-        above_lo && below_hi
-    }
-
-    /// The correctly rounded f64 of the `k`-th smallest (0-based) root, which must be
-    /// non-negative: first the candidate `guess` is certified; failing that, bisection over f64
-    /// bit patterns finds the f64 interval of the root and the midpoint decides.
-    fn rounded_root(&self, k: usize, guess: f64) -> f64 {
-        if self.rounds_to(k, guess) {
-            return guess;
-        }
-        let value = |bits: u64| Dyadic::of_f64(f64::from_bits(bits));
-        let target = k + 1;
-        if self.at_most(&value(0)).0 >= target {
-            return 0.0;
-        }
-        let (mut lo, mut hi) = (0u64, f64::MAX.to_bits());
-        if self.at_most(&value(hi)).0 < target {
-            return f64::INFINITY;
-        }
-        while hi - lo > 1 {
-            let mid = lo + (hi - lo) / 2;
-            if self.at_most(&value(mid)).0 >= target {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        // The root is in (value(lo), value(hi)]; one of the two is its rounding.
-        let f = f64::from_bits(hi);
-        if self.rounds_to(k, f) {
-            f
-        } else {
-            f64::from_bits(lo)
-        }
-    }
-}
-
 /// Correctly rounded eigenvalues (ascending) of a symmetric rational 3x3 matrix with non-negative
 /// eigenvalues (an inertia tensor).
 ///
 /// Repeated eigenvalues are rational and found exactly from gcd(p, p'); three simple ones are
-/// isolated with a Sturm chain of the characteristic polynomial p and rounded by
-/// [`RootCounter::rounded_root`]. The f64 guesses from Jacobi are only candidates: every answer
-/// is certified by exact sign evaluations.
+/// counted with a Sturm chain of the characteristic polynomial p and rounded by
+/// [`RootCounter::rounded_root`](super::sturm::RootCounter::rounded_root) (module
+/// [`super::sturm`], shared with the principal stresses). The f64 guesses from Jacobi are only
+/// candidates: every answer is certified by exact sign evaluations. An eigenvalue above
+/// f64::MAX (the only way out of the f64 range for non-negative ones) is reported as infinity.
 pub fn eigenvalues_rounded(m: &[[Rational; 3]; 3]) -> [f64; 3] {
-    // Scale to an integer matrix A = L m; its eigenvalues are L times those of m.
-    let flat: [Rational; 9] = std::array::from_fn(|k| m[k / 3][k % 3].clone());
-    let (n, l) = over_common_denominator(&flat);
-    let a: [[Integer; 3]; 3] =
-        std::array::from_fn(|i| std::array::from_fn(|j| n[3 * i + j].clone()));
-    let mul = |x: &Integer, y: &Integer| Integer::from(x * y);
-    let tr = Integer::from(&a[0][0] + &a[1][1]) + &a[2][2];
-    let minors = mul(&a[0][0], &a[1][1]) - mul(&a[0][1], &a[1][0]) + mul(&a[0][0], &a[2][2])
-        - mul(&a[0][2], &a[2][0])
-        + mul(&a[1][1], &a[2][2])
-        - mul(&a[1][2], &a[2][1]);
-    let det = (&a[0][0] * (mul(&a[1][1], &a[2][2]) - mul(&a[1][2], &a[2][1])))
-        - (&a[0][1] * (mul(&a[1][0], &a[2][2]) - mul(&a[1][2], &a[2][0])))
-        + (&a[0][2] * (mul(&a[1][0], &a[2][1]) - mul(&a[1][1], &a[2][0])));
-    // p(x) = x^3 - tr x^2 + minors x - det
-    let p = IntPoly(vec![-det, minors, -tr.clone(), Integer::from(1)]);
-    let chain = sturm_chain(&p);
-    let g = chain.last().expect("chain holds p");
-    let scaled = |n: Integer, d: Integer| Rational::from((n, d * &l));
-    match g.degree() {
-        0 => {
-            let counter = RootCounter::new(chain, l.clone());
+    match Characteristic::of(m).eigenvalues {
+        Eigenvalues::Distinct(counter) => {
             let mut guess = approximate_eigenvalues(m);
             guess.sort_by(f64::total_cmp);
-            [0, 1, 2].map(|k| counter.rounded_root(k, guess[k]))
+            [0, 1, 2].map(|k| counter.rounded_root(k, guess[k]).unwrap_or(f64::INFINITY))
         }
-        1 => {
-            // gcd(p, p') = g1 x + g0: p = (x - r)^2 (x - s), r = -g0/g1, s = tr - 2 r.
-            let r = scaled(-g.0[0].clone(), g.0[1].clone());
-            let s = scaled(tr, Integer::from(1)) - Rational::from(&r * 2u32);
-            let (r, s) = (rational_to_f64(&r), rational_to_f64(&s));
+        Eigenvalues::Double { double, simple } => {
+            let (r, s) = (rational_to_f64(&double), rational_to_f64(&simple));
             if r <= s { [r, r, s] } else { [s, r, r] }
         }
-        _ => {
-            let r = rational_to_f64(&scaled(tr, Integer::from(3)));
-            [r, r, r]
-        }
+        Eigenvalues::Triple(r) => [rational_to_f64(&r); 3],
     }
 }
 
-/// Eigenvalue guesses for [`RootCounter::rounded_root`]: Jacobi at 128 bits, rounded. Only a
+/// Eigenvalue guesses for [`eigenvalues_rounded`]: Jacobi at 128 bits, rounded. Only a
 /// starting point; the answer is certified exactly either way.
 fn approximate_eigenvalues(m: &[[Rational; 3]; 3]) -> [f64; 3] {
     jacobi_mpfr(m, Precision(128)).0.map(|v| v.to_f64())
@@ -668,12 +397,6 @@ mod tests {
         approx.sort_by(|a, b| a.partial_cmp(b).unwrap());
         assert_eq!(e.to_vec(), approx);
         assert!(e[0] < e[1] && e[1] < e[2]);
-        // The bisection path (a wrong guess) finds the same roundings.
-        let p = IntPoly([-23, 29, -10, 1].map(Integer::from).to_vec());
-        let counter = RootCounter::new(sturm_chain(&p), Integer::from(1));
-        for (k, &expect) in e.iter().enumerate() {
-            assert!(!counter.rounds_to(k, 1.0));
-            assert_eq!(counter.rounded_root(k, 1.0), expect);
-        }
+        // The bisection path (a wrong guess) is tested in `sturm`.
     }
 }

@@ -10,6 +10,7 @@ pub mod mass;
 pub mod polyhedron;
 pub mod sieve;
 pub mod split;
+mod sturm;
 pub mod voronoi;
 
 pub use contact::{Contact, ContactError, ContactOutcome, contact};

@@ -13,10 +13,10 @@
 //!   A = L sigma (L the lcm of the denominators); the characteristic polynomial of A is monic with
 //!   integer coefficients, so a rational eigenvalue of A is an integer. Repeated eigenvalues are
 //!   found exactly from gcd(p, p') (they are rational); three simple ones are isolated with a Sturm
-//!   chain evaluated exactly at dyadic points (any sign: unlike `mass.rs`, whose root rounding
-//!   assumes non-negative moments), an integer eigenvalue is recognised exactly, and an irrational
-//!   one is rounded by locating it between two adjacent f64s and testing it against their
-//!   midpoint. No tolerance anywhere.
+//!   chain evaluated exactly at dyadic points (any sign; the machinery of [`super::sturm`], which
+//!   also rounds the principal moments of `mass.rs`), an integer eigenvalue is recognised exactly,
+//!   and an irrational one is rounded by locating it between two adjacent f64s and testing it
+//!   against their midpoint. No tolerance anywhere.
 //! - **Directions**: for three distinct values, the eigenvectors of Jacobi rotations in MPFR at
 //!   the case's precision (default 256 bits), rounded to f64 (not certified). For repeated values
 //!   the exact rational construction of [`principal_stresses`]: the simple eigenvector u is a
@@ -52,8 +52,9 @@
 
 use super::mass::jacobi_mpfr;
 use super::polyhedron::ConvexPolyhedron;
+use super::sturm::{Characteristic, Dyadic, Eigenvalues, Root, RootCounter};
 use crate::exact::interval::Interval;
-use crate::exact::num::{over_common_denominator, rational_to_f64};
+use crate::exact::num::rational_to_f64;
 use crate::exact::{Plane, Precision};
 use rug::float::{Constant, Round};
 use rug::ops::Pow;
@@ -317,210 +318,8 @@ fn float_to_f64(x: &Float) -> f64 {
 }
 
 // ------------------------------------------------------------------------------------------
-// Certified eigenvalues of a symmetric rational 3x3 matrix, of any sign.
-
-/// A dyadic rational `m 2^e`.
-#[derive(Clone, Debug)]
-struct Dyadic {
-    m: Integer,
-    e: i32,
-}
-
-impl Dyadic {
-    fn of_f64(x: f64) -> Dyadic {
-        let q = Rational::from_f64(x).expect("finite");
-        let k = q.denom().significant_bits() as i32 - 1; // the denominator is 2^k
-        Dyadic {
-            m: q.numer().clone(),
-            e: -k,
-        }
-    }
-    fn int(n: Integer) -> Dyadic {
-        Dyadic { m: n, e: 0 }
-    }
-    fn scaled(&self, l: &Integer) -> Dyadic {
-        Dyadic {
-            m: Integer::from(&self.m * l),
-            e: self.e,
-        }
-    }
-    fn midpoint(a: &Dyadic, b: &Dyadic) -> Dyadic {
-        let e = a.e.min(b.e);
-        let m = Integer::from(&a.m << (a.e - e) as u32) + Integer::from(&b.m << (b.e - e) as u32);
-        Dyadic { m, e: e - 1 }
-    }
-    fn to_rational(&self) -> Rational {
-        if self.e >= 0 {
-            Rational::from(Integer::from(&self.m << self.e as u32))
-        } else {
-            Rational::from((self.m.clone(), Integer::from(1) << (-self.e) as u32))
-        }
-    }
-}
-
-/// A polynomial with integer coefficients, lowest degree first, trimmed (`[0]` for zero).
-#[derive(Clone, Debug)]
-struct IntPoly(Vec<Integer>);
-
-impl IntPoly {
-    fn trim(mut self) -> IntPoly {
-        while self.0.len() > 1 && self.0.last().is_some_and(|c| *c == 0) {
-            self.0.pop();
-        }
-        self
-    }
-    fn is_zero(&self) -> bool {
-        self.0.len() == 1 && self.0[0] == 0
-    }
-    fn degree(&self) -> usize {
-        self.0.len() - 1
-    }
-    fn derivative(&self) -> IntPoly {
-        let d: Vec<Integer> = (1..self.0.len())
-            .map(|i| Integer::from(&self.0[i] * i as u32))
-            .collect();
-        if d.is_empty() {
-            IntPoly(vec![Integer::new()])
-        } else {
-            IntPoly(d).trim()
-        }
-    }
-    /// A positive multiple of the remainder of `self` by `b` (pseudo-division by |lc(b)|, so
-    /// signs are kept), divided by its content.
-    fn positive_rem(&self, b: &IntPoly) -> IntPoly {
-        let db = b.degree();
-        let lb = &b.0[db];
-        let abs_lb = Integer::from(lb.abs_ref());
-        let neg = *lb < 0;
-        let mut r = self.0.clone();
-        while r.len() > db && !(r.len() == 1 && r[0] == 0) {
-            let k = r.len() - 1 - db;
-            let lr = r[r.len() - 1].clone();
-            for c in r.iter_mut() {
-                *c *= &abs_lb;
-            }
-            for i in 0..=db {
-                let t = Integer::from(&lr * &b.0[i]);
-                if neg { r[k + i] += t } else { r[k + i] -= t }
-            }
-            r.pop();
-            if r.is_empty() {
-                r.push(Integer::new());
-            }
-            while r.len() > 1 && r.last().is_some_and(|c| *c == 0) {
-                r.pop();
-            }
-        }
-        let mut g = Integer::new();
-        for c in &r {
-            g.gcd_mut(c);
-        }
-        if g > 1 {
-            for c in r.iter_mut() {
-                c.div_exact_mut(&g);
-            }
-        }
-        IntPoly(r)
-    }
-    /// The sign at `x`, in integers: for x = m / 2^k the sign of sum c_i m^i 2^(k (n - i)).
-    fn sign_at(&self, x: &Dyadic) -> Ordering {
-        let n = self.degree();
-        let mut acc = self.0[n].clone();
-        if x.e >= 0 {
-            let xv = Integer::from(&x.m << x.e as u32);
-            for i in (0..n).rev() {
-                acc *= &xv;
-                acc += &self.0[i];
-            }
-        } else {
-            let k = (-x.e) as u32;
-            for i in (0..n).rev() {
-                acc *= &x.m;
-                acc += Integer::from(&self.0[i] << (k * (n - i) as u32));
-            }
-        }
-        acc.cmp0()
-    }
-}
-
-/// The Sturm chain of `p`, ending at gcd(p, p') up to a constant.
-fn sturm_chain(p: &IntPoly) -> Vec<IntPoly> {
-    let mut chain = vec![p.clone(), p.derivative()];
-    loop {
-        let n = chain.len();
-        if chain[n - 1].is_zero() {
-            chain.pop();
-            break;
-        }
-        if chain[n - 1].degree() == 0 {
-            break;
-        }
-        let r = chain[n - 2].positive_rem(&chain[n - 1]);
-        if r.is_zero() {
-            break;
-        }
-        chain.push(IntPoly(r.0.into_iter().map(|c| -c).collect()));
-    }
-    chain
-}
-
-fn sign_changes(values: impl Iterator<Item = Ordering>) -> usize {
-    let mut last = Ordering::Equal;
-    let mut n = 0;
-    for s in values.filter(|s| *s != Ordering::Equal) {
-        if last != Ordering::Equal && s != last {
-            n += 1;
-        }
-        last = s;
-    }
-    n
-}
-
-/// Exact counting of the distinct real roots of a polynomial (Sturm's theorem).
-#[derive(Clone, Debug)]
-struct RootCounter {
-    chain: Vec<IntPoly>,
-    at_minus_inf: usize,
-}
-
-impl RootCounter {
-    fn new(chain: Vec<IntPoly>) -> RootCounter {
-        let at_minus_inf = sign_changes(chain.iter().map(|p| {
-            let lead = p.0[p.degree()].cmp0();
-            if p.degree() % 2 == 1 {
-                lead.reverse()
-            } else {
-                lead
-            }
-        }));
-        RootCounter {
-            chain,
-            at_minus_inf,
-        }
-    }
-    /// (number of distinct roots <= x, whether x is a root).
-    fn at_most(&self, x: &Dyadic) -> (usize, bool) {
-        let signs: Vec<Ordering> = self.chain.iter().map(|p| p.sign_at(x)).collect();
-        (
-            self.at_minus_inf - sign_changes(signs.iter().copied()),
-            signs[0] == Ordering::Equal,
-        )
-    }
-}
-
-/// One eigenvalue: exact, or an irrational one in an exact bracket.
-#[derive(Clone, Debug)]
-enum Root {
-    /// The exact value (of sigma).
-    Exact(Rational),
-    /// The eigenvalue of A = L sigma lies strictly inside (lo, hi) (dyadics); it is irrational;
-    /// `rounded` is the correctly rounded f64 of the eigenvalue of sigma.
-    Bracket {
-        lo: Dyadic,
-        hi: Dyadic,
-        rounded: f64,
-    },
-}
+// Certified eigenvalues of a symmetric rational 3x3 matrix, of any sign (exact machinery in
+// `sturm.rs`, shared with `mass.rs`).
 
 /// The certified spectrum of a symmetric rational matrix, ascending.
 #[derive(Clone, Debug)]
@@ -533,104 +332,50 @@ struct Spectrum {
     scale_bits: u32,
 }
 
-/// f64 in increasing order as integers (−0.0 and +0.0 share 0).
-fn key(x: f64) -> i128 {
-    let b = x.to_bits();
-    if b >> 63 == 0 {
-        b as i128
-    } else {
-        -((b & !(1u64 << 63)) as i128)
-    }
-}
-
-fn unkey(k: i128) -> f64 {
-    if k >= 0 {
-        f64::from_bits(k as u64)
-    } else {
-        -f64::from_bits((-k) as u64)
-    }
-}
-
 impl Spectrum {
     fn of(m: &[[Rational; 3]; 3]) -> Result<Spectrum, OutOfRange> {
-        let flat: [Rational; 9] = std::array::from_fn(|k| m[k / 3][k % 3].clone());
-        let (n, l) = over_common_denominator(&flat);
-        let a: [[Integer; 3]; 3] =
-            std::array::from_fn(|i| std::array::from_fn(|j| n[3 * i + j].clone()));
+        let Characteristic { l, a, eigenvalues } = Characteristic::of(m);
         let mut bound = Integer::new();
         for row in &a {
             let s: Integer = row.iter().map(|x| Integer::from(x.abs_ref())).sum();
             bound = bound.max(s);
         }
         let scale_bits = bound.significant_bits();
-        let mul = |x: &Integer, y: &Integer| Integer::from(x * y);
-        let tr = Integer::from(&a[0][0] + &a[1][1]) + &a[2][2];
-        let minors = mul(&a[0][0], &a[1][1]) - mul(&a[0][1], &a[1][0]) + mul(&a[0][0], &a[2][2])
-            - mul(&a[0][2], &a[2][0])
-            + mul(&a[1][1], &a[2][2])
-            - mul(&a[1][2], &a[2][1]);
-        let det = (&a[0][0] * (mul(&a[1][1], &a[2][2]) - mul(&a[1][2], &a[2][1])))
-            - (&a[0][1] * (mul(&a[1][0], &a[2][2]) - mul(&a[1][2], &a[2][0])))
-            + (&a[0][2] * (mul(&a[1][0], &a[2][1]) - mul(&a[1][1], &a[2][0])));
-        // p(x) = det(x Id - A) = x^3 - tr x^2 + minors x - det
-        let p = IntPoly(vec![-det, minors, -tr.clone(), Integer::from(1)]);
-        let chain = sturm_chain(&p);
-        let g = chain.last().expect("chain holds p").clone();
-        let sigma = |q: Rational| q / &l;
-        match g.degree() {
-            0 => {
-                let counter = RootCounter::new(chain);
-                let roots = [
-                    isolate(&counter, &l, 0)?,
-                    isolate(&counter, &l, 1)?,
-                    isolate(&counter, &l, 2)?,
-                ];
-                Ok(Spectrum {
-                    l,
-                    counter: Some(counter),
-                    roots,
-                    repeated: Repeated::None,
-                    scale_bits,
-                })
+        let (counter, roots, repeated) = match eigenvalues {
+            Eigenvalues::Distinct(counter) => {
+                let root = |k: usize| counter.isolate(k).ok_or(OutOfRange);
+                let roots = [root(0)?, root(1)?, root(2)?];
+                (Some(counter), roots, Repeated::None)
             }
-            1 => {
-                // gcd(p, p') = g1 x + g0: p = (x - r)^2 (x - s), r = -g0/g1, s = tr - 2 r.
-                let r = Rational::from((-g.0[0].clone(), g.0[1].clone()));
-                let s = Rational::from(tr) - Rational::from(&r * 2u32);
-                let (r, s) = (sigma(r), sigma(s));
+            Eigenvalues::Double {
+                double: r,
+                simple: s,
+            } => {
                 let (roots, repeated) = if r < s {
                     ([r.clone(), r, s], Repeated::SecondThird)
                 } else {
                     ([s, r.clone(), r], Repeated::FirstSecond)
                 };
-                Ok(Spectrum {
-                    l,
-                    counter: None,
-                    roots: roots.map(Root::Exact),
-                    repeated,
-                    scale_bits,
-                })
+                (None, roots.map(Root::Exact), repeated)
             }
-            _ => {
-                let r = sigma(Rational::from((tr, Integer::from(3))));
-                Ok(Spectrum {
-                    l,
-                    counter: None,
-                    roots: [r.clone(), r.clone(), r].map(Root::Exact),
-                    repeated: Repeated::All,
-                    scale_bits,
-                })
-            }
-        }
+            Eigenvalues::Triple(r) => (
+                None,
+                [r.clone(), r.clone(), r].map(Root::Exact),
+                Repeated::All,
+            ),
+        };
+        Ok(Spectrum {
+            l,
+            counter,
+            roots,
+            repeated,
+            scale_bits,
+        })
     }
 
     /// The correctly rounded eigenvalues of sigma, descending.
     fn rounded_descending(&self) -> Result<[f64; 3], OutOfRange> {
-        let f = |r: &Root| match r {
-            Root::Exact(q) => rational_to_f64(q),
-            Root::Bracket { rounded, .. } => *rounded,
-        };
-        let v = [f(&self.roots[2]), f(&self.roots[1]), f(&self.roots[0])];
+        let v = [2, 1, 0].map(|k| self.roots[k].rounded());
         if v.iter().all(|x| x.is_finite()) {
             Ok(v)
         } else {
@@ -673,57 +418,6 @@ impl Spectrum {
             }
         }
     }
-}
-
-/// Root `k` (0-based, ascending) of the square-free characteristic polynomial of A = L sigma:
-/// exact if it is an integer, else an exact bracket and the correctly rounded f64 of root / L.
-///
-/// 1. Bisection over the f64s (as ordered integers): adjacent a < b with root in (L a, L b].
-/// 2. Bisection over the integers of [floor(L a), ceil(L b)]: root in (n - 1, n]; exact iff
-///    p(n) = 0 and n is the (k+1)-th root (a rational root of a monic integer polynomial is an
-///    integer, so otherwise the root is irrational).
-/// 3. An irrational root is not the midpoint of a and b: the count at the midpoint says which of
-///    a and b is nearest.
-fn isolate(counter: &RootCounter, l: &Integer, k: usize) -> Result<Root, OutOfRange> {
-    let at_f64 = |x: f64| counter.at_most(&Dyadic::of_f64(x).scaled(l)).0;
-    let (mut lo, mut hi) = (key(-f64::MAX), key(f64::MAX));
-    if at_f64(-f64::MAX) > k || at_f64(f64::MAX) <= k {
-        return Err(OutOfRange);
-    }
-    while hi - lo > 1 {
-        let mid = lo + (hi - lo) / 2;
-        if at_f64(unkey(mid)) > k {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    let (a, b) = (unkey(lo), unkey(hi));
-    let (la, lb) = (Dyadic::of_f64(a).scaled(l), Dyadic::of_f64(b).scaled(l));
-    let (la_q, lb_q) = (la.to_rational(), lb.to_rational());
-    let mut ilo = la_q.clone().floor().numer().clone();
-    let mut ihi = lb_q.clone().ceil().numer().clone();
-    while Integer::from(&ihi - &ilo) > 1 {
-        let mid: Integer = Integer::from(&ilo + &ihi) >> 1u32;
-        if counter.at_most(&Dyadic::int(mid.clone())).0 > k {
-            ihi = mid;
-        } else {
-            ilo = mid;
-        }
-    }
-    let (count, is_root) = counter.at_most(&Dyadic::int(ihi.clone()));
-    if is_root && count == k + 1 {
-        return Ok(Root::Exact(Rational::from((ihi, l.clone()))));
-    }
-    let lo_d = if la_q >= ilo { la } else { Dyadic::int(ilo) };
-    let hi_d = if lb_q <= ihi { lb } else { Dyadic::int(ihi) };
-    let mid = Dyadic::midpoint(&Dyadic::of_f64(a), &Dyadic::of_f64(b)).scaled(l);
-    let rounded = if counter.at_most(&mid).0 > k { a } else { b };
-    Ok(Root::Bracket {
-        lo: lo_d,
-        hi: hi_d,
-        rounded: if rounded == 0.0 { 0.0 } else { rounded },
-    })
 }
 
 /// A closed interval of exact rationals; `exact` when it is known to be a point.
