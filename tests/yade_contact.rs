@@ -16,7 +16,8 @@
 
 use serde_json::Value;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+mod common;
+use common::{V3, arr, golden, num, read_json, vec3};
 
 /// Relative volume error allowed, in units of the model eps L A / V (L: largest coordinate of
 /// P_I, A: its surface area; YADE constructs in world coordinates). Measured maximum of
@@ -59,42 +60,6 @@ const YADE_V_MIN: f64 = 1e-25;
 /// YADE gives no geometry when V > min(V_A, V_B); an exact V this close (relative) to the smaller
 /// grain volume is a containment, where YADE's rounded V can exceed its rounded grain volume.
 const CONTAINMENT_REL: f64 = 1e-9;
-
-type V3 = [f64; 3];
-
-fn golden(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("golden")
-        .join(rel)
-}
-
-fn read_json(p: &Path, how_to_make: &str) -> Value {
-    let text = std::fs::read_to_string(p).unwrap_or_else(|e| {
-        panic!(
-            "{} cannot be read ({e}); it is written by {how_to_make}",
-            p.display()
-        )
-    });
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
-
-fn num(v: &Value, what: &str) -> f64 {
-    v.as_f64()
-        .unwrap_or_else(|| panic!("{what}: expected a number, got {v}"))
-}
-
-fn vec3(v: &Value, what: &str) -> V3 {
-    let a = v
-        .as_array()
-        .unwrap_or_else(|| panic!("{what}: expected [x,y,z], got {v}"));
-    assert_eq!(a.len(), 3, "{what}: expected 3 components");
-    [num(&a[0], what), num(&a[1], what), num(&a[2], what)]
-}
-
-fn arr<'a>(v: &'a Value, what: &str) -> &'a Vec<Value> {
-    v.as_array()
-        .unwrap_or_else(|| panic!("{what}: expected an array"))
-}
 
 fn sub(a: V3, b: V3) -> V3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]

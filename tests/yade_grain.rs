@@ -19,7 +19,8 @@
 
 use serde_json::Value;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+mod common;
+use common::{V3, arr, golden, num, read_json, vec3};
 
 /// Relative volume error allowed, |V_yade - V| / V. Measured maximum: 4.6e-16 (60 grains and
 /// 381 scaled copies; the rounding of the vertices and of a sum over a few dozen tetrahedra).
@@ -52,42 +53,6 @@ const MAX_VERTEX_COUNT_CHANGES: usize = 0;
 /// Grains whose face count differs from ours (YADE merges adjacent faces whose normalised
 /// plane 4-vectors differ by less than 1e-9). Measured: 0.
 const MAX_FACE_COUNT_CHANGES: usize = 0;
-
-type V3 = [f64; 3];
-
-fn golden(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("golden")
-        .join(rel)
-}
-
-fn read_json(p: &Path, how_to_make: &str) -> Value {
-    let text = std::fs::read_to_string(p).unwrap_or_else(|e| {
-        panic!(
-            "{} cannot be read ({e}); it is written by {how_to_make}",
-            p.display()
-        )
-    });
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
-
-fn num(v: &Value, what: &str) -> f64 {
-    v.as_f64()
-        .unwrap_or_else(|| panic!("{what}: expected a number, got {v}"))
-}
-
-fn vec3(v: &Value, what: &str) -> V3 {
-    let a = v
-        .as_array()
-        .unwrap_or_else(|| panic!("{what}: expected [x,y,z], got {v}"));
-    assert_eq!(a.len(), 3, "{what}: expected 3 components");
-    [num(&a[0], what), num(&a[1], what), num(&a[2], what)]
-}
-
-fn arr<'a>(v: &'a Value, what: &str) -> &'a Vec<Value> {
-    v.as_array()
-        .unwrap_or_else(|| panic!("{what}: expected an array"))
-}
 
 fn count(v: &Value, what: &str) -> u64 {
     v.as_u64()

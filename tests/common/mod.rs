@@ -1,0 +1,49 @@
+//! Helpers shared by the YADE comparison tests: reading the golden JSON files and their numbers,
+//! failing with a message that names the file or field.
+
+#![allow(dead_code)] // each test file uses a subset
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// An f64 3-vector.
+pub type V3 = [f64; 3];
+
+/// `golden/REL` of this crate.
+pub fn golden(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("golden")
+        .join(rel)
+}
+
+/// The JSON of `p`; a missing file fails, naming what writes it.
+pub fn read_json(p: &Path, how_to_make: &str) -> Value {
+    let text = std::fs::read_to_string(p).unwrap_or_else(|e| {
+        panic!(
+            "{} cannot be read ({e}); it is written by {how_to_make}",
+            p.display()
+        )
+    });
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// A number, or a failure naming `what`.
+pub fn num(v: &Value, what: &str) -> f64 {
+    v.as_f64()
+        .unwrap_or_else(|| panic!("{what}: expected a number, got {v}"))
+}
+
+/// Three numbers.
+pub fn vec3(v: &Value, what: &str) -> V3 {
+    let a = v
+        .as_array()
+        .unwrap_or_else(|| panic!("{what}: expected [x,y,z], got {v}"));
+    assert_eq!(a.len(), 3, "{what}: expected 3 components");
+    [num(&a[0], what), num(&a[1], what), num(&a[2], what)]
+}
+
+/// An array.
+pub fn arr<'a>(v: &'a Value, what: &str) -> &'a Vec<Value> {
+    v.as_array()
+        .unwrap_or_else(|| panic!("{what}: expected an array"))
+}
