@@ -32,9 +32,9 @@
 use super::polyhedron::ConvexPolyhedron;
 use super::sieve::{SieveSize, sieve_size};
 use super::voronoi::voronoi_cell;
-use crate::exact::Point;
 use crate::exact::num::{f64_to_rational, rational_to_f64};
 use crate::exact::rng::Xoshiro256StarStar;
+use crate::exact::{Point, Rotation};
 use rug::{Integer, Rational};
 
 /// Parameters of the grain generator (defaults in brackets).
@@ -154,32 +154,11 @@ fn quaternion(rng: &mut Xoshiro256StarStar) -> [i64; 4] {
     }
 }
 
-/// The rotation matrix R(q) / |q|^2, exact.
+/// The rotation matrix R(q) / |q|^2, exact ([`Rotation`]; q is never zero here).
 pub fn rotation_matrix(q: [i64; 4]) -> [[Rational; 3]; 3] {
-    let [a, b, c, d] = q.map(Integer::from);
-    let n = Integer::from(&a * &a)
-        + Integer::from(&b * &b)
-        + Integer::from(&c * &c)
-        + Integer::from(&d * &d);
-    let m = |x: &Integer, y: &Integer| Integer::from(x * y);
-    let r = [
-        [
-            m(&a, &a) + m(&b, &b) - m(&c, &c) - m(&d, &d),
-            (m(&b, &c) - m(&a, &d)) * 2u32,
-            (m(&b, &d) + m(&a, &c)) * 2u32,
-        ],
-        [
-            (m(&b, &c) + m(&a, &d)) * 2u32,
-            m(&a, &a) - m(&b, &b) + m(&c, &c) - m(&d, &d),
-            (m(&c, &d) - m(&a, &b)) * 2u32,
-        ],
-        [
-            (m(&b, &d) - m(&a, &c)) * 2u32,
-            (m(&c, &d) + m(&a, &b)) * 2u32,
-            m(&a, &a) - m(&b, &b) - m(&c, &c) + m(&d, &d),
-        ],
-    ];
-    r.map(|row| row.map(|x| Rational::from((x, n.clone()))))
+    Rotation::from_integer_quaternion(q.map(Integer::from))
+        .expect("the drawn quaternion has |q|^2 >= 2^28")
+        .matrix()
 }
 
 /// Generates the grain of `seed` (steps 1-6 of the module documentation).
