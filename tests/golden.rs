@@ -468,7 +468,11 @@ fn golden_splits_add_up_and_agree_with_cgal() {
         let grain = polyoracle::ConvexPolyhedron::from_points(&pts).unwrap();
         let (v, c) = grain.volume_centroid();
         assert_eq!(exact_rational(&r["grain"]["volume"]["exact"]), v, "{id}");
-        let centre = Point::from_rationals(&c);
+        // The planes pass through the correctly rounded f64 of the exact centroid.
+        let centre = Point::from_rationals(
+            &c.clone()
+                .map(|x| rug::Rational::from_f64(polyoracle::exact::rational_to_f64(&x)).unwrap()),
+        );
         let normals: Vec<[f64; 3]> = r["planes"]
             .as_array()
             .unwrap()
@@ -477,7 +481,11 @@ fn golden_splits_add_up_and_agree_with_cgal() {
                 let k: [Integer; 4] =
                     std::array::from_fn(|i| pl[i].as_str().unwrap().parse().unwrap());
                 let plane = Plane::from_integers(k.clone()).unwrap();
-                assert_eq!(plane.value(&centre), 0, "{id}: a plane misses the centroid");
+                assert_eq!(
+                    plane.value(&centre),
+                    0,
+                    "{id}: a plane misses the rounded centroid"
+                );
                 [0, 1, 2].map(|i| k[i].to_f64())
             })
             .collect();

@@ -37,11 +37,16 @@
 //!   [`Decision::Undecided`], never a guess. (sigma_e is algebraic and f_t transcendental when
 //!   alpha != 0, so they differ and the refinement terminates in exact arithmetic; the cap only
 //!   bounds the work.)
-//! - **Planes** (paper section 4): through the exact centroid, both containing the sigma_II
+//! - **Planes** (paper section 4): through the centroid, both containing the sigma_II
 //!   direction, at 45 degrees to sigma_I and sigma_III: normals n1 = e_I + e_III and
 //!   n2 = e_I - e_III, computed in MPFR and rounded component-wise to f64 (exact dyadics); each
-//!   plane is n . x - n . c = 0 with the exact centroid c, so it contains the centroid exactly and
-//!   is within rounding (about 1e-16 rad) of the ideal direction. Written as primitive integers.
+//!   plane is n . x - n . c~ = 0 with c~ the correctly rounded f64 of the exact centroid (half an
+//!   ulp per coordinate from it), so both planes are exact dyadic planes within rounding (about
+//!   1e-16 rad, 1e-16 relative offset) of the ideal ones. Why not the exact centroid: its
+//!   denominators are the lcm of every vertex's, thousands of digits for a rotated grain, and
+//!   every piece vertex, and every later piece of a piece, would inherit them (a grain crushed
+//!   inside the engine went from 60 thousand to 280 thousand digits per shape in two
+//!   generations). Written as primitive integers.
 //! - **Pieces**: the grain clipped by plane 1 (below: n1 . x + d1 <= 0, above: >= 0), then each
 //!   part by plane 2, in the order (below 1, below 2), (below 1, above 2), (above 1, below 2),
 //!   (above 1, above 2); exact; `None` for an empty or zero-volume piece.
@@ -208,6 +213,21 @@ pub struct SplitAnalysis {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct OutOfRange;
 
+/// The load moment M = sym(sum_c l_c F_c^T), l_c = point - reference: YADE's `PolyhedraSplitter`
+/// S (symmetrised), the stress times the volume when `reference` is the centroid. Exact.
+pub fn load_moment(reference: &[Rational; 3], loads: &[ContactLoad]) -> [[Rational; 3]; 3] {
+    let mut s: [[Rational; 3]; 3] = Default::default();
+    for c in loads {
+        let l: [Rational; 3] = std::array::from_fn(|i| Rational::from(&c.point[i] - &reference[i]));
+        for (row, li) in s.iter_mut().zip(&l) {
+            for (x, fj) in row.iter_mut().zip(&c.force) {
+                *x += Rational::from(li * fj);
+            }
+        }
+    }
+    std::array::from_fn(|i| std::array::from_fn(|j| Rational::from(&s[i][j] + &s[j][i]) / 2u32))
+}
+
 /// The average stress sigma = (1/V) sym(sum_c l_c F_c^T), l_c = point - centroid: exact.
 /// `volume` must be positive.
 pub fn grain_stress(
@@ -215,17 +235,49 @@ pub fn grain_stress(
     centroid: &[Rational; 3],
     loads: &[ContactLoad],
 ) -> [[Rational; 3]; 3] {
-    let mut s: [[Rational; 3]; 3] = Default::default();
-    for c in loads {
-        let l: [Rational; 3] = std::array::from_fn(|i| Rational::from(&c.point[i] - &centroid[i]));
-        for (row, li) in s.iter_mut().zip(&l) {
-            for (x, fj) in row.iter_mut().zip(&c.force) {
-                *x += Rational::from(li * fj);
-            }
-        }
-    }
-    let two_v = Rational::from(volume * 2u32);
-    std::array::from_fn(|i| std::array::from_fn(|j| Rational::from(&s[i][j] + &s[j][i]) / &two_v))
+    load_moment(centroid, loads).map(|row| row.map(|x| x / volume))
+}
+
+/// The crushing check of a body inside the engine ([`check`]).
+#[derive(Clone, Debug)]
+pub struct Check {
+    /// Whether the body splits.
+    pub decision: Decision,
+    /// sigma_e (Pa).
+    pub sigma_e: Reported,
+    /// f_t (Pa).
+    pub f_t: Reported,
+    /// The two cutting planes through the reference point.
+    pub planes: [Plane; 2],
+}
+
+/// The engine's crushing check of a body of exact `volume` under `loads`, with the stress taken
+/// about `reference` (the body's f64 position, within rounding of its exact centroid; module
+/// documentation of [`crate::dem::crush`]): the same certified decision as [`split`], but the
+/// spectrum is that of the load moment M (small numbers: f64 inputs) and every enclosure is
+/// divided by the volume exactly, so the big rational volume and centroid of a rotated or cut
+/// shape never enter the characteristic polynomial. The planes pass through `reference`.
+pub fn check(
+    volume: &Rational,
+    reference: &[Rational; 3],
+    loads: &[ContactLoad],
+    criterion: Criterion,
+    strength: &Strength,
+    prec: Precision,
+) -> Result<Check, OutOfRange> {
+    let moment = load_moment(reference, loads);
+    let mut spectrum = Spectrum::of(&moment)?;
+    let principal = principal_of(&moment, &spectrum, prec)?;
+    let planes = splitting_planes(&principal.directions_mpfr, reference);
+    let scale = Rational::from(volume.recip_ref());
+    let (decision, sigma_e, f_t) =
+        decide(&mut spectrum, &moment, &scale, volume, criterion, strength);
+    Ok(Check {
+        decision,
+        sigma_e,
+        f_t,
+        planes,
+    })
 }
 
 /// The paper's crushing analysis of `grain` under `loads` (module documentation): stress,
@@ -241,8 +293,13 @@ pub fn split(
     let stress = grain_stress(&volume, &centroid, loads);
     let mut spectrum = Spectrum::of(&stress)?;
     let principal = principal_of(&stress, &spectrum, prec)?;
-    let planes = splitting_planes(&principal.directions_mpfr, &centroid);
-    let (decision, sigma_e, f_t) = decide(&mut spectrum, &stress, &volume, criterion, strength);
+    let through = centroid
+        .clone()
+        .map(|x| Rational::from_f64(rational_to_f64(&x)).expect("finite"));
+    let planes = splitting_planes(&principal.directions_mpfr, &through);
+    let one = Rational::from(1);
+    let (decision, sigma_e, f_t) =
+        decide(&mut spectrum, &stress, &one, &volume, criterion, strength);
     let pieces = (decision == Decision::Split).then(|| quarter(grain, &planes));
     Ok(SplitAnalysis {
         volume,
@@ -279,9 +336,10 @@ pub fn principal_stresses(
     principal_of(sigma, &Spectrum::of(sigma)?, prec)
 }
 
-/// The two splitting planes through `centroid` from the MPFR principal directions (rows e_I,
-/// e_II, e_III): normals e_I + e_III and e_I - e_III rounded component-wise to f64.
-pub fn splitting_planes(directions: &[[Float; 3]; 3], centroid: &[Rational; 3]) -> [Plane; 2] {
+/// The two splitting planes through the point `through` (the op uses the f64-rounded centroid)
+/// from the MPFR principal directions (rows e_I, e_II, e_III): normals e_I + e_III and
+/// e_I - e_III rounded component-wise to f64.
+pub fn splitting_planes(directions: &[[Float; 3]; 3], through: &[Rational; 3]) -> [Plane; 2] {
     let plane = |sign: bool| {
         let n: [Rational; 3] = std::array::from_fn(|k| {
             let p = directions[0][k].prec().max(directions[2][k].prec());
@@ -294,7 +352,7 @@ pub fn splitting_planes(directions: &[[Float; 3]; 3], centroid: &[Rational; 3]) 
         });
         let mut d = Rational::new();
         for k in 0..3 {
-            d -= Rational::from(&n[k] * &centroid[k]);
+            d -= Rational::from(&n[k] * &through[k]);
         }
         Plane::from_rationals(&[n[0].clone(), n[1].clone(), n[2].clone(), d])
             .expect("|e_I +- e_III| is about sqrt 2")
@@ -587,9 +645,11 @@ fn strength_enclosure(volume: &Rational, s: &Strength, bits: u32) -> Enclosure {
     Enclosure::of_interval(&f)
 }
 
-/// The equivalent stress of `criterion` enclosed at `bits`.
+/// The equivalent stress of `criterion` enclosed at `bits`, for the matrix `scale` m (`scale` >
+/// 0, `spectrum` that of m, `von_mises_squared` that of `scale` m).
 fn equivalent_enclosure(
     spectrum: &mut Spectrum,
+    scale: &Rational,
     criterion: Criterion,
     von_mises_squared: &Rational,
     bits: u32,
@@ -598,8 +658,8 @@ fn equivalent_enclosure(
         Criterion::Paper => {
             let (s3, s1) = (spectrum.enclosure(0, bits), spectrum.enclosure(2, bits));
             Enclosure {
-                lo: &s1.lo - Rational::from(&s3.hi / 2u32),
-                hi: &s1.hi - Rational::from(&s3.lo / 2u32),
+                lo: (&s1.lo - Rational::from(&s3.hi / 2u32)) * scale,
+                hi: (&s1.hi - Rational::from(&s3.lo / 2u32)) * scale,
                 exact: s1.exact && s3.exact,
             }
         }
@@ -616,10 +676,12 @@ fn equivalent_enclosure(
     }
 }
 
-/// The certified decision sigma_e > f_t and the reported sigma_e and f_t.
+/// The certified decision sigma_e > f_t and the reported sigma_e and f_t, for the stress
+/// sigma = `scale` m (`scale` > 0; `spectrum` is that of m).
 fn decide(
     spectrum: &mut Spectrum,
-    sigma: &[[Rational; 3]; 3],
+    m: &[[Rational; 3]; 3],
+    scale: &Rational,
     volume: &Rational,
     criterion: Criterion,
     strength: &Strength,
@@ -627,17 +689,18 @@ fn decide(
     // (3 tr(sigma^2) - tr(sigma)^2) / 2 = ((s1-s2)^2 + (s1-s3)^2 + (s2-s3)^2) / 2, exact.
     let mut tr = Rational::new();
     let mut sq = Rational::new();
-    for (i, row) in sigma.iter().enumerate() {
+    for (i, row) in m.iter().enumerate() {
         tr += &row[i];
         for x in row {
             sq += Rational::from(x * x);
         }
     }
-    let vm2 = (Rational::from(&sq * 3u32) - Rational::from(&tr * &tr)) / 2u32;
+    let vm2 = (Rational::from(&sq * 3u32) - Rational::from(&tr * &tr)) / 2u32
+        * Rational::from(scale * scale);
     let mut bits = DECISION_START_BITS;
     let mut decision = None;
     loop {
-        let se = equivalent_enclosure(spectrum, criterion, &vm2, bits);
+        let se = equivalent_enclosure(spectrum, scale, criterion, &vm2, bits);
         let ft = strength_enclosure(volume, strength, bits);
         if decision.is_none() {
             decision = if se.exact && ft.exact {
@@ -873,7 +936,7 @@ mod tests {
     }
 
     #[test]
-    fn planes_are_perpendicular_and_contain_the_centroid() {
+    fn planes_are_perpendicular_and_contain_the_rounded_centroid() {
         // A random-looking tetrahedron-ish hull and skewed loads.
         let pts: Vec<Point> = [
             [0, 0, 0],
@@ -898,12 +961,20 @@ mod tests {
         };
         let s = split(&g, &loads, Criterion::Paper, &weak, Precision::default()).unwrap();
         assert_eq!(s.decision, Decision::Split);
-        let c = Point::from_rationals(&s.centroid);
+        let c = Point::from_rationals(
+            &s.centroid
+                .clone()
+                .map(|x| Rational::from_f64(rational_to_f64(&x)).unwrap()),
+        );
         let n: Vec<[f64; 3]> = s
             .planes
             .iter()
             .map(|p| {
-                assert_eq!(p.side(&c), Ordering::Equal, "plane misses the centroid");
+                assert_eq!(
+                    p.side(&c),
+                    Ordering::Equal,
+                    "plane misses the rounded centroid"
+                );
                 let k = p.coefficients();
                 [0, 1, 2].map(|i| k[i].to_f64())
             })
