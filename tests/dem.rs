@@ -335,3 +335,90 @@ fn hints_follow_spinning_bodies() {
         "the pair was rarely a separated broad-phase candidate: {hinted}"
     );
 }
+
+/// A grain compressed between two steel plates (the bottom fixed, the top driven down) breaks:
+/// the pieces of the first breakage carry exactly the parent's volume (plus what was removed
+/// below 1 cm^3), the bookkeeping balance still holds, and the run resumes bit for bit across
+/// the breakage.
+#[test]
+fn a_grain_crushed_between_plates_breaks_conserving_mass() {
+    let grain = json!({"grain": {"seed": 5, "params": {"grading": ["3/80", "1/20"]}}});
+    let probe = json!({"format": "polyoracle-scene/1", "name": "probe", "dt": 1e-5, "steps": 0,
+        "materials": [{"name": "b", "density": 2600, "k_n": 1e10}],
+        "bodies": [{"name": "g", "material": "b", "shape": grain.clone()}]});
+    let g = parse_scene(&probe).unwrap().scene.bodies[0].world_shape();
+    let z: Vec<f64> = g.vertices().iter().map(|v| v.to_f64()[2]).collect();
+    let lo = z.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let scene = |steps: u64| {
+        json!({"format": "polyoracle-scene/1", "name": "crush", "dt": 1e-5, "steps": steps,
+        "gravity": [0, 0, 0], "damping": 0.2, "output": {"every": 50, "checkpoint_every": 1000},
+        "crushing": {"every": 10, "f0": 5e6},
+        "materials": [{"name": "ballast", "density": 2600, "k_n": 1e11, "k_s": 1e7, "friction": 0.5, "crushable": true},
+                      {"name": "steel", "density": 7800, "k_n": 1e12, "k_s": 1e8, "friction": 0.5}],
+        "bodies": [
+            {"name": "bottom", "material": "steel", "motion": "fixed", "shape": {"box": [[-0.1, -0.1, lo - 0.02], [0.1, 0.1, lo - 1e-4]]}},
+            {"name": "top", "material": "steel", "motion": "prescribed", "velocity": [0, 0, -0.5], "shape": {"box": [[-0.1, -0.1, hi + 5e-4], [0.1, 0.1, hi + 0.02]]}},
+            {"name": "grain", "material": "ballast", "shape": grain.clone()}]})
+    };
+    let mut s = parse_scene(&scene(2500)).unwrap().scene;
+    let (v0, _) = s.bodies[2].world_shape().volume_centroid();
+    while s.breakages.is_empty() && s.step < 2500 {
+        s.advance().unwrap();
+    }
+    let b = s.breakages.first().expect("the grain never broke").clone();
+    eprintln!("broke at step {}: {b:?}", b.step);
+    assert_eq!(b.body, 2);
+    assert!(b.pieces.len() >= 2 && b.sigma_e > b.f_t, "{b:?}");
+    assert!(!s.bodies[2].active);
+    let vol: rug::Rational = b
+        .pieces
+        .iter()
+        .map(|&p| s.bodies[p].volume.clone())
+        .fold(rug::Rational::new(), |a, x| a + x);
+    if b.removed_volume == 0.0 {
+        assert_eq!(vol, v0, "the pieces' volumes do not sum to the parent's");
+    } else {
+        let total = polyoracle::exact::rational_to_f64(&vol) + b.removed_volume;
+        let v = polyoracle::exact::rational_to_f64(&v0);
+        assert!((total - v).abs() <= 1e-12 * v);
+    }
+    let e = s.energy;
+    let balance = s.kinetic_energy() + e.removed_kinetic
+        - e.contact_work
+        - e.gravity_work
+        - e.external_work
+        - e.damping_work;
+    assert!(balance.abs() < 1e-9, "balance {balance}");
+    // Resume across the breakage: bit-identical.
+    let dir = scratch("crush");
+    let f = dir.join("crush.json");
+    std::fs::write(&f, scene(b.step + 60).to_string()).unwrap();
+    let run = |out: &str, extra: &[&str]| {
+        let o = bin()
+            .args(["run", f.to_str().unwrap(), "--quiet", "-o"])
+            .arg(dir.join(out))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    run("one", &[]);
+    run("cut", &["--stop-after", &(b.step + 20).to_string()]);
+    run("cut", &["--resume"]);
+    for name in ["final.json", "series.csv", "bodies.csv", "breakages.csv"] {
+        let a = std::fs::read_to_string(dir.join("one").join(name)).unwrap();
+        assert_eq!(
+            a,
+            std::fs::read_to_string(dir.join("cut").join(name)).unwrap(),
+            "{name}"
+        );
+    }
+    assert!(
+        std::fs::read_to_string(dir.join("one/breakages.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            >= 2
+    );
+}

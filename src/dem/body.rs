@@ -64,6 +64,8 @@ pub struct Body {
     pub external_force: [f64; 3],
     /// Dynamic state.
     pub state: State,
+    /// False once the body has been split into pieces (it takes no further part).
+    pub active: bool,
 }
 
 /// The f64 state of a body (leapfrog: velocities are at half steps).
@@ -226,6 +228,7 @@ impl Body {
                 angvel: [0.0; 3],
                 angmom: [0.0; 3],
             },
+            active: true,
         })
     }
 

@@ -3,6 +3,7 @@
 //! panics.
 
 use super::body::{Body, Motion};
+use super::crush::{Breakage, Crushing, PieceRecord};
 use super::law::Material;
 use super::scene::{Params, Scene};
 use crate::exact::num::{parse_json_number, parse_rational_string};
@@ -10,6 +11,7 @@ use crate::exact::{Point, Precision, Rotation};
 use crate::geometry::ConvexPolyhedron;
 use crate::geometry::contact::Candidate;
 use crate::geometry::grain::{GrainParams, grain};
+use crate::geometry::split::{Criterion, Strength};
 use rug::Rational;
 use serde_json::{Value, json};
 
@@ -255,6 +257,12 @@ pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
             k_n: ctx.f64_at(m.get("k_n"), &f("k_n"))?,
             k_s: ctx.f64_or(m.get("k_s"), &f("k_s"), 0.0)?,
             friction: ctx.f64_or(m.get("friction"), &f("friction"), 0.0)?,
+            crushable: match m.get("crushable") {
+                None => false,
+                Some(v) => v
+                    .as_bool()
+                    .ok_or_else(|| ctx.err(&f("crushable"), "expected true or false"))?,
+            },
         };
         if mat.density <= 0.0 || mat.k_n <= 0.0 || mat.k_s < 0.0 {
             return Err(ctx.err(&f("density"), "density and k_n must be positive, k_s >= 0"));
@@ -357,9 +365,15 @@ pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
         damping,
         precision,
     };
+    let crushing = match doc.get("crushing") {
+        None => None,
+        Some(c) => Some(crushing(&ctx, c, dt)?),
+    };
+    let mut scene = Scene::new(bodies, materials, params);
+    scene.crushing = crushing;
     Ok(SceneFile {
         name,
-        scene: Scene::new(bodies, materials, params),
+        scene,
         steps,
         output_every: every("every", 100)?,
         checkpoint_every: every("checkpoint_every", 1000)?,
@@ -392,6 +406,75 @@ pub fn critical_time_step(bodies: &[Body], materials: &[Material]) -> Option<f64
             (b.mass / (k * std::f64::consts::PI * r * r)).sqrt()
         })
         .reduce(f64::min)
+}
+
+/// The `crushing` object: `{"every": steps | "interval": seconds (default 0.001 s), "criterion":
+/// "paper" | "yade_von_mises", "f0": Pa, "r0": m, "alpha", "min_volume": m^3}` (defaults 500 MPa,
+/// 1 mm, 1, 1 cm^3; lengths and strengths exact as written).
+fn crushing(ctx: &Ctx, c: &Value, dt: f64) -> Result<Crushing, SceneError> {
+    const KNOWN: [&str; 7] = [
+        "every",
+        "interval",
+        "criterion",
+        "f0",
+        "r0",
+        "alpha",
+        "min_volume",
+    ];
+    if let Some(k) = c
+        .as_object()
+        .ok_or_else(|| ctx.err("crushing", "expected an object"))?
+        .keys()
+        .find(|k| !KNOWN.contains(&k.as_str()))
+    {
+        return Err(ctx.err(&format!("crushing.{k}"), "unknown key"));
+    }
+    let every = match (c.get("every"), c.get("interval")) {
+        (Some(e), _) => e
+            .as_u64()
+            .filter(|&x| x > 0)
+            .ok_or_else(|| ctx.err("crushing.every", "expected a positive integer"))?,
+        (None, i) => {
+            let t = ctx.f64_or(i, "crushing.interval", 1e-3)?;
+            if t <= 0.0 {
+                return Err(ctx.err("crushing.interval", "must be positive"));
+            }
+            ((t / dt).round() as u64).max(1)
+        }
+    };
+    let criterion = match c.get("criterion").map(|v| v.as_str()) {
+        None | Some(Some("paper")) => Criterion::Paper,
+        Some(Some("yade_von_mises")) => Criterion::YadeVonMises,
+        _ => {
+            return Err(ctx.err(
+                "crushing.criterion",
+                "expected \"paper\" or \"yade_von_mises\"",
+            ));
+        }
+    };
+    let mut strength = Strength::default();
+    if let Some(v) = c.get("f0") {
+        strength.f0 = ctx.exact(v, "crushing.f0")?;
+    }
+    if let Some(v) = c.get("r0") {
+        strength.r0 = ctx.exact(v, "crushing.r0")?;
+    }
+    if let Some(v) = c.get("alpha") {
+        strength.alpha = ctx.exact(v, "crushing.alpha")?;
+    }
+    if strength.f0 <= 0 || strength.r0 <= 0 {
+        return Err(ctx.err("crushing.f0", "f0 and r0 must be positive"));
+    }
+    let min_volume = match c.get("min_volume") {
+        None => Rational::from((1, 1_000_000)),
+        Some(v) => ctx.exact(v, "crushing.min_volume")?,
+    };
+    Ok(Crushing {
+        every,
+        criterion,
+        strength,
+        min_volume,
+    })
 }
 
 fn candidate_json(c: &Candidate) -> Value {
@@ -440,8 +523,40 @@ pub fn checkpoint_json(file: &SceneFile, scene: &Scene) -> Value {
         .map(|(p, c)| json!({"pair": [p.0, p.1], "hint": candidate_json(c)}))
         .collect();
     let e = &scene.energy;
+    let pieces: Vec<Value> = scene
+        .pieces
+        .iter()
+        .map(|p| {
+            let v: Vec<Vec<String>> = p
+                .vertices
+                .iter()
+                .map(|v| {
+                    v.coords()
+                        .iter()
+                        .map(crate::exact::rational_string)
+                        .collect()
+                })
+                .collect();
+            json!({"name": p.name, "material": p.material, "vertices": v})
+        })
+        .collect();
+    let breakages: Vec<Value> = scene
+        .breakages
+        .iter()
+        .map(|b| {
+            json!({"step": b.step, "body": b.body, "pieces": b.pieces, "sigma_e": b.sigma_e,
+                   "f_t": b.f_t, "removed_volume": b.removed_volume,
+                   "removed_mass": b.removed_mass, "removed_kinetic": b.removed_kinetic})
+        })
+        .collect();
+    let active: Vec<bool> = scene.bodies.iter().map(|b| b.active).collect();
     json!({
         "format": CHECKPOINT_FORMAT,
+        "pieces": pieces,
+        "active": active,
+        "breakages": breakages,
+        "removed_mass": scene.removed_mass,
+        "undecided": scene.undecided,
         "scene": file.source,
         "step": scene.step,
         "time": scene.time,
@@ -450,7 +565,7 @@ pub fn checkpoint_json(file: &SceneFile, scene: &Scene) -> Value {
         "hints": hints,
         "energy": {"contact_work": e.contact_work, "gravity_work": e.gravity_work,
                    "external_work": e.external_work, "damping_work": e.damping_work,
-                   "friction": e.friction},
+                   "friction": e.friction, "removed_kinetic": e.removed_kinetic},
     })
 }
 
@@ -500,6 +615,99 @@ pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
         scene: file.name.clone(),
     };
     let s = &mut file.scene;
+    // The pieces made by crushing, rebuilt exactly as they were made (deterministic).
+    for (k, p) in doc
+        .get("pieces")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+        .enumerate()
+    {
+        let f = format!("pieces[{k}]");
+        let name = p
+            .get("name")
+            .and_then(Value::as_str)
+            .ok_or_else(|| ctx.err(&format!("{f}.name"), "expected a string"))?;
+        let material = p
+            .get("material")
+            .and_then(Value::as_u64)
+            .map(|m| m as usize)
+            .filter(|&m| m < s.materials.len())
+            .ok_or_else(|| ctx.err(&format!("{f}.material"), "expected a material index"))?;
+        let vs = p
+            .get("vertices")
+            .and_then(Value::as_array)
+            .ok_or_else(|| ctx.err(&format!("{f}.vertices"), "expected an array"))?;
+        let pts: Vec<Point> = vs
+            .iter()
+            .enumerate()
+            .map(|(i, v)| ctx.exact3(Some(v), &format!("{f}.vertices[{i}]")))
+            .map(|c| c.map(|c| Point::from_rationals(&c)))
+            .collect::<Result<_, _>>()?;
+        let shape = ConvexPolyhedron::from_points(&pts)
+            .map_err(|_| ctx.err(&format!("{f}.vertices"), "flat"))?;
+        let body = Body::new(
+            name,
+            &shape,
+            s.materials[material].density,
+            material,
+            s.params.precision,
+        )
+        .map_err(|e| ctx.err(&f, e.to_string()))?;
+        s.pieces.push(PieceRecord {
+            name: name.to_string(),
+            material,
+            vertices: shape.vertices().to_vec(),
+        });
+        s.add_body(body);
+    }
+    if let Some(a) = doc.get("active") {
+        let a = a
+            .as_array()
+            .filter(|a| a.len() == s.bodies.len())
+            .ok_or_else(|| ctx.err("active", "expected one flag per body"))?;
+        for (b, v) in s.bodies.iter_mut().zip(a) {
+            b.active = v
+                .as_bool()
+                .ok_or_else(|| ctx.err("active", "expected booleans"))?;
+        }
+    }
+    for (k, b) in doc
+        .get("breakages")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+        .enumerate()
+    {
+        let f = |x: &str| format!("breakages[{k}].{x}");
+        let u = |x: &str| {
+            b.get(x)
+                .and_then(Value::as_u64)
+                .ok_or_else(|| ctx.err(&f(x), "expected an integer"))
+        };
+        s.breakages.push(Breakage {
+            step: u("step")?,
+            body: u("body")? as usize,
+            pieces: b
+                .get("pieces")
+                .and_then(Value::as_array)
+                .ok_or_else(|| ctx.err(&f("pieces"), "expected an array"))?
+                .iter()
+                .map(|x| {
+                    x.as_u64()
+                        .map(|x| x as usize)
+                        .ok_or_else(|| ctx.err(&f("pieces"), "expected indices"))
+                })
+                .collect::<Result<_, _>>()?,
+            sigma_e: ctx.f64_at(b.get("sigma_e"), &f("sigma_e"))?,
+            f_t: ctx.f64_at(b.get("f_t"), &f("f_t"))?,
+            removed_volume: ctx.f64_at(b.get("removed_volume"), &f("removed_volume"))?,
+            removed_mass: ctx.f64_at(b.get("removed_mass"), &f("removed_mass"))?,
+            removed_kinetic: ctx.f64_at(b.get("removed_kinetic"), &f("removed_kinetic"))?,
+        });
+    }
+    s.removed_mass = ctx.f64_or(doc.get("removed_mass"), "removed_mass", 0.0)?;
+    s.undecided = doc.get("undecided").and_then(Value::as_u64).unwrap_or(0);
     s.step = doc
         .get("step")
         .and_then(Value::as_u64)
@@ -577,5 +785,10 @@ pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
     s.energy.external_work = g("external_work")?;
     s.energy.damping_work = g("damping_work")?;
     s.energy.friction = g("friction")?;
+    s.energy.removed_kinetic = ctx.f64_or(
+        e.and_then(|e| e.get("removed_kinetic")),
+        "energy.removed_kinetic",
+        0.0,
+    )?;
     Ok(file)
 }

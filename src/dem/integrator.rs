@@ -38,6 +38,8 @@ pub struct Energy {
     pub damping_work: f64,
     /// Energy dissipated by the Coulomb cap (YADE's formula), included in -contact_work.
     pub friction: f64,
+    /// Kinetic energy (translation) carried away by pieces removed after crushing.
+    pub removed_kinetic: f64,
 }
 
 fn sgn(x: f64) -> f64 {

@@ -39,6 +39,8 @@ pub struct Material {
     pub k_s: f64,
     /// Friction angle, rad.
     pub friction: f64,
+    /// Whether grains of this material can crush (when the scene has crushing).
+    pub crushable: bool,
 }
 
 /// Properties of a pair of materials.

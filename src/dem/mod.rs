@@ -6,6 +6,7 @@
 #![allow(clippy::needless_range_loop)] // index loops over 3-vectors read like the formulas
 
 pub mod body;
+pub mod crush;
 pub mod file;
 pub mod integrator;
 pub mod law;

@@ -8,6 +8,8 @@
 //! - `bodies.csv`: per output step and body: position, velocity, angular velocity, quaternion,
 //!   total contact force (for fixed and prescribed bodies the reaction: the load on a plate);
 //! - `contacts.csv`: per output step and contact: pair, V_I, contact point, normal, F_n, F_s;
+//! - `breakages.csv`: every breakage (crushing): step, parent body, new bodies, sigma_e, f_t,
+//!   removed volume and mass;
 //! - `vtk/NAME_STEP.vtk`: legacy VTK PolyData of every body's exact world shape rounded to f64
 //!   (one polygon per face; cell data: body id, velocity, grain stress tensor);
 //! - `checkpoint.json` (every `checkpoint_every` steps and at the end) and `final.json` (the
@@ -46,7 +48,8 @@ impl std::fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
-const SERIES_HEAD: &str = "step,time,kinetic,gravity_potential,contact_work,gravity_work,external_work,damping_work,friction,balance,contacts,max_volume,sum_normal_force\n";
+const SERIES_HEAD: &str = "step,time,kinetic,gravity_potential,contact_work,gravity_work,external_work,damping_work,friction,balance,contacts,max_volume,sum_normal_force,bodies,breakages,removed_mass,removed_kinetic\n";
+const BREAKAGES_HEAD: &str = "step,time,body,pieces,sigma_e,f_t,removed_volume,removed_mass\n";
 const BODIES_HEAD: &str = "step,time,body,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz,fx,fy,fz\n";
 const CONTACTS_HEAD: &str = "step,time,a,b,volume,px,py,pz,nx,ny,nz,f_n,fsx,fsy,fsz\n";
 
@@ -79,7 +82,8 @@ pub fn grain_stresses(scene: &Scene) -> Vec<[[f64; 3]; 3]> {
 fn series_row(scene: &Scene) -> String {
     let e = &scene.energy;
     let ke = scene.kinetic_energy();
-    let balance = ke - e.contact_work - e.gravity_work - e.external_work - e.damping_work;
+    let balance =
+        ke + e.removed_kinetic - e.contact_work - e.gravity_work - e.external_work - e.damping_work;
     let maxv = scene
         .last_contacts
         .iter()
@@ -91,7 +95,7 @@ fn series_row(scene: &Scene) -> String {
         .map(|c| c.forces.f_n)
         .fold(0.0, |a, b| a + b);
     format!(
-        "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e}\n",
+        "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e},{},{},{:e},{:e}\n",
         scene.step,
         scene.time,
         ke,
@@ -104,13 +108,37 @@ fn series_row(scene: &Scene) -> String {
         balance,
         scene.last_contacts.len(),
         maxv,
-        fsum
+        fsum,
+        scene.bodies.iter().filter(|b| b.active).count(),
+        scene.breakages.len(),
+        scene.removed_mass,
+        e.removed_kinetic
     )
+}
+
+fn breakage_rows(scene: &Scene, from: usize) -> String {
+    let mut s = String::new();
+    for b in &scene.breakages[from..] {
+        let pieces: Vec<String> = b.pieces.iter().map(|p| p.to_string()).collect();
+        let _ = writeln!(
+            s,
+            "{},{:e},{},{},{:e},{:e},{:e},{:e}",
+            b.step,
+            b.step as f64 * scene.params.dt,
+            b.body,
+            pieces.join(" "),
+            b.sigma_e,
+            b.f_t,
+            b.removed_volume,
+            b.removed_mass
+        );
+    }
+    s
 }
 
 fn bodies_rows(scene: &Scene) -> String {
     let mut s = String::new();
-    for (i, b) in scene.bodies.iter().enumerate() {
+    for (i, b) in scene.bodies.iter().enumerate().filter(|(_, b)| b.active) {
         let st = &b.state;
         let _ = writeln!(
             s,
@@ -172,7 +200,7 @@ pub fn vtk_text(scene: &Scene, title: &str) -> String {
     let mut polys = String::new();
     let (mut np, mut nf, mut size) = (0usize, 0usize, 0usize);
     let mut cells = Vec::new();
-    for (i, b) in scene.bodies.iter().enumerate() {
+    for (i, b) in scene.bodies.iter().enumerate().filter(|(_, b)| b.active) {
         let w = b.world_shape();
         for v in w.vertices() {
             let c = v.to_f64();
@@ -249,10 +277,11 @@ pub fn run(
         move |e| RunError::Io(p.clone(), e)
     };
     std::fs::create_dir_all(out.join("vtk")).map_err(io(out))?;
-    let (series, bodies, contacts) = (
+    let (series, bodies, contacts, breakages) = (
         out.join("series.csv"),
         out.join("bodies.csv"),
         out.join("contacts.csv"),
+        out.join("breakages.csv"),
     );
     let ckpt = out.join("checkpoint.json");
     let mut file = file;
@@ -266,11 +295,13 @@ pub fn run(
         truncate_csv(&series, SERIES_HEAD, step)?;
         truncate_csv(&bodies, BODIES_HEAD, step)?;
         truncate_csv(&contacts, CONTACTS_HEAD, step)?;
+        truncate_csv(&breakages, BREAKAGES_HEAD, step)?;
     } else {
         for (p, h) in [
             (&series, SERIES_HEAD),
             (&bodies, BODIES_HEAD),
             (&contacts, CONTACTS_HEAD),
+            (&breakages, BREAKAGES_HEAD),
         ] {
             write_atomically(p, h).map_err(io(p))?;
         }
@@ -285,9 +316,13 @@ pub fn run(
         write_atomically(path, &text).map_err(|e| RunError::Io(path.into(), e))
     };
     while scene.step < steps {
+        let before = scene.breakages.len();
         scene
             .advance()
             .map_err(|e| RunError::Step(format!("scene {}: {e}", file.name)))?;
+        if scene.breakages.len() > before {
+            append(&breakages, &breakage_rows(&scene, before))?;
+        }
         if scene.step % file.output_every == 0 || scene.step == steps {
             append(&series, &series_row(&scene))?;
             append(&bodies, &bodies_rows(&scene))?;

@@ -9,10 +9,12 @@
 //!    separating plane as the next hint;
 //! 3. forces and torques summed per body in pair order, the body's external force added
 //!    (gravity enters the integrator as an acceleration, as in YADE);
-//! 4. the integrator ([`super::integrator`]) moves free bodies; prescribed bodies move with their
+//! 4. every `crushing.every` steps, the crushing check ([`super::crush`]);
+//! 5. the integrator ([`super::integrator`]) moves free bodies; prescribed bodies move with their
 //!    velocities; time advances by dt.
 
 use super::body::{Body, Motion};
+use super::crush::{Breakage, Crushing, PieceRecord};
 use super::integrator::{Energy, integrate_body, move_prescribed};
 use super::law::{
     ContactForces, ContactState, Kinematics, Material, PairProps, apply_law, pair_props,
@@ -72,6 +74,16 @@ pub struct Scene {
     /// The total contact force on every body in the last step (N; for fixed and prescribed
     /// bodies the reaction, e.g. the load on a plate).
     pub last_forces: Vec<V3>,
+    /// Crushing parameters (none: grains never break).
+    pub crushing: Option<Crushing>,
+    /// Breakages so far.
+    pub breakages: Vec<Breakage>,
+    /// The bodies created by crushing, in creation order (checkpoints rebuild them).
+    pub pieces: Vec<PieceRecord>,
+    /// Mass removed with pieces below the minimum volume, kg.
+    pub removed_mass: f64,
+    /// Crushing checks that stayed undecided at the precision cap (counted as intact).
+    pub undecided: u64,
     fixed_shapes: Vec<Option<Mapped>>,
 }
 
@@ -137,6 +149,11 @@ impl Scene {
             energy: Energy::default(),
             last_contacts: Vec::new(),
             last_forces: vec![[0.0; 3]; n_bodies],
+            crushing: None,
+            breakages: Vec::new(),
+            pieces: Vec::new(),
+            removed_mass: 0.0,
+            undecided: 0,
             fixed_shapes,
         }
     }
@@ -171,7 +188,8 @@ impl Scene {
             .map(|(_, v, f)| (inverse(v), inverse(f)))
             .collect();
         let shapes: Vec<&ConvexPolyhedron> = mapped.iter().map(|m| &m.0).collect();
-        let boxes: Vec<Aabb> = shapes.iter().map(|s| Aabb::of(s)).collect();
+        let active: Vec<usize> = (0..n).filter(|&i| self.bodies[i].active).collect();
+        let boxes: Vec<Aabb> = active.iter().map(|&i| Aabb::of(shapes[i])).collect();
         let mut forces = vec![[0.0; 3]; n];
         let mut torques = vec![[0.0; 3]; n];
         let mut contacts = BTreeMap::new();
@@ -179,6 +197,7 @@ impl Scene {
         let mut records = Vec::new();
         let dt = self.params.dt;
         for (i, j) in candidate_pairs(&boxes) {
+            let (i, j) = (active[i], active[j]);
             let (mi, mj) = (self.bodies[i].motion, self.bodies[j].motion);
             if mi != Motion::Free && mj != Motion::Free {
                 continue;
@@ -251,7 +270,20 @@ impl Scene {
                 }
             }
         }
-        for (i, b) in self.bodies.iter_mut().enumerate() {
+        self.contacts = contacts;
+        self.hints = hints;
+        self.last_contacts = records;
+        if let Some(c) = self.crushing.clone() {
+            if (self.step + 1) % c.every == 0 {
+                self.undecided += self.crush(&shapes, &c);
+            }
+        }
+        forces.resize(self.bodies.len(), [0.0; 3]);
+        torques.resize(self.bodies.len(), [0.0; 3]);
+        for (i, b) in self.bodies.iter_mut().enumerate().take(n) {
+            if !b.active {
+                continue;
+            }
             match b.motion {
                 Motion::Fixed => {}
                 Motion::Prescribed => move_prescribed(b, dt),
@@ -261,20 +293,27 @@ impl Scene {
                 }
             }
         }
-        self.contacts = contacts;
-        self.hints = hints;
-        self.last_contacts = records;
         self.last_forces = forces;
         self.step += 1;
         self.time += dt;
         Ok(())
     }
 
-    /// Kinetic energy (translation + rotation) of the free and prescribed bodies, J.
+    /// Appends a body (a piece made by crushing); its index.
+    pub fn add_body(&mut self, b: Body) -> usize {
+        self.fixed_shapes
+            .push((b.motion == Motion::Fixed).then(|| b.world_shape_mapped()));
+        self.last_forces.push([0.0; 3]);
+        self.bodies.push(b);
+        self.bodies.len() - 1
+    }
+
+    /// Kinetic energy (translation + rotation) of the free bodies, J (prescribed bodies move as
+    /// imposed: their energy, and the work of whatever drives them, are not in the balance).
     pub fn kinetic_energy(&self) -> f64 {
         self.bodies
             .iter()
-            .filter(|b| b.motion != Motion::Fixed)
+            .filter(|b| b.active && b.motion == Motion::Free)
             .map(super::integrator::kinetic)
             .fold(0.0, |a, b| a + b)
     }
@@ -283,7 +322,7 @@ impl Scene {
     pub fn gravity_potential(&self) -> f64 {
         self.bodies
             .iter()
-            .filter(|b| b.motion == Motion::Free)
+            .filter(|b| b.active && b.motion == Motion::Free)
             .map(|b| -b.mass * super::vec::dot(self.params.gravity, b.state.pos))
             .fold(0.0, |a, b| a + b)
     }

@@ -1,0 +1,201 @@
+//! Crushing inside the engine (paper section 4), with the exact kernel of
+//! [`crate::geometry::split`].
+//!
+//! Every `every` steps (default: the step count closest to 0.001 s of simulated time, the
+//! paper's interval), during the step, after the contacts are computed and before the bodies
+//! move: for every active free body of a crushable material with contacts, the loads are its
+//! contact points and the total contact forces on it in this step (the f64 values, taken
+//! exactly), and [`check`] decides with certainty (an `undecided` outcome counts as intact and is
+//! counted). The stress is taken about the body's f64 position (YADE's `PolyhedraSplitter` does
+//! the same): a body's exact world shape has its exact centroid at pos + R(q) c_l, with c_l the
+//! local centroid, fixed when the body was made (within half an ulp of the origin: the position
+//! was the correctly rounded centroid), so the reference is within rounding of the centroid and
+//! the stress differs from the centroid's by (c - pos) (sum F)^T, of the order of 1e-16 of the
+//! forces' moments; the two cutting planes pass through the position. This keeps the exact
+//! numbers of the check small (the position and the loads are f64s; the exact volume enters
+//! only as a divisor), while the pieces are still cut exactly from the exact world shape. A body that splits is deactivated; each of its four exact pieces with volume >=
+//! `min_volume` (default 1 cm^3, the paper's) becomes a new body (its own principal frame) that
+//! inherits the parent's rigid velocity field: v = v_0 + w_0 x (x_piece - x_0), w = w_0. Smaller
+//! pieces are removed; their mass and the kinetic energy they carried are logged. Contacts: the
+//! parent's contact states and hints are dropped; the pieces start without contacts (their
+//! contact forces begin at the next step, shear from zero) and miss this step's forces.
+//! Mass is conserved exactly up to the removal: the pieces' exact volumes and first moments sum
+//! to the parent's ([`crate::geometry::split`]; tested there and in tests/dem.rs).
+
+use super::body::{Body, Motion};
+use super::scene::Scene;
+use super::vec::{add, cross, sub};
+use crate::exact::{Point, rational_to_f64};
+use crate::geometry::ConvexPolyhedron;
+use crate::geometry::split::{ContactLoad, Criterion, Decision, Strength, check, quarter};
+use rug::Rational;
+
+/// Crushing parameters of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Crushing {
+    /// Check every this many steps.
+    pub every: u64,
+    /// The criterion.
+    pub criterion: Criterion,
+    /// Strength parameters.
+    pub strength: Strength,
+    /// Pieces smaller than this volume (m^3, exact) are removed.
+    pub min_volume: Rational,
+}
+
+/// One breakage.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Breakage {
+    /// Step at which it happened.
+    pub step: u64,
+    /// The parent body.
+    pub body: usize,
+    /// The new bodies (indices).
+    pub pieces: Vec<usize>,
+    /// sigma_e and f_t (Pa).
+    pub sigma_e: f64,
+    /// Strength.
+    pub f_t: f64,
+    /// Volume removed (pieces below the minimum), m^3.
+    pub removed_volume: f64,
+    /// Mass removed, kg.
+    pub removed_mass: f64,
+    /// Kinetic energy carried away by the removed pieces, J.
+    pub removed_kinetic: f64,
+}
+
+/// A piece created by crushing, as a checkpoint needs it to rebuild the body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PieceRecord {
+    /// Name.
+    pub name: String,
+    /// Material index.
+    pub material: usize,
+    /// Exact world vertices at creation.
+    pub vertices: Vec<Point>,
+}
+
+/// The loads on body `b` in this step: contact points and forces on it, exact.
+fn loads_on(scene: &Scene, b: usize) -> Vec<ContactLoad> {
+    let exact = |v: [f64; 3]| v.map(|x| Rational::from_f64(x).expect("finite"));
+    scene
+        .last_contacts
+        .iter()
+        .filter(|c| c.pair.0 == b || c.pair.1 == b)
+        .map(|c| {
+            let f = if c.pair.1 == b {
+                c.forces.force
+            } else {
+                c.forces.force.map(|x| -x)
+            };
+            ContactLoad {
+                point: exact(c.forces.point),
+                force: exact(f),
+            }
+        })
+        .collect()
+}
+
+impl Scene {
+    /// The crushing check of this step (module documentation); `shapes` are the bodies' world
+    /// shapes of this step. Returns the number of undecided checks.
+    pub(crate) fn crush(&mut self, shapes: &[&ConvexPolyhedron], c: &Crushing) -> u64 {
+        let mut undecided = 0;
+        let n = self.bodies.len();
+        for b in 0..n {
+            let body = &self.bodies[b];
+            if !body.active
+                || body.motion != Motion::Free
+                || !self.materials[body.material].crushable
+            {
+                continue;
+            }
+            let loads = loads_on(self, b);
+            if loads.is_empty() {
+                continue;
+            }
+            let reference = body
+                .state
+                .pos
+                .map(|x| Rational::from_f64(x).expect("finite"));
+            let Ok(a) = check(
+                &body.volume,
+                &reference,
+                &loads,
+                c.criterion,
+                &c.strength,
+                self.params.precision,
+            ) else {
+                continue; // a stress beyond the f64 range: no decision (cannot happen for f64 loads)
+            };
+            match a.decision {
+                Decision::Intact => continue,
+                Decision::Undecided => {
+                    undecided += 1;
+                    continue;
+                }
+                Decision::Split => {}
+            }
+            let parent = self.bodies[b].clone();
+            let density = self.materials[parent.material].density;
+            let mut record = Breakage {
+                step: self.step + 1,
+                body: b,
+                pieces: Vec::new(),
+                sigma_e: a.sigma_e.f64,
+                f_t: a.f_t.f64,
+                removed_volume: 0.0,
+                removed_mass: 0.0,
+                removed_kinetic: 0.0,
+            };
+            let (v0, w0, x0) = (parent.state.vel, parent.state.angvel, parent.state.pos);
+            let pieces = quarter(shapes[b], &a.planes);
+            for (k, piece) in pieces.into_iter().flatten().enumerate() {
+                let name = format!("{}.{k}", parent.name);
+                let (vol, _) = piece.volume_centroid();
+                let made = if vol >= c.min_volume {
+                    Body::new(
+                        &name,
+                        &piece,
+                        density,
+                        parent.material,
+                        self.params.precision,
+                    )
+                    .ok()
+                } else {
+                    None
+                };
+                match made {
+                    Some(mut nb) => {
+                        nb.state.vel = add(v0, cross(w0, sub(nb.state.pos, x0)));
+                        nb.set_angular_velocity(w0);
+                        self.pieces.push(PieceRecord {
+                            name,
+                            material: parent.material,
+                            vertices: piece.vertices().to_vec(),
+                        });
+                        record.pieces.push(self.add_body(nb));
+                    }
+                    None => {
+                        let v = rational_to_f64(&vol);
+                        let m =
+                            rational_to_f64(&(Rational::from_f64(density).expect("finite") * &vol));
+                        let (_, cen) = piece.volume_centroid();
+                        let cen = cen.map(|x| rational_to_f64(&x));
+                        let vel = add(v0, cross(w0, sub(cen, x0)));
+                        record.removed_volume += v;
+                        record.removed_mass += m;
+                        record.removed_kinetic += 0.5 * m * super::vec::dot(vel, vel);
+                    }
+                }
+            }
+            self.bodies[b].active = false;
+            self.contacts.retain(|p, _| p.0 != b && p.1 != b);
+            self.hints.retain(|p, _| p.0 != b && p.1 != b);
+            self.removed_mass += record.removed_mass;
+            self.energy.removed_kinetic += record.removed_kinetic;
+            self.breakages.push(record);
+        }
+        undecided
+    }
+}
