@@ -12,7 +12,7 @@ use polyoracle::io::{
     Case, Op, evaluate, evaluate_all, parse_cases, results_text, write_atomically,
 };
 use polyoracle::report::grain_stats::{GrainSet, GrainStat, markdown, read_grains, stats_json};
-use polyoracle::report::plot::{csv_series, grain_histograms, line_chart};
+use polyoracle::report::plot::{csv_series, grain_histograms, line_chart, png_atomically};
 use polyoracle::{ContactOutcome, ConvexPolyhedron, Intersection, contact};
 use rug::Rational;
 use std::path::{Path, PathBuf};
@@ -203,6 +203,34 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
+    /// Pictures of scene states (a scene file, or a run's checkpoint.json / final.json), one
+    /// panel per file: a shaded 3D view, or with --section Y the cross-section by the plane y = Y.
+    ///
+    /// Free bodies are coloured by index, fixed and prescribed ones pale. Example:
+    /// `polyoracle picture scene.json out/final.json --titles before,after -o crush.png`.
+    Picture {
+        /// Scene files or checkpoints.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Comma-separated panel titles (default: the file names).
+        #[arg(long)]
+        titles: Option<String>,
+        /// Direction towards the viewer, X,Y,Z (z is up).
+        #[arg(long, default_value = "1,-1.6,0.9", value_name = "X,Y,Z")]
+        eye: String,
+        /// Draw the cross-section by the plane y = Y (exact decimal) instead of the 3D view.
+        #[arg(long, value_name = "Y")]
+        section: Option<String>,
+        /// Leave out fixed and prescribed bodies (plates, walls).
+        #[arg(long)]
+        free_only: bool,
+        /// Picture width in pixels.
+        #[arg(long, default_value_t = 1600)]
+        width: u32,
+        /// Output PNG.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
     /// Evaluate the embedded example cases and print a summary (the README's first command).
     Demo {
         /// Also write the full results here.
@@ -222,6 +250,101 @@ fn read_cases(path: &Path) -> Result<Vec<Case>, String> {
 fn eval_text(path: &Path, cases: &[Case], prec: Precision) -> Result<String, (u8, String)> {
     let results = evaluate_all(cases, prec).map_err(|e| (2, format!("{}: {e}", path.display())))?;
     Ok(results_text(&results))
+}
+
+/// A scene file or a checkpoint, as a scene.
+fn read_state(path: &Path) -> Result<polyoracle::dem::scene::Scene, (u8, String)> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| (2, format!("{}: cannot read: {e}", path.display())))?;
+    let doc: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| (2, format!("{}: not JSON: {e}", path.display())))?;
+    let file = if doc["format"] == "polyoracle-checkpoint/1" {
+        restore_checkpoint(&doc)
+    } else {
+        parse_scene(&doc)
+    }
+    .map_err(|e| (2, format!("{}: {e}", path.display())))?;
+    Ok(file.scene)
+}
+
+fn picture(
+    files: &[PathBuf],
+    titles: Option<String>,
+    eye: &str,
+    section: Option<String>,
+    free_only: bool,
+    width: u32,
+    output: &Path,
+) -> Result<(), (u8, String)> {
+    use polyoracle::dem::body::Motion;
+    use polyoracle::report::render::{Drawn, Panel, section_png, view_png};
+    let titles: Vec<String> = match titles {
+        Some(t) => t.split(',').map(str::to_string).collect(),
+        None => files.iter().map(|f| f.display().to_string()).collect(),
+    };
+    if titles.len() != files.len() {
+        return Err((
+            2,
+            format!(
+                "--titles: {} titles for {} files",
+                titles.len(),
+                files.len()
+            ),
+        ));
+    }
+    let eye: Vec<f64> = eye
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| (2, format!("--eye: {e}")))?;
+    let eye: [f64; 3] = eye
+        .try_into()
+        .ok()
+        .filter(|e: &[f64; 3]| e.iter().all(|x| x.is_finite()) && e.iter().any(|x| *x != 0.0))
+        .ok_or((
+            2,
+            "--eye: expected three finite numbers, not all zero".to_string(),
+        ))?;
+    let scenes = files
+        .iter()
+        .map(|f| read_state(f))
+        .collect::<Result<Vec<_>, _>>()?;
+    let shapes: Vec<Vec<_>> = scenes
+        .iter()
+        .map(|s| {
+            s.bodies
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| b.active && !(free_only && b.motion != Motion::Free))
+                .map(|(i, b)| (i, b.motion != Motion::Free, b.world_shape()))
+                .collect()
+        })
+        .collect();
+    let panels: Vec<Panel> = shapes
+        .iter()
+        .zip(titles)
+        .map(|(s, title)| Panel {
+            title,
+            bodies: s
+                .iter()
+                .map(|(i, pale, shape)| Drawn {
+                    shape,
+                    colour: *i,
+                    pale: *pale,
+                })
+                .collect(),
+        })
+        .collect();
+    match section {
+        Some(y) => {
+            let y = parse_decimal_exact(&y).map_err(|e| (2, format!("--section: {e}")))?;
+            png_atomically(output, |p| section_png(p, &panels, &y, width))
+        }
+        None => png_atomically(output, |p| view_png(p, &panels, eye, width)),
+    }
+    .map_err(|e| (1, e))?;
+    eprintln!("picture written to {}", output.display());
+    Ok(())
 }
 
 fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
@@ -480,6 +603,18 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             );
             Ok(ExitCode::SUCCESS)
         }
+        Command::Picture {
+            files,
+            titles,
+            eye,
+            section,
+            free_only,
+            width,
+            output,
+        } => {
+            picture(&files, titles, &eye, section, free_only, width, &output)?;
+            Ok(ExitCode::SUCCESS)
+        }
         Command::SceneAt {
             checkpoint,
             steps,
@@ -547,7 +682,8 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 series.push((label, csv_series(f, &x, &y, &filters).map_err(|e| (2, e))?));
             }
             let title = title.unwrap_or_else(|| y.clone());
-            line_chart(&output, &title, &x, &y, &series).map_err(|e| (1, e))?;
+            png_atomically(&output, |p| line_chart(p, &title, &x, &y, &series))
+                .map_err(|e| (1, e))?;
             say!("plot written to {}", output.display());
             Ok(ExitCode::SUCCESS)
         }
@@ -715,7 +851,7 @@ fn write_stats(dir: &Path, sets: &[GrainSet]) -> Result<(), (u8, String)> {
     let json = serde_json::to_string_pretty(&stats_json(sets)).map_err(|e| (1, e.to_string()))?;
     write_atomically(&dir.join("stats.json"), &(json + "\n")).map_err(io)?;
     let png = dir.join("histograms.png");
-    grain_histograms(&png, "Grain statistics", sets).map_err(|e| (1, e))?;
+    png_atomically(&png, |p| grain_histograms(p, "Grain statistics", sets)).map_err(|e| (1, e))?;
     say!("statistics written to {}", dir.display());
     Ok(())
 }

@@ -342,3 +342,50 @@ fn grain_stats_reads_vertex_files_and_names_bad_grains() {
         "{err}"
     );
 }
+
+#[test]
+fn picture_draws_scenes_and_refuses_bad_arguments() {
+    let dir = scratch("picture");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/scenes/drop.json");
+    for (extra, name) in [
+        (vec![], "view.png"),
+        (vec!["--section", "0"], "section.png"),
+    ] {
+        let png = dir.join(name);
+        let mut args = vec!["picture", scene, scene, "--titles", "a,b", "-o"];
+        args.push(png.to_str().unwrap());
+        args.extend(extra);
+        let o = run(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let bytes = std::fs::read(&png).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG", "{name} is not a PNG");
+    }
+    // Bad arguments: exit 2, one line naming the option; an existing picture is kept.
+    let keep = dir.join("view.png");
+    let before = std::fs::read(&keep).unwrap();
+    for (args, field) in [
+        (vec!["--eye", "0,0,0"], "--eye"),
+        (vec!["--titles", "only-one"], "--titles"),
+        (vec!["--section", "abc"], "--section"),
+    ] {
+        let mut all = vec!["picture", scene, scene, "-o", keep.to_str().unwrap()];
+        all.extend(args);
+        let o = run(&all);
+        assert_eq!(o.status.code(), Some(2), "{field}");
+        assert!(
+            String::from_utf8_lossy(&o.stderr).contains(field),
+            "{field}"
+        );
+    }
+    // A plane that cuts nothing: exit 1, and the old picture is still there, whole.
+    let o = run(&[
+        "picture",
+        scene,
+        "--section",
+        "5",
+        "-o",
+        keep.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(std::fs::read(&keep).unwrap(), before);
+}

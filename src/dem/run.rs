@@ -9,7 +9,8 @@
 //!   total contact force (for fixed and prescribed bodies the reaction: the load on a plate);
 //! - `contacts.csv`: per output step and contact: pair, V_I, contact point, normal, F_n, F_s;
 //! - `breakages.csv`: every breakage (crushing): step, parent body, new bodies, sigma_e, f_t,
-//!   removed volume and mass;
+//!   the parent's volume and the new bodies' volumes (space-separated; correctly rounded from
+//!   the exact volumes), removed volume and mass;
 //! - `vtk/NAME_STEP.vtk`: legacy VTK PolyData of every body's exact world shape rounded to f64
 //!   (one polygon per face; cell data: body id, velocity, grain stress tensor);
 //! - `checkpoint.json` (every `checkpoint_every` steps and at the end) and `final.json` (the
@@ -49,7 +50,8 @@ impl std::fmt::Display for RunError {
 impl std::error::Error for RunError {}
 
 const SERIES_HEAD: &str = "step,time,kinetic,gravity_potential,contact_work,gravity_work,external_work,damping_work,friction,balance,contacts,max_volume,sum_normal_force,bodies,breakages,removed_mass,removed_kinetic\n";
-const BREAKAGES_HEAD: &str = "step,time,body,pieces,sigma_e,f_t,removed_volume,removed_mass\n";
+const BREAKAGES_HEAD: &str =
+    "step,time,body,pieces,sigma_e,f_t,parent_volume,piece_volumes,removed_volume,removed_mass\n";
 const BODIES_HEAD: &str = "step,time,body,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz,fx,fy,fz\n";
 const CONTACTS_HEAD: &str = "step,time,a,b,volume,px,py,pz,nx,ny,nz,f_n,fsx,fsy,fsz\n";
 
@@ -120,15 +122,19 @@ fn breakage_rows(scene: &Scene, from: usize) -> String {
     let mut s = String::new();
     for b in &scene.breakages[from..] {
         let pieces: Vec<String> = b.pieces.iter().map(|p| p.to_string()).collect();
+        let volume = |i: usize| format!("{:e}", rational_to_f64(&scene.bodies[i].volume));
+        let volumes: Vec<String> = b.pieces.iter().map(|&p| volume(p)).collect();
         let _ = writeln!(
             s,
-            "{},{:e},{},{},{:e},{:e},{:e},{:e}",
+            "{},{:e},{},{},{:e},{:e},{},{},{:e},{:e}",
             b.step,
             b.step as f64 * scene.params.dt,
             b.body,
             pieces.join(" "),
             b.sigma_e,
             b.f_t,
+            volume(b.body),
+            volumes.join(" "),
             b.removed_volume,
             b.removed_mass
         );

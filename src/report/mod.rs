@@ -4,3 +4,4 @@
 
 pub mod grain_stats;
 pub mod plot;
+pub mod render;

@@ -6,12 +6,32 @@ use super::grain_stats::{GrainSet, QUANTITIES, Quantity};
 use plotters::prelude::*;
 use std::path::Path;
 
+/// Draws a PNG through `draw` into a temporary file beside `path` (named `*.png`, which the
+/// encoder needs), then renames it onto `path`: an existing picture is replaced only by a
+/// complete one, and a failed drawing leaves nothing behind.
+pub fn png_atomically(
+    path: &Path,
+    draw: impl FnOnce(&Path) -> Result<(), String>,
+) -> Result<(), String> {
+    let mut tmp = crate::io::results::temporary_beside(path).into_os_string();
+    tmp.push(".png");
+    let tmp = std::path::PathBuf::from(tmp);
+    let result = draw(&tmp)
+        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display())));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
 /// Colours of the sets, in order.
-const COLOURS: [RGBColor; 4] = [
+const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
 ];
 
 /// Bins of one quantity over all sets: (edges, per set the fraction of its grains in each bin).
