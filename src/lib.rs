@@ -6,7 +6,8 @@
 //! - [`geometry`]: convex polyhedra: hull, half-space intersection, clipping, mass properties;
 //! - [`io`]: case and result files (`golden/README.md`), evaluation of cases, grain libraries;
 //! - [`dem`]: the serial DEM engine (bodies, contact law, integrator, scenes);
-//! - [`report`]: statistics and plots for people (nothing golden).
+//! - [`report`]: statistics and plots for people (nothing golden);
+//! - [`audit`]: another engine's state recomputed exactly, its errors reported.
 //!
 //! Exact: every geometric decision and every constructed point, plane, volume, centroid and inertia.
 //! Rounded: f64 outputs (to nearest, ties to even, from the exact value) and MPFR quantities at a
@@ -15,6 +16,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod audit;
 pub mod dem;
 pub mod exact;
 pub mod geometry;

@@ -2,12 +2,16 @@
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
+use polyoracle::audit::report::write_report;
+use polyoracle::audit::state::{engine_state_text, read_state};
+use polyoracle::audit::{Options as AuditOptions, Thresholds, audit, parse_thresholds};
 use polyoracle::dem::file::{parse_scene, restore_checkpoint, scene_at};
 use polyoracle::dem::run::{RunError, run as run_scene};
 use polyoracle::exact::num::parse_decimal_exact;
 use polyoracle::exact::{Point, Precision};
 use polyoracle::geometry::grain::{GrainParams, nuclei};
 use polyoracle::io::library::{LibraryError, LibrarySpec, grain_seed, write_library};
+use polyoracle::io::results::temporary_beside;
 use polyoracle::io::{
     Case, Op, evaluate, evaluate_all, parse_cases, results_text, write_atomically,
 };
@@ -200,6 +204,41 @@ enum Command {
         #[arg(long)]
         title: Option<String>,
         /// Output PNG.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Audit another engine: recompute every pair of a state (polyoracle-state/1) exactly and
+    /// report the engine's errors (report.md, report.json, histograms.png, contacts.csv and the
+    /// worst contacts as case files in worst/).
+    ///
+    /// Exit status 0: within the thresholds; 1: a threshold exceeded (the report is written and
+    /// the exceeded checks are printed); 2: bad input (one line naming the body or contact and
+    /// the field; nothing written).
+    Audit {
+        /// State file (golden/README.md, "Engine states").
+        state: PathBuf,
+        /// Thresholds file (polyoracle-audit-thresholds/1); strict defaults without it.
+        #[arg(long, value_name = "FILE")]
+        thresholds: Option<PathBuf>,
+        /// Report directory (created; files in it are replaced atomically).
+        #[arg(short, long)]
+        output_dir: PathBuf,
+        /// Also break the errors down by this key of the contacts' `flags` (e.g. `new`).
+        #[arg(long, value_name = "FLAG")]
+        by: Option<String>,
+        /// MPFR precision in bits of our normals and the irrational error measures.
+        #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(64..=65536))]
+        precision: u32,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Write the state of our own engine at a checkpoint as polyoracle-state/1: the bodies at
+    /// that step and the contacts our engine computes from them (for `polyoracle audit`).
+    StateAt {
+        /// A checkpoint (checkpoint.json or final.json of a run).
+        checkpoint: PathBuf,
+        /// Output state file (written atomically).
         #[arg(short, long)]
         output: PathBuf,
     },
@@ -551,6 +590,40 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             say!("plot written to {}", output.display());
             Ok(ExitCode::SUCCESS)
         }
+        Command::Audit {
+            state,
+            thresholds,
+            output_dir,
+            by,
+            precision,
+            quiet,
+        } => audit_command(
+            &state,
+            thresholds.as_deref(),
+            &output_dir,
+            by,
+            precision,
+            quiet,
+        ),
+        Command::StateAt { checkpoint, output } => {
+            let text = std::fs::read_to_string(&checkpoint)
+                .map_err(|e| (2, format!("{}: cannot read: {e}", checkpoint.display())))?;
+            let doc: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| (2, format!("{}: not JSON: {e}", checkpoint.display())))?;
+            let file = restore_checkpoint(&doc)
+                .map_err(|e| (2, format!("{}: {e}", checkpoint.display())))?;
+            let text = engine_state_text(&file.scene)
+                .map_err(|e| (1, format!("{}: {e}", checkpoint.display())))?;
+            write_atomically(&output, &text)
+                .map_err(|e| (1, format!("{}: {e}", output.display())))?;
+            say!(
+                "state of {} at step {} written to {}",
+                file.name,
+                file.scene.step,
+                output.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Demo { output } => {
             let cases =
                 parse_cases(DEMO_CASES).map_err(|e| (1, format!("embedded demo cases: {e}")))?;
@@ -602,6 +675,126 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+/// `polyoracle audit`: read (exit 2 on bad input, nothing written), audit, report; exit 1 when
+/// a threshold is exceeded.
+fn audit_command(
+    state_path: &Path,
+    thresholds: Option<&Path>,
+    dir: &Path,
+    by: Option<String>,
+    precision: u32,
+    quiet: bool,
+) -> Result<ExitCode, (u8, String)> {
+    let t = match thresholds {
+        None => Thresholds::default(),
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| (2, format!("{}: cannot read: {e}", p.display())))?;
+            parse_thresholds(&text, &format!("thresholds {}", p.display()))
+                .map_err(|e| (2, e.to_string()))?
+        }
+    };
+    let reading = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new_spinner()
+    };
+    reading.set_style(
+        ProgressStyle::with_template("{elapsed_precise} reading: {pos} contacts ({per_sec})")
+            .map_err(|e| (1, e.to_string()))?,
+    );
+    let started = Instant::now();
+    let state = read_state(state_path, &mut |n| {
+        if n % 1024 == 0 {
+            reading.set_position(n as u64);
+        }
+    })
+    .map_err(|e| (2, format!("{}: {e}", state_path.display())))?;
+    reading.finish_and_clear();
+    let read_secs = started.elapsed().as_secs_f64();
+    std::fs::create_dir_all(dir).map_err(|e| (1, format!("{}: {e}", dir.display())))?;
+    let csv_path = dir.join("contacts.csv");
+    let tmp = temporary_beside(&csv_path);
+    let file = std::fs::File::create(&tmp).map_err(|e| (1, format!("{}: {e}", tmp.display())))?;
+    let mut csv = std::io::BufWriter::new(file);
+    let bar = progress_bar(
+        0,
+        quiet,
+        "{elapsed_precise} [{bar:40}] {pos}/{len} pairs ({per_sec}, ETA {eta})",
+    )?;
+    let opts = AuditOptions {
+        precision: Precision(precision),
+        by: by.clone(),
+    };
+    let audit_started = Instant::now();
+    let result = audit(
+        &state,
+        &t,
+        &opts,
+        &mut csv,
+        &csv_path,
+        &mut |done, total| {
+            if done == 1 {
+                bar.set_length(total);
+            }
+            bar.set_position(done);
+        },
+    );
+    bar.finish_and_clear();
+    let finish = result.map_err(|e| e.to_string()).and_then(|s| {
+        use std::io::Write;
+        csv.flush().map_err(|e| format!("{}: {e}", tmp.display()))?;
+        let f = csv
+            .into_inner()
+            .map_err(|e| format!("{}: {e}", tmp.display()))?;
+        f.sync_all()
+            .map_err(|e| format!("{}: {e}", tmp.display()))?;
+        std::fs::rename(&tmp, &csv_path).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+        Ok(s)
+    });
+    let summary = match finish {
+        Ok(s) => s,
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            return Err((1, e));
+        }
+    };
+    let audit_secs = audit_started.elapsed().as_secs_f64();
+    let name = state_path.display().to_string();
+    write_report(dir, &name, &state, &t, &summary, by.as_deref(), precision).map_err(|e| (1, e))?;
+    let c = &summary.counts;
+    say!(
+        "audited {}: {} bodies, {} engine contacts, {} pairs evaluated in {:.1} s ({:.0} pairs/s; reading {:.1} s)",
+        name,
+        c.bodies,
+        c.engine_contacts,
+        c.pairs_evaluated,
+        audit_secs,
+        c.pairs_evaluated as f64 / audit_secs.max(1e-9),
+        read_secs
+    );
+    say!(
+        "matched {}, missed {}, ghost {}, flipped normals {}; report in {}",
+        c.matched,
+        c.missed,
+        c.ghost,
+        c.flipped_normals,
+        dir.display()
+    );
+    let exceeded = summary.exceeded(&t);
+    if exceeded.is_empty() {
+        say!("verdict: pass");
+        return Ok(ExitCode::SUCCESS);
+    }
+    say!("verdict: fail");
+    for (check, limit, observed, n) in exceeded {
+        eprintln!(
+            "polyoracle: threshold exceeded: {check}: {n} contacts above the limit {limit:e} (largest {observed:e})"
+        );
+    }
+    Ok(ExitCode::from(1))
 }
 
 /// One label per file: `--labels a,b,...` or the file names.

@@ -246,3 +246,126 @@ pub fn csv_series(
     }
     Ok(out)
 }
+
+/// One panel of [`log_histograms`]: counts in log-scale bins (`bins_per_decade` per decade from
+/// 10^`lowest_exponent`), per series `(label, bins, count, values below the bins or zero)`.
+#[derive(Clone, Debug)]
+pub struct HistogramPanel {
+    /// Panel title (the quantity).
+    pub title: String,
+    /// 10^this is the lower edge of bin 0.
+    pub lowest_exponent: i32,
+    /// Bins per decade.
+    pub bins_per_decade: i32,
+    /// (label, bin counts, total count, count of zeros and values below bin 0).
+    pub series: Vec<(String, Vec<u64>, u64, u64)>,
+    /// A limit drawn as a vertical line.
+    pub limit: Option<f64>,
+}
+
+/// One PNG of log-scale histograms (x: log10 of the value; y: fraction of each series' values),
+/// series overlaid in translucent colours, a red line at each panel's limit; values that are 0
+/// or below the bins are counted in the legend, not drawn.
+pub fn log_histograms(path: &Path, title: &str, panels: &[HistogramPanel]) -> Result<(), String> {
+    let at = |e: String| format!("{}: {e}", path.display());
+    let root = BitMapBackend::new(path, (1800, 1000)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| at(e.to_string()))?;
+    let root = root
+        .titled(title, ("sans-serif", 26))
+        .map_err(|e| at(e.to_string()))?;
+    let areas = root.split_evenly((2, 3));
+    for (p, area) in panels.iter().zip(areas.iter()) {
+        let bpd = f64::from(p.bins_per_decade.max(1));
+        let x_of = |k: usize| f64::from(p.lowest_exponent) + k as f64 / bpd;
+        let used: Vec<usize> = p
+            .series
+            .iter()
+            .flat_map(|s| {
+                s.1.iter()
+                    .enumerate()
+                    .filter(|(_, n)| **n > 0)
+                    .map(|(k, _)| k)
+            })
+            .collect();
+        let (lo, hi) = match (used.iter().min(), used.iter().max()) {
+            (Some(&a), Some(&b)) => ((x_of(a) - 1.0).floor(), (x_of(b + 1) + 1.0).ceil()),
+            _ => (-17.0, 1.0),
+        };
+        let (lo, hi) = match p.limit.filter(|l| *l > 0.0).map(f64::log10) {
+            Some(l) => (lo.min(l.floor() - 1.0), hi.max(l.ceil() + 1.0)),
+            None => (lo, hi),
+        };
+        let fractions: Vec<Vec<f64>> = p
+            .series
+            .iter()
+            .map(|s| {
+                let n = s.2.max(1) as f64;
+                s.1.iter().map(|&c| c as f64 / n).collect()
+            })
+            .collect();
+        let ymax = fractions
+            .iter()
+            .flatten()
+            .copied()
+            .fold(0.0, f64::max)
+            .max(1e-9)
+            * 1.15;
+        let mut chart = ChartBuilder::on(area)
+            .caption(&p.title, ("sans-serif", 16))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(55)
+            .build_cartesian_2d(lo..hi, 0.0..ymax)
+            .map_err(|e| at(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_desc("log10(value)")
+            .y_desc("fraction")
+            .x_labels(8)
+            .y_labels(5)
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(|e| at(e.to_string()))?;
+        for (k, (s, f)) in p.series.iter().zip(&fractions).enumerate() {
+            let colour = COLOURS[k % COLOURS.len()];
+            chart
+                .draw_series(
+                    f.iter()
+                        .enumerate()
+                        .filter(|(_, y)| **y > 0.0)
+                        .map(|(b, &y)| {
+                            Rectangle::new(
+                                [(x_of(b), 0.0), (x_of(b + 1), y)],
+                                colour.mix(0.5).filled(),
+                            )
+                        }),
+                )
+                .map_err(|e| at(e.to_string()))?
+                .label(format!("{} (n = {}, 0 or tiny: {})", s.0, s.2, s.3))
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.mix(0.6).filled())
+                });
+        }
+        if let Some(l) = p.limit.filter(|l| *l > 0.0) {
+            let x = l.log10();
+            chart
+                .draw_series(LineSeries::new(
+                    vec![(x, 0.0), (x, ymax)],
+                    RED.stroke_width(2),
+                ))
+                .map_err(|e| at(e.to_string()))?
+                .label(format!("limit {l:e}"))
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 13))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| at(e.to_string()))?;
+    }
+    root.present().map_err(|e| at(e.to_string()))
+}
