@@ -362,12 +362,15 @@ pub struct Group {
     pub exceeding: [u64; 4],
 }
 
+/// The ranking key of [`Top`]: (primary, secondary, pair), larger first, then the smaller pair.
+pub type RankKey = (f64, f64, (usize, usize));
+
 /// The largest items by a key, at most `cap` of them, deterministic on ties.
 #[derive(Clone, Debug)]
 pub struct Top {
     cap: usize,
     /// (primary, secondary, pair) and the item, best first.
-    pub items: Vec<((f64, f64, (usize, usize)), Measured)>,
+    pub items: Vec<(RankKey, Measured)>,
 }
 
 impl Top {
@@ -387,7 +390,7 @@ impl Top {
             .then(a.2.cmp(&b.2))
     }
 
-    fn offer(&mut self, key: (f64, f64, (usize, usize)), m: &Measured) {
+    fn offer(&mut self, key: RankKey, m: &Measured) {
         if self.items.len() == self.cap
             && Self::better(&key, &self.items[self.cap - 1].0) != std::cmp::Ordering::Less
         {

@@ -216,7 +216,7 @@ pub fn report_json(
 fn e3(x: Option<f64>) -> String {
     match x {
         None => "-".into(),
-        Some(x) if x == 0.0 => "0".into(),
+        Some(0.0) => "0".into(),
         Some(x) => format!("{x:.3e}"),
     }
 }
@@ -509,10 +509,10 @@ pub fn case_file(state_file: &str, state: &State, rank: usize, m: &Measured) -> 
     )
 }
 
-fn panel<'a>(
+fn panel(
     title: String,
     pick: impl Fn(&Group) -> &Distribution,
-    s: &'a Summary,
+    s: &Summary,
     limit: Option<f64>,
 ) -> HistogramPanel {
     let mut series = Vec::new();

@@ -1,0 +1,413 @@
+//! `polyoracle audit`: a state written from our own engine audits clean; planted errors (a volume
+//! off by 1 %, a deleted contact, a ghost contact, a flipped normal) are each caught and named in
+//! report.json with exit status 1; the worst contacts reproduce with `polyoracle eval`; bodies
+//! given by local vertices and a pose (any non-zero quaternion scale) audit exactly as the same
+//! bodies in world coordinates; bad input exits 2 naming the field and writes nothing.
+
+use polyoracle::audit::state::engine_state_text;
+use polyoracle::dem::file::parse_scene;
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_polyoracle"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("polyoracle-audit-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Five ballast grains in a row, 40 mm apart (neighbours overlap), one far away, on two fixed
+/// plates that overlap each other (a pair of fixed bodies: not computed by engines).
+fn scene() -> Value {
+    let grain = |seed: u64, x: &str| {
+        json!({"name": format!("g{seed}"), "material": "ballast",
+               "shape": {"grain": {"seed": seed, "params": {"grading": ["3/80", "1/20"]}},
+                         "offset": [x, 0, "3/100"]}})
+    };
+    let mut bodies = vec![
+        json!({"name": "plate1", "material": "steel", "motion": "fixed",
+               "shape": {"box": [["-1/10", "-1/10", "-1/50"], ["1/10", "1/10", "1/1000"]]}}),
+        json!({"name": "plate2", "material": "steel", "motion": "fixed",
+               "shape": {"box": [["9/100", "-1/10", "-1/50"], ["3/10", "1/10", "1/1000"]]}}),
+    ];
+    for (k, x) in ["0", "1/25", "2/25", "3/25", "4/25"].iter().enumerate() {
+        bodies.push(grain(k as u64 + 1, x));
+    }
+    bodies.push(grain(9, "1"));
+    json!({"format": "polyoracle-scene/1", "name": "audit_row", "dt": 1e-6, "steps": 1,
+           "gravity": [0, 0, -9.81],
+           "materials": [{"name": "ballast", "density": 2600, "k_n": 1e9},
+                         {"name": "steel", "density": 7800, "k_n": 1e10}],
+           "bodies": bodies})
+}
+
+/// The state of our engine for [`scene`] (computed once).
+fn clean_state() -> &'static Value {
+    static STATE: OnceLock<Value> = OnceLock::new();
+    STATE.get_or_init(|| {
+        let file = parse_scene(&scene()).unwrap();
+        let text = engine_state_text(&file.scene).unwrap();
+        serde_json::from_str(&text).unwrap()
+    })
+}
+
+fn write_state(dir: &Path, state: &Value) -> PathBuf {
+    let p = dir.join("state.json");
+    std::fs::write(&p, serde_json::to_string(state).unwrap()).unwrap();
+    p
+}
+
+fn audit(state: &Path, report: &Path, extra: &[&str]) -> Output {
+    let mut c = bin();
+    c.args([
+        "audit",
+        state.to_str().unwrap(),
+        "-o",
+        report.to_str().unwrap(),
+        "--quiet",
+    ]);
+    c.args(extra);
+    c.output().unwrap()
+}
+
+fn report(dir: &Path) -> Value {
+    let text = std::fs::read_to_string(dir.join("report.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn contacts(s: &Value) -> &Vec<Value> {
+    s["contacts"].as_array().unwrap()
+}
+
+fn pair(c: &Value) -> (Value, Value) {
+    (c["pair"][0].clone(), c["pair"][1].clone())
+}
+
+fn named(list: &Value, p: &(Value, Value)) -> bool {
+    list.as_array()
+        .unwrap()
+        .iter()
+        .any(|m| (m["a"].clone(), m["b"].clone()) == *p)
+}
+
+fn exceeded(r: &Value) -> Vec<String> {
+    r["verdict"]["exceeded"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["check"].as_str().unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn our_engine_audits_clean_and_deterministically() {
+    let s = clean_state();
+    let n = contacts(s).len();
+    assert!(n >= 3, "the scene should have several contacts, has {n}");
+    let dir = scratch("clean");
+    let state = write_state(&dir, s);
+    let o = audit(&state, &dir.join("r1"), &[]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let r = report(&dir.join("r1"));
+    assert_eq!(r["verdict"]["pass"], true);
+    let c = &r["counts"];
+    assert_eq!(c["matched"], n);
+    assert_eq!(c["engine_contacts"], n);
+    assert_eq!(c["missed"], 0);
+    assert_eq!(c["ghost"], 0);
+    assert_eq!(c["flipped_normals"], 0);
+    assert!(c["skipped_fixed_pairs"].as_u64().unwrap() >= 1, "{c}");
+    // Our engine writes correctly rounded values: volume and force within an ulp or two.
+    for q in ["volume_rel", "normal_force_rel"] {
+        let max = r["all"]["quantities"][q]["max"].as_f64().unwrap();
+        assert!(max <= 4.0 * f64::EPSILON, "{q}: {max}");
+    }
+    // The same bytes again.
+    assert_eq!(audit(&state, &dir.join("r2"), &[]).status.code(), Some(0));
+    for f in ["report.json", "report.md", "contacts.csv", "worst/01.json"] {
+        assert_eq!(
+            std::fs::read(dir.join("r1").join(f)).unwrap(),
+            std::fs::read(dir.join("r2").join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    // contacts.csv: a header and one row per matched contact.
+    let csv = std::fs::read_to_string(dir.join("r1/contacts.csv")).unwrap();
+    assert_eq!(csv.lines().count(), n + 1);
+    assert!(csv.lines().skip(1).all(|l| l.starts_with("matched,")));
+}
+
+#[test]
+fn a_volume_off_by_one_percent_is_caught_and_reproduced() {
+    let mut s = clean_state().clone();
+    let k = 1;
+    let v = s["contacts"][k]["volume"].as_f64().unwrap();
+    s["contacts"][k]["volume"] = json!(v * 1.01);
+    let planted = pair(&s["contacts"][k]);
+    let dir = scratch("volume");
+    let o = audit(&write_state(&dir, &s), &dir.join("r"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.contains("threshold exceeded: volume_rel"), "{err}");
+    let r = report(&dir.join("r"));
+    assert_eq!(exceeded(&r), ["volume_rel"]);
+    assert_eq!(r["all"]["quantities"]["volume_rel"]["above_limit"], 1);
+    let w = &r["worst"][0];
+    assert_eq!((w["a"].clone(), w["b"].clone()), planted);
+    assert_eq!(w["worst_quantity"], "volume_rel");
+    let e = w["errors"]["volume_rel"].as_f64().unwrap();
+    assert!((e - 0.01).abs() < 1e-12, "{e}");
+    // The worst contact as a case: `polyoracle eval` gives our volume, the one the engine wrote
+    // before the plant.
+    let o = bin()
+        .args(["eval", dir.join("r/worst/01.json").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let res: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(res["results"][0]["status"], "overlap");
+    assert_eq!(res["results"][0]["intersection"]["volume"]["f64"], json!(v));
+    assert_eq!(w["exact"]["volume"], json!(v));
+    // A thresholds file that allows 2 %: pass.
+    let t = dir.join("t.json");
+    std::fs::write(
+        &t,
+        r#"{"format": "polyoracle-audit-thresholds/1", "volume_rel": 0.02}"#,
+    )
+    .unwrap();
+    let o = audit(
+        &dir.join("state.json"),
+        &dir.join("r2"),
+        &["--thresholds", t.to_str().unwrap()],
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn a_deleted_contact_is_missed() {
+    let mut s = clean_state().clone();
+    let removed = s["contacts"].as_array_mut().unwrap().remove(0);
+    let dir = scratch("missed");
+    let o = audit(&write_state(&dir, &s), &dir.join("r"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let r = report(&dir.join("r"));
+    assert_eq!(exceeded(&r), ["missed"]);
+    assert_eq!(r["counts"]["missed"], 1);
+    assert_eq!(r["counts"]["ghost"], 0);
+    assert!(named(&r["missed"]["listed"], &pair(&removed)));
+    assert_eq!(
+        r["missed"]["listed"][0]["exact"]["volume"],
+        removed["volume"]
+    );
+    assert_eq!(r["worst"][0]["kind"], "missed");
+}
+
+#[test]
+fn a_contact_between_separated_grains_is_a_ghost() {
+    let mut s = clean_state().clone();
+    // Grain "g9" (body 7) is 1 m away from every other body.
+    let mut ghost = s["contacts"][0].clone();
+    ghost["pair"] = json!([2, 7]);
+    s["contacts"].as_array_mut().unwrap().push(ghost.clone());
+    let dir = scratch("ghost");
+    let o = audit(&write_state(&dir, &s), &dir.join("r"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let r = report(&dir.join("r"));
+    assert_eq!(exceeded(&r), ["ghost"]);
+    assert_eq!(r["counts"]["ghost"], 1);
+    assert!(named(&r["ghost"]["listed"], &pair(&ghost)));
+    assert_eq!(r["ghost"]["listed"][0]["exact_outcome"], "separated");
+    // Its case file says so too.
+    let o = bin()
+        .args(["eval", dir.join("r/worst/01.json").to_str().unwrap()])
+        .output()
+        .unwrap();
+    let res: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(res["results"][0]["status"], "separated");
+}
+
+#[test]
+fn a_flipped_normal_is_caught_and_named() {
+    let mut s = clean_state().clone();
+    let k = contacts(&s).len() - 1;
+    let n: Vec<f64> = s["contacts"][k]["normal"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| -x.as_f64().unwrap())
+        .collect();
+    s["contacts"][k]["normal"] = json!(n);
+    let planted = pair(&s["contacts"][k]);
+    let dir = scratch("flipped");
+    let o = audit(&write_state(&dir, &s), &dir.join("r"), &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let r = report(&dir.join("r"));
+    let ex = exceeded(&r);
+    assert!(ex.contains(&"flipped_normals".to_string()), "{ex:?}");
+    assert_eq!(r["counts"]["flipped_normals"], 1);
+    assert!(named(&r["flipped_normals"]["listed"], &planted));
+    let angle = r["flipped_normals"]["listed"][0]["errors"]["normal_angle_deg"]
+        .as_f64()
+        .unwrap();
+    assert!(angle > 179.999, "{angle}");
+    // The force was written as a magnitude: flipping the normal alone leaves it right.
+    assert!(!ex.contains(&"normal_force_rel".to_string()), "{ex:?}");
+}
+
+/// The same bodies as exact world vertices, and with their quaternions scaled by exactly 3
+/// (exact normalisation R(q)/|q|^2): the same report, value for value.
+#[test]
+fn local_vertices_and_pose_are_applied_exactly() {
+    let s = clean_state();
+    let file = parse_scene(&scene()).unwrap();
+    let mut world = s.clone();
+    let mut scaled = s.clone();
+    for (i, b) in file.scene.bodies.iter().enumerate() {
+        let w = &mut world["bodies"][i];
+        let o = w.as_object_mut().unwrap();
+        o.remove("local_vertices");
+        o.remove("position");
+        o.remove("orientation");
+        o.insert(
+            "vertices".into(),
+            polyoracle::audit::state::vertices_json(&b.world_shape()),
+        );
+        // 3 q exactly, as "p/q" strings (3.0 * x in f64 would round).
+        let q: Vec<String> = s["bodies"][i]["orientation"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| {
+                let r = rug::Rational::from_f64(x.as_f64().unwrap()).unwrap() * 3u32;
+                format!("{}/{}", r.numer(), r.denom())
+            })
+            .collect();
+        scaled["bodies"][i]["orientation"] = json!(q);
+    }
+    let dir = scratch("pose");
+    let mut reports = Vec::new();
+    for (name, st) in [("local", s), ("world", &world), ("scaled", &scaled)] {
+        let d = dir.join(name);
+        std::fs::create_dir_all(&d).unwrap();
+        let o = audit(&write_state(&d, st), &d.join("r"), &[]);
+        assert_eq!(o.status.code(), Some(0), "{name}");
+        let mut r = report(&d.join("r"));
+        r["state"]["file"] = Value::Null;
+        for w in r["worst"].as_array_mut().unwrap() {
+            w["case_file"] = Value::Null;
+        }
+        reports.push(r);
+    }
+    assert_eq!(reports[0], reports[1]);
+    assert_eq!(reports[0], reports[2]);
+}
+
+#[test]
+fn flags_are_passed_through_and_grouped() {
+    let mut s = clean_state().clone();
+    for (k, c) in s["contacts"].as_array_mut().unwrap().iter_mut().enumerate() {
+        c["flags"] = json!({"new": k == 0});
+    }
+    let v = s["contacts"][0]["volume"].as_f64().unwrap();
+    s["contacts"][0]["volume"] = json!(v * 1.5);
+    let dir = scratch("flags");
+    let o = audit(&write_state(&dir, &s), &dir.join("r"), &["--by", "new"]);
+    assert_eq!(o.status.code(), Some(1));
+    let r = report(&dir.join("r"));
+    let g = &r["by"]["groups"];
+    assert_eq!(g["true"]["matched"], 1);
+    assert_eq!(g["true"]["quantities"]["volume_rel"]["above_limit"], 1);
+    assert_eq!(g["false"]["quantities"]["volume_rel"]["above_limit"], 0);
+    assert_eq!(r["worst"][0]["engine"]["flags"], json!({"new": true}));
+    let md = std::fs::read_to_string(dir.join("r/report.md")).unwrap();
+    assert!(md.contains("`new` = true"), "{md}");
+}
+
+#[test]
+fn bad_input_exits_2_naming_the_field_and_writes_nothing() {
+    let s = clean_state();
+    let dir = scratch("bad");
+    let mut cases: Vec<(Value, &str)> = Vec::new();
+    let mut unknown = s.clone();
+    unknown["contacts"][0]["pair"][1] = json!(99);
+    cases.push((unknown, "contact #0: field pair[1]: no body with id 99"));
+    let mut flat = s.clone();
+    flat["bodies"][3] = json!({"id": 3, "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]});
+    cases.push((flat, "body 3: field vertices: fewer than 4"));
+    let mut nan = s.clone();
+    nan["contacts"][1]["point"][2] = json!("x");
+    cases.push((nan, "field point[2]"));
+    let mut zero_q = s.clone();
+    zero_q["bodies"][2]["orientation"] = json!([0, 0, 0, 0]);
+    cases.push((zero_q, "body 2: field orientation"));
+    let mut twice = s.clone();
+    let c0 = twice["contacts"][0].clone();
+    let mut rev = c0.clone();
+    rev["pair"] = json!([c0["pair"][1], c0["pair"][0]]);
+    twice["contacts"].as_array_mut().unwrap().push(rev);
+    cases.push((twice, "one contact per pair"));
+    let mut convention = s.clone();
+    convention
+        .as_object_mut()
+        .unwrap()
+        .shift_remove("normal_from");
+    cases.push((convention, "header: field normal_from"));
+    for (k, (st, expect)) in cases.iter().enumerate() {
+        let d = dir.join(format!("case{k}"));
+        std::fs::create_dir_all(&d).unwrap();
+        let o = audit(&write_state(&d, st), &d.join("r"), &[]);
+        assert_eq!(o.status.code(), Some(2), "{expect}");
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(expect), "{err} lacks {expect}");
+        assert!(!d.join("r").exists(), "{expect}: a report was written");
+    }
+    // Contacts before bodies cannot be streamed.
+    let d = dir.join("order");
+    std::fs::create_dir_all(&d).unwrap();
+    let p = d.join("state.json");
+    std::fs::write(
+        &p,
+        r#"{"format": "polyoracle-state/1", "normal_from": "a_to_b", "contacts": [], "bodies": []}"#,
+    )
+    .unwrap();
+    let o = audit(&p, &d.join("r"), &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8(o.stderr)
+            .unwrap()
+            .contains("must come after")
+    );
+    // A bad thresholds file.
+    let t = d.join("t.json");
+    std::fs::write(
+        &t,
+        r#"{"format": "polyoracle-audit-thresholds/1", "volume": 0.1}"#,
+    )
+    .unwrap();
+    let ok = write_state(&d, s);
+    let o = audit(&ok, &d.join("r"), &["--thresholds", t.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8(o.stderr)
+            .unwrap()
+            .contains("field volume: unknown key")
+    );
+    assert!(!d.join("r").exists());
+}
