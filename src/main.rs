@@ -4,7 +4,9 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use polyoracle::audit::report::write_report;
 use polyoracle::audit::state::{engine_state_text, read_state};
-use polyoracle::audit::{Options as AuditOptions, Thresholds, audit, parse_thresholds};
+use polyoracle::audit::{
+    Options as AuditOptions, Thresholds, audit, exceeded_text, parse_thresholds,
+};
 use polyoracle::dem::file::{parse_scene, restore_checkpoint, scene_at};
 use polyoracle::dem::run::{RunError, run as run_scene};
 use polyoracle::exact::num::parse_decimal_exact;
@@ -791,7 +793,8 @@ fn audit_command(
     say!("verdict: fail");
     for (check, limit, observed, n) in exceeded {
         eprintln!(
-            "polyoracle: threshold exceeded: {check}: {n} contacts above the limit {limit:e} (largest {observed:e})"
+            "polyoracle: threshold exceeded: {}",
+            exceeded_text(check, limit, observed, n).replace('`', "")
         );
     }
     Ok(ExitCode::from(1))

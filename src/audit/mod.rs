@@ -768,6 +768,15 @@ impl Summary {
     }
 }
 
+/// One line for an exceeded check of [`Summary::exceeded`].
+pub fn exceeded_text(check: &str, limit: f64, observed: f64, n: u64) -> String {
+    if QUANTITIES.iter().any(|q| q.0 == check) {
+        format!("`{check}`: {n} contacts above the limit {limit:e} (largest {observed:e})")
+    } else {
+        format!("`{check}`: {n} (at most {limit} allowed)")
+    }
+}
+
 /// Audits `state`: every pair (module documentation), one row per matched, missed and ghost
 /// contact to `csv` (after [`CSV_HEAD`]), `progress(done, total)` after each pair.
 pub fn audit(

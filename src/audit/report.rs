@@ -299,15 +299,8 @@ pub fn markdown(
         for (check, limit, observed, n) in &exceeded {
             let _ = writeln!(
                 out,
-                "- `{check}`: {} above the limit {limit:e} (largest {observed:e})",
-                if check.starts_with("missed")
-                    || check.starts_with("ghost")
-                    || check.starts_with("flipped")
-                {
-                    format!("{n} contacts,")
-                } else {
-                    format!("{n} contacts")
-                }
+                "- {}",
+                super::exceeded_text(check, *limit, *observed, *n)
             );
         }
         out.push('\n');
