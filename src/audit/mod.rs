@@ -912,3 +912,67 @@ pub fn audit(
     }
     Ok(s)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn histogram_bins_hold_their_values_and_quantiles_are_upper_bounds() {
+        let mut d = Distribution::default();
+        let xs = [0.0, 1e-20, 1e-6, 2.5e-6, 0.01, 0.5, 180.0, 1e4];
+        for &x in &xs {
+            d.add(x);
+        }
+        assert_eq!((d.count, d.zeros, d.below, d.above), (8, 1, 1, 1));
+        assert_eq!((d.min, d.max), (0.0, 1e4));
+        for &x in &xs[2..7] {
+            let k = (0..d.bins.len())
+                .find(|&k| Distribution::edge(k) <= x && x < Distribution::edge(k + 1))
+                .unwrap();
+            assert!(d.bins[k] >= 1, "{x} not in bin {k}");
+        }
+        let mut sorted = xs.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        for q in [0.1, 0.5, 0.9, 1.0] {
+            let exact = sorted[(q * 8.0_f64).ceil() as usize - 1];
+            let bound = d.quantile_bound(q).unwrap();
+            assert!(bound >= exact, "q {q}: {bound} < {exact}");
+        }
+        assert_eq!(Distribution::default().quantile_bound(0.5), None);
+    }
+
+    #[test]
+    fn thresholds_files_are_checked() {
+        let t = parse_thresholds(
+            r#"{"format": "polyoracle-audit-thresholds/1", "volume_rel": 0.01, "ghost": null, "missed": 3}"#,
+            "t",
+        )
+        .unwrap();
+        assert_eq!(t.max[0], Some(0.01));
+        assert_eq!(t.ghost, None);
+        assert_eq!(t.missed, Some(3));
+        assert_eq!(t.max[1], Thresholds::default().max[1]);
+        for (bad, field) in [
+            (r#"{"format": "x"}"#, "format"),
+            (
+                r#"{"format": "polyoracle-audit-thresholds/1", "volume_rel": -1}"#,
+                "volume_rel",
+            ),
+            (
+                r#"{"format": "polyoracle-audit-thresholds/1", "missed": 1.5}"#,
+                "missed",
+            ),
+            (
+                r#"{"format": "polyoracle-audit-thresholds/1", "angle": 1}"#,
+                "angle",
+            ),
+        ] {
+            assert_eq!(
+                parse_thresholds(bad, "t").unwrap_err().field,
+                field,
+                "{bad}"
+            );
+        }
+    }
+}
