@@ -118,6 +118,8 @@ fn every_subcommand_has_help() {
         "grains",
         "grain-stats",
         "time-contacts",
+        "audit",
+        "state-at",
     ] {
         let o = run(&[sub, "--help"]);
         assert!(o.status.success());

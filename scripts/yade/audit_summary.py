@@ -92,6 +92,13 @@ def main():
       "every pair whose boxes touch exactly. %d states (steps %d-%d).\n"
       % (a.scene, a.steps, a.out, y.get("version"), y.get("cgal"), y.get("real_type"), len(steps),
          steps[0][0], steps[-1][0]))
+    worst_angle = None
+    for step, d, r, rows in steps:
+        for row in rows:
+            if row["kind"] == "matched" and row["normal_angle_deg"] and not flag(row, "first_step"):
+                x = float(row["normal_angle_deg"])
+                if worst_angle is None or x > worst_angle[0]:
+                    worst_angle = (x, step, row)
     n_first = len(first["volume_rel"])
     n_later = len(later["volume_rel"])
     w("## Findings\n")
@@ -101,6 +108,12 @@ def main():
                            stats(first["point_rel"])))
     w("2. **Later steps** (%d contact-steps): relative volume error %s. Normal angle (degrees): %s.\n"
       % (n_later, stats(later["volume_rel"]), stats(later["normal_angle_deg"])))
+    if worst_angle is not None:
+        x, st, row = worst_angle
+        w("   The largest normal error of an older contact, %.2g degrees (step %d, bodies %s and %s), "
+          "is on a sliver of exact V = %s m^3 (V / V_s = %s), where the shell-curve normal is "
+          "ill-conditioned in double precision.\n" % (x, st, row["a"], row["b"], row["exact_volume"],
+                                                      row["relative_volume"]))
     w("3. **Missed contacts** (the grains overlap exactly, YADE applies no force): %d contact-steps.\n"
       % len(missed))
     if missed:
@@ -111,6 +124,26 @@ def main():
                                                     row["relative_volume"],
                                                     later_new[0] if later_new else "-"))
         w("")
+    if missed:
+        before_new = [(st, row) for st, row in missed
+                      if any(x == st + 1 for x in reported_new.get((row["a"], row["b"]), []))]
+        runs = {}
+        for st, row in missed:
+            runs.setdefault((row["a"], row["b"]), []).append(st)
+        longest = max(runs.items(), key=lambda kv: (len(kv[1]), kv[0]))
+        w("Two patterns. %d of them are the step before YADE first reports the pair: its first "
+          "computation of the new contact finds no intersection although the grains overlap (exact V "
+          "%s m^3), and the contact starts a step late. The other %d are contacts YADE drops while the "
+          "grains still overlap: the longest, bodies %s and %s, gets no force on %d of the %d steps "
+          "%d-%d, its exact V going from %s down to %s m^3 and up again.\n"
+          % (len(before_new),
+             "-".join("%.1e" % v for v in (min(float(r["exact_volume"]) for _, r in before_new),
+                                           max(float(r["exact_volume"]) for _, r in before_new)))
+             if before_new else "-",
+             len(missed) - len(before_new), longest[0][0], longest[0][1], len(longest[1]),
+             max(longest[1]) - min(longest[1]) + 1, min(longest[1]), max(longest[1]),
+             "%.1e" % float(next(r["exact_volume"] for st, r in missed if (r["a"], r["b"]) == longest[0])),
+             "%.1e" % min(float(r["exact_volume"]) for st, r in missed if (r["a"], r["b"]) == longest[0])))
     w("4. **Ghost contacts** (YADE applies a force, the grains are exactly apart or only touching): "
       "%d contact-steps.\n" % len(ghosts))
     w("Interactions YADE keeps real without geometry (after Ig2 finds no intersection it sets "

@@ -29,8 +29,9 @@
 //!   along the engine's own normal (a force pulling the grains together is negative). Exact for a
 //!   magnitude, MPFR for a vector.
 //!
-//! **Memory.** The bodies (exact shapes) and one compact record per reported contact are held;
-//! the candidate pairs as index pairs (16 bytes each). Everything else is bounded: per quantity a
+//! **Memory.** The bodies (exact shapes) and one compact record per reported contact are held,
+//! and the pairs to evaluate (32 bytes each; the broad phase's 16-byte candidate list is freed
+//! once they are merged with the reported pairs). Everything else is bounded: per quantity a
 //! fixed log-scale histogram, the worst 20 contacts, up to 100 examples of each finding; the
 //! per-contact rows stream to `contacts.csv`.
 
@@ -830,6 +831,7 @@ pub fn audit(
             i += 1;
         }
     }
+    drop(candidates);
     let total = work.len() as u64;
     let prec = opts.precision;
     for (done, (x, y, rep)) in work.into_iter().enumerate() {

@@ -506,6 +506,7 @@ fn panel(
     title: String,
     pick: impl Fn(&Group) -> &Distribution,
     s: &Summary,
+    by: Option<&str>,
     limit: Option<f64>,
 ) -> HistogramPanel {
     let mut series = Vec::new();
@@ -521,7 +522,8 @@ fn panel(
     } else {
         for (k, g) in groups.iter().take(4) {
             let d = pick(g);
-            series.push(((*k).clone(), d.bins.clone(), d.count, d.zeros + d.below));
+            let label = format!("{} = {k}", by.unwrap_or("group"));
+            series.push((label, d.bins.clone(), d.count, d.zeros + d.below));
         }
     }
     HistogramPanel {
@@ -569,6 +571,7 @@ pub fn write_report(
                 QUANTITIES[k].1.to_string(),
                 |g: &Group| &g.dists[k],
                 s,
+                by,
                 t.max[k],
             )
         })
