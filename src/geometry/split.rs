@@ -77,10 +77,14 @@ pub const DECISION_MAX_BITS: u32 = 16384;
 /// The failure criterion (the case field `criterion`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Criterion {
-    /// The paper's eq. (3): sigma_e = sigma_I - sigma_III / 2.
+    /// The paper's eq. (3): sigma_e = sigma_I - sigma_III / 2; two planes.
     Paper,
-    /// YADE's `PolyhedraSplitter`: the von Mises stress of sigma.
+    /// YADE's `PolyhedraSplitter`: the von Mises stress of sigma; two planes.
     YadeVonMises,
+    /// YADE's `SplitPolyTauMax`: a shear test tau_max = (sigma_I - sigma_III) / 2 > f_tau (when
+    /// a shear strength is given), else a normal test max(|sigma_I|, |sigma_III|) > f_n; one
+    /// plane, two pieces.
+    TauMax,
 }
 
 impl Criterion {
@@ -89,8 +93,26 @@ impl Criterion {
         match self {
             Criterion::Paper => "paper",
             Criterion::YadeVonMises => "yade_von_mises",
+            Criterion::TauMax => "tau_max",
         }
     }
+
+    /// The gap of the criterion when none is given (m, exact): 0 for `paper`, [`yade_gap`] for
+    /// the YADE variants.
+    pub fn default_gap(self) -> Rational {
+        match self {
+            Criterion::Paper => Rational::new(),
+            Criterion::YadeVonMises | Criterion::TauMax => yade_gap(),
+        }
+    }
+}
+
+/// YADE's gap between the two pieces of one cut: each piece is bounded by the cutting plane
+/// moved `SPLITTER_GAP` = 1e-8 m away from it along the unit normal (`SplitPolyhedra`, YADE
+/// 2023.02a `pkg/dem/Polyhedra_support.cpp`), so the slab removed is 2e-8 m wide: exactly
+/// 1/50000000 m here (YADE's is the double 2 x 1e-8, within 1e-24 m of it).
+pub fn yade_gap() -> Rational {
+    Rational::from((1, 50_000_000))
 }
 
 /// The size-dependent strength f_t = f0 (r0 / r_eq)^alpha.
@@ -110,6 +132,33 @@ impl Default for Strength {
             f0: Rational::from(500_000_000),
             r0: Rational::from((1, 1000)),
             alpha: Rational::from(1),
+        }
+    }
+}
+
+/// Everything that configures a crushing check besides the grain and its loads.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Splitting {
+    /// The criterion.
+    pub criterion: Criterion,
+    /// f_t (`paper`, `yade_von_mises`); the normal strength f_n of `tau_max`.
+    pub strength: Strength,
+    /// The shear strength f_tau of `tau_max` (YADE's `strengthTau`); `None`: no shear test
+    /// (YADE's default `strengthTau` = -1). Ignored by the other criteria.
+    pub shear_strength: Option<Strength>,
+    /// The width of the slab removed at each cut (m, >= 0, exact): the pieces on either side
+    /// are bounded by the cutting plane moved gap/2 along its unit normal (module documentation).
+    pub gap: Rational,
+}
+
+impl Splitting {
+    /// `criterion` with `strength`, no shear strength and the criterion's default gap.
+    pub fn new(criterion: Criterion, strength: Strength) -> Splitting {
+        Splitting {
+            criterion,
+            strength,
+            shear_strength: None,
+            gap: criterion.default_gap(),
         }
     }
 }
@@ -186,6 +235,48 @@ pub enum Decision {
     Undecided,
 }
 
+/// Which test of `tau_max` split the grain.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// tau_max > f_tau: the plane of normal e_I + e_III.
+    Shear,
+    /// max(|sigma_I|, |sigma_III|) > f_n: the plane normal to the principal direction of the
+    /// larger magnitude (e_III on a tie).
+    Normal,
+}
+
+impl Mode {
+    /// The label written in results.
+    pub fn label(self) -> &'static str {
+        match self {
+            Mode::Shear => "shear",
+            Mode::Normal => "normal",
+        }
+    }
+}
+
+/// The normal test of `tau_max`: sigma_n = max(|sigma_I|, |sigma_III|) against f_n.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalTest {
+    /// sigma_n (Pa).
+    pub sigma_n: Reported,
+    /// f_n (Pa).
+    pub f_n: Reported,
+}
+
+/// One cut: the cutting plane and the two planes that bound its pieces (equal to it without a
+/// gap). All three are exact and parallel: with n the plane's normal and |n|~ the correctly
+/// rounded f64 of |n|, `below` is plane + (gap/2) |n|~ and `above` is plane - (gap/2) |n|~.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Cut {
+    /// The cutting plane n . x + d = 0.
+    pub plane: Plane,
+    /// The piece below the cut is `below` <= 0 (n . x + d + (gap/2) |n|~ <= 0).
+    pub below: Plane,
+    /// The piece above the cut is `above` >= 0 (n . x + d - (gap/2) |n|~ >= 0).
+    pub above: Plane,
+}
+
 /// Everything the `split` op reports about a loaded grain.
 #[derive(Clone, Debug)]
 pub struct SplitAnalysis {
@@ -197,16 +288,25 @@ pub struct SplitAnalysis {
     pub stress: [[Rational; 3]; 3],
     /// Principal stresses and directions.
     pub principal: PrincipalStresses,
-    /// The criterion's equivalent stress sigma_e (Pa).
+    /// The criterion's equivalent stress (Pa): sigma_e; tau_max for `tau_max`.
     pub sigma_e: Reported,
-    /// The strength f_t (Pa).
-    pub f_t: Reported,
+    /// The strength it is compared with (Pa): f_t; f_tau for `tau_max`, `None` without a shear
+    /// strength.
+    pub f_t: Option<Reported>,
+    /// The normal test (`tau_max` only).
+    pub normal: Option<NormalTest>,
+    /// Which test split the grain (`tau_max` only, when it splits).
+    pub mode: Option<Mode>,
     /// Whether the grain splits.
     pub decision: Decision,
-    /// The two cutting planes (also when the grain does not split).
-    pub planes: [Plane; 2],
-    /// The four pieces, in the documented order, when the decision is [`Decision::Split`].
-    pub pieces: Option<[Option<ConvexPolyhedron>; 4]>,
+    /// The gap (m, exact).
+    pub gap: Rational,
+    /// The cuts: two for `paper` and `yade_von_mises` (also when the grain does not split);
+    /// for `tau_max` one when it splits, none otherwise.
+    pub cuts: Vec<Cut>,
+    /// The pieces ([`pieces`] of the cuts: four, or two for `tau_max`), when the decision is
+    /// [`Decision::Split`].
+    pub pieces: Option<Vec<Option<ConvexPolyhedron>>>,
 }
 
 /// A value beyond the f64 range (an eigenvalue of magnitude above f64::MAX).
@@ -238,25 +338,30 @@ pub fn grain_stress(
     load_moment(centroid, loads).map(|row| row.map(|x| x / volume))
 }
 
-/// The crushing check of a body inside the engine ([`check`]).
+/// The crushing check of a body inside the engine ([`check`], [`check_with`]).
 #[derive(Clone, Debug)]
 pub struct Check {
     /// Whether the body splits.
     pub decision: Decision,
-    /// sigma_e (Pa).
+    /// The equivalent stress of the deciding test (Pa): sigma_e; for `tau_max` tau_max when the
+    /// shear test splits or is undecided, else sigma_n of the normal test.
     pub sigma_e: Reported,
-    /// f_t (Pa).
+    /// The strength of the deciding test (Pa): f_t; f_tau or f_n for `tau_max`.
     pub f_t: Reported,
-    /// The two cutting planes through the reference point.
+    /// Which test of `tau_max` split the body.
+    pub mode: Option<Mode>,
+    /// The cutting planes through the reference point, without their gap: [`Check::cuts`]'s
+    /// planes for `paper` and `yade_von_mises`; for `tau_max` its one plane twice (so that
+    /// [`quarter`] gives [below, None, None, above]), the plane of e_I + e_III when it does not
+    /// split. Kept for [`quarter`]; [`pieces`] of [`Check::cuts`] applies the gap.
     pub planes: [Plane; 2],
+    /// The cuts (module documentation): two for `paper` and `yade_von_mises`, one for `tau_max`
+    /// when it splits, none otherwise.
+    pub cuts: Vec<Cut>,
 }
 
-/// The engine's crushing check of a body of exact `volume` under `loads`, with the stress taken
-/// about `reference` (the body's f64 position, within rounding of its exact centroid; module
-/// documentation of [`crate::dem::crush`]): the same certified decision as [`split`], but the
-/// spectrum is that of the load moment M (small numbers: f64 inputs) and every enclosure is
-/// divided by the volume exactly, so the big rational volume and centroid of a rotated or cut
-/// shape never enter the characteristic polynomial. The planes pass through `reference`.
+/// [`check_with`] for `criterion` and `strength` without a gap and without a shear test: the
+/// check of the engine as it was before the YADE variants (kept for `src/dem/crush.rs`).
 pub fn check(
     volume: &Rational,
     reference: &[Rational; 3],
@@ -265,28 +370,74 @@ pub fn check(
     strength: &Strength,
     prec: Precision,
 ) -> Result<Check, OutOfRange> {
+    let splitting = Splitting {
+        criterion,
+        strength: strength.clone(),
+        shear_strength: None,
+        gap: Rational::new(),
+    };
+    check_with(volume, reference, loads, &splitting, prec)
+}
+
+/// The engine's crushing check of a body of exact `volume` under `loads`, with the stress taken
+/// about `reference` (the body's f64 position, within rounding of its exact centroid; module
+/// documentation of [`crate::dem::crush`]): the same certified decision as [`split`], but the
+/// spectrum is that of the load moment M (small numbers: f64 inputs) and every enclosure is
+/// divided by the volume exactly, so the big rational volume and centroid of a rotated or cut
+/// shape never enter the characteristic polynomial. The cuts pass through `reference`; the
+/// pieces are [`pieces`] of the body's shape and [`Check::cuts`].
+pub fn check_with(
+    volume: &Rational,
+    reference: &[Rational; 3],
+    loads: &[ContactLoad],
+    splitting: &Splitting,
+    prec: Precision,
+) -> Result<Check, OutOfRange> {
     let moment = load_moment(reference, loads);
     let mut spectrum = Spectrum::of(&moment)?;
     let principal = principal_of(&moment, &spectrum, prec)?;
-    let planes = splitting_planes(&principal.directions_mpfr, reference);
     let scale = Rational::from(volume.recip_ref());
-    let (decision, sigma_e, f_t) =
-        decide(&mut spectrum, &moment, &scale, volume, criterion, strength);
+    let o = decide(&mut spectrum, &moment, &scale, volume, splitting);
+    let normals = cut_normals(
+        &principal.directions_mpfr,
+        splitting.criterion,
+        o.tie_side(),
+    );
+    let cuts: Vec<Cut> = normals
+        .iter()
+        .map(|n| cut(n, reference, &splitting.gap))
+        .collect();
+    let planes = if splitting.criterion == Criterion::TauMax {
+        let n = normals
+            .first()
+            .cloned()
+            .unwrap_or_else(|| normal_of(&principal.directions_mpfr, Axis::Sum));
+        let p = cut(&n, reference, &Rational::new()).plane;
+        [p.clone(), p]
+    } else {
+        [cuts[0].plane.clone(), cuts[1].plane.clone()]
+    };
+    let (sigma_e, f_t) = o.deciding();
     Ok(Check {
-        decision,
+        decision: o.decision,
         sigma_e,
         f_t,
+        mode: o.mode,
         planes,
+        cuts: if o.decision == Decision::Split || splitting.criterion != Criterion::TauMax {
+            cuts
+        } else {
+            Vec::new()
+        },
     })
 }
 
-/// The paper's crushing analysis of `grain` under `loads` (module documentation): stress,
-/// principal stresses, certified decision, planes and, if it splits, the four pieces.
+/// The crushing analysis of `grain` under `loads` (module documentation): stress, principal
+/// stresses, certified decision, cuts and, if it splits, the pieces.
 pub fn split(
     grain: &ConvexPolyhedron,
     loads: &[ContactLoad],
-    criterion: Criterion,
-    strength: &Strength,
+    splitting: &Splitting,
     prec: Precision,
 ) -> Result<SplitAnalysis, OutOfRange> {
     let (volume, centroid) = grain.volume_centroid();
@@ -296,35 +447,75 @@ pub fn split(
     let through = centroid
         .clone()
         .map(|x| Rational::from_f64(rational_to_f64(&x)).expect("finite"));
-    let planes = splitting_planes(&principal.directions_mpfr, &through);
     let one = Rational::from(1);
-    let (decision, sigma_e, f_t) =
-        decide(&mut spectrum, &stress, &one, &volume, criterion, strength);
-    let pieces = (decision == Decision::Split).then(|| quarter(grain, &planes));
+    let o = decide(&mut spectrum, &stress, &one, &volume, splitting);
+    let tau_max = splitting.criterion == Criterion::TauMax;
+    let cuts: Vec<Cut> = if tau_max && o.decision != Decision::Split {
+        Vec::new()
+    } else {
+        cut_normals(
+            &principal.directions_mpfr,
+            splitting.criterion,
+            o.tie_side(),
+        )
+        .iter()
+        .map(|n| cut(n, &through, &splitting.gap))
+        .collect()
+    };
+    let pieces = (o.decision == Decision::Split).then(|| self::pieces(grain, &cuts));
     Ok(SplitAnalysis {
         volume,
         centroid,
         stress,
         principal,
-        sigma_e,
-        f_t,
-        decision,
-        planes,
+        sigma_e: o.sigma_e,
+        f_t: o.f_t,
+        normal: o.normal,
+        mode: o.mode,
+        decision: o.decision,
+        gap: splitting.gap.clone(),
+        cuts,
         pieces,
     })
 }
 
-/// The four pieces of `grain` cut by `planes[0]` then `planes[1]`: (below, below), (below,
-/// above), (above, below), (above, above); exact, `None` for an empty or zero-volume piece.
+/// The four pieces of `grain` cut by `planes[0]` then `planes[1]` without a gap: (below,
+/// below), (below, above), (above, below), (above, above); exact, `None` for an empty or
+/// zero-volume piece. [`pieces`] of the cuts of the two planes.
 pub fn quarter(grain: &ConvexPolyhedron, planes: &[Plane; 2]) -> [Option<ConvexPolyhedron>; 4] {
-    let (below, above) = grain.clip(&planes[0]);
-    let second = |p: Option<ConvexPolyhedron>| match p {
-        Some(p) => p.clip(&planes[1]),
-        None => (None, None),
-    };
-    let (bb, ba) = second(below);
-    let (ab, aa) = second(above);
-    [bb, ba, ab, aa]
+    let cuts = planes.clone().map(|p| Cut {
+        below: p.clone(),
+        above: p.clone(),
+        plane: p,
+    });
+    let mut v = pieces(grain, &cuts).into_iter();
+    std::array::from_fn(|_| v.next().expect("two cuts make four pieces"))
+}
+
+/// The pieces of `grain` cut by each of `cuts` in turn: every piece so far is replaced by its
+/// part below the cut (`cut.below` <= 0), then its part above (`cut.above` >= 0); so two cuts
+/// give (below, below), (below, above), (above, below), (above, above) and one cut (below,
+/// above). Exact; `None` for an empty or zero-volume piece. With a gap, the pieces and the
+/// slabs between `below` and `above` partition the grain.
+pub fn pieces(grain: &ConvexPolyhedron, cuts: &[Cut]) -> Vec<Option<ConvexPolyhedron>> {
+    let mut out = vec![Some(grain.clone())];
+    for c in cuts {
+        out = out
+            .into_iter()
+            .flat_map(|p| {
+                let Some(p) = p else {
+                    return [None, None];
+                };
+                if c.below == c.above {
+                    let (b, a) = p.clip(&c.below);
+                    [b, a]
+                } else {
+                    [p.clip(&c.below).0, p.clip(&c.above).1]
+                }
+            })
+            .collect();
+    }
+    out
 }
 
 /// The principal stresses of a symmetric rational matrix (module documentation): correctly
@@ -336,28 +527,95 @@ pub fn principal_stresses(
     principal_of(sigma, &Spectrum::of(sigma)?, prec)
 }
 
-/// The two splitting planes through the point `through` (the op uses the f64-rounded centroid)
-/// from the MPFR principal directions (rows e_I, e_II, e_III): normals e_I + e_III and
-/// e_I - e_III rounded component-wise to f64.
+/// The two splitting planes of `paper` and `yade_von_mises` through the point `through` (the op
+/// uses the f64-rounded centroid) from the MPFR principal directions (rows e_I, e_II, e_III):
+/// normals e_I + e_III and e_I - e_III rounded component-wise to f64; no gap.
 pub fn splitting_planes(directions: &[[Float; 3]; 3], through: &[Rational; 3]) -> [Plane; 2] {
-    let plane = |sign: bool| {
-        let n: [Rational; 3] = std::array::from_fn(|k| {
-            let p = directions[0][k].prec().max(directions[2][k].prec());
-            let x = if sign {
-                Float::with_val(p, &directions[0][k] + &directions[2][k])
-            } else {
-                Float::with_val(p, &directions[0][k] - &directions[2][k])
-            };
-            Rational::from_f64(float_to_f64(&x)).expect("unit vectors are finite")
-        });
-        let mut d = Rational::new();
-        for k in 0..3 {
-            d -= Rational::from(&n[k] * &through[k]);
-        }
-        Plane::from_rationals(&[n[0].clone(), n[1].clone(), n[2].clone(), d])
-            .expect("|e_I +- e_III| is about sqrt 2")
+    let zero = Rational::new();
+    [Axis::Sum, Axis::Difference].map(|a| cut(&normal_of(directions, a), through, &zero).plane)
+}
+
+/// A cut normal in terms of the principal directions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Axis {
+    /// e_I + e_III.
+    Sum,
+    /// e_I - e_III.
+    Difference,
+    /// e_I.
+    First,
+    /// e_III.
+    Third,
+}
+
+/// The normal `axis` from the MPFR principal directions, rounded component-wise to f64 (exact
+/// dyadics; the sum and difference are formed in MPFR, then rounded once).
+fn normal_of(directions: &[[Float; 3]; 3], axis: Axis) -> [Rational; 3] {
+    std::array::from_fn(|k| {
+        let (e1, e3) = (&directions[0][k], &directions[2][k]);
+        let p = e1.prec().max(e3.prec());
+        let x = match axis {
+            Axis::Sum => Float::with_val(p, e1 + e3),
+            Axis::Difference => Float::with_val(p, e1 - e3),
+            Axis::First => e1.clone(),
+            Axis::Third => e3.clone(),
+        };
+        Rational::from_f64(float_to_f64(&x)).expect("unit vectors are finite")
+    })
+}
+
+/// The normals of the cuts of `criterion`: e_I +- e_III (two planes); for `tau_max`, given the
+/// test that split (`side`: `None` when it did not), e_I + e_III (shear), e_I or e_III (normal).
+fn cut_normals(
+    directions: &[[Float; 3]; 3],
+    criterion: Criterion,
+    side: Option<Axis>,
+) -> Vec<[Rational; 3]> {
+    match criterion {
+        Criterion::Paper | Criterion::YadeVonMises => vec![
+            normal_of(directions, Axis::Sum),
+            normal_of(directions, Axis::Difference),
+        ],
+        Criterion::TauMax => side.map(|a| normal_of(directions, a)).into_iter().collect(),
+    }
+}
+
+/// The cut of normal `n` through `through` with `gap` (module documentation): exact planes;
+/// the offset (gap/2) |n|~ uses the correctly rounded f64 |n|~ of |n| (MPFR square root of the
+/// exact n . n), so each bounding plane is gap/2 (1 + delta), |delta| <= 2^-53, from the
+/// cutting plane.
+fn cut(n: &[Rational; 3], through: &[Rational; 3], gap: &Rational) -> Cut {
+    let mut d = Rational::new();
+    for k in 0..3 {
+        d -= Rational::from(&n[k] * &through[k]);
+    }
+    let plane_at = |offset: Rational| {
+        Plane::from_rationals(&[n[0].clone(), n[1].clone(), n[2].clone(), offset])
+            .expect("a cut normal is about a unit vector, never zero")
     };
-    [plane(true), plane(false)]
+    let plane = plane_at(d.clone());
+    if *gap == 0 {
+        return Cut {
+            below: plane.clone(),
+            above: plane.clone(),
+            plane,
+        };
+    }
+    let nn: Rational = n.iter().map(|x| Rational::from(x * x)).sum();
+    // nn is a dyadic rational: converted exactly, then one correctly rounded square root.
+    let bits = nn
+        .numer()
+        .significant_bits()
+        .max(nn.denom().significant_bits())
+        + 2;
+    let exact = Float::with_val(bits, &nn);
+    let len = Float::with_val(53, exact.sqrt_ref());
+    let h = Rational::from(gap / 2u32) * len.to_rational().expect("finite");
+    Cut {
+        below: plane_at(Rational::from(&d + &h)),
+        above: plane_at(d - h),
+        plane,
+    }
 }
 
 /// The correctly rounded f64 of an MPFR value (via its exact rational, so subnormals round once).
@@ -645,85 +903,228 @@ fn strength_enclosure(volume: &Rational, s: &Strength, bits: u32) -> Enclosure {
     Enclosure::of_interval(&f)
 }
 
-/// The equivalent stress of `criterion` enclosed at `bits`, for the matrix `scale` m (`scale` >
-/// 0, `spectrum` that of m, `von_mises_squared` that of `scale` m).
-fn equivalent_enclosure(
-    spectrum: &mut Spectrum,
-    scale: &Rational,
-    criterion: Criterion,
-    von_mises_squared: &Rational,
-    bits: u32,
-) -> Enclosure {
-    match criterion {
-        Criterion::Paper => {
-            let (s3, s1) = (spectrum.enclosure(0, bits), spectrum.enclosure(2, bits));
-            Enclosure {
-                lo: (&s1.lo - Rational::from(&s3.hi / 2u32)) * scale,
-                hi: (&s1.hi - Rational::from(&s3.lo / 2u32)) * scale,
-                exact: s1.exact && s3.exact,
-            }
-        }
-        Criterion::YadeVonMises => {
-            let q = von_mises_squared;
-            if q.numer().is_perfect_square() && q.denom().is_perfect_square() {
-                let n = q.numer().clone().sqrt();
-                let d = q.denom().clone().sqrt();
-                Enclosure::point(Rational::from((n, d)))
-            } else {
-                Enclosure::of_interval(&Interval::from_rational(q, Precision(bits)).sqrt())
-            }
-        }
+/// f_t of `s` for a grain of `volume`, enclosed at any precision.
+fn strength_at<'a>(volume: &'a Rational, s: &'a Strength) -> impl FnMut(u32) -> Enclosure + 'a {
+    move |bits| strength_enclosure(volume, s, bits)
+}
+
+/// sigma_e = sigma_I - sigma_III / 2 of the matrix `scale` m enclosed at `bits`.
+fn paper_enclosure(spectrum: &mut Spectrum, scale: &Rational, bits: u32) -> Enclosure {
+    let (s3, s1) = (spectrum.enclosure(0, bits), spectrum.enclosure(2, bits));
+    Enclosure {
+        lo: (&s1.lo - Rational::from(&s3.hi / 2u32)) * scale,
+        hi: (&s1.hi - Rational::from(&s3.lo / 2u32)) * scale,
+        exact: s1.exact && s3.exact,
     }
 }
 
-/// The certified decision sigma_e > f_t and the reported sigma_e and f_t, for the stress
+/// The von Mises stress sqrt(q) enclosed at `bits` (`q` its exact square): a point when q is
+/// the square of a rational.
+fn von_mises_enclosure(q: &Rational, bits: u32) -> Enclosure {
+    if q.numer().is_perfect_square() && q.denom().is_perfect_square() {
+        let n = q.numer().clone().sqrt();
+        let d = q.denom().clone().sqrt();
+        Enclosure::point(Rational::from((n, d)))
+    } else {
+        Enclosure::of_interval(&Interval::from_rational(q, Precision(bits)).sqrt())
+    }
+}
+
+/// tau_max = (sigma_I - sigma_III) / 2 of the matrix `scale` m enclosed at `bits` (rational
+/// exactly when both eigenvalues are: a rational difference of two roots of an irreducible
+/// cubic is zero).
+fn tau_enclosure(spectrum: &mut Spectrum, scale: &Rational, bits: u32) -> Enclosure {
+    let (s3, s1) = (spectrum.enclosure(0, bits), spectrum.enclosure(2, bits));
+    Enclosure {
+        lo: Rational::from(&s1.lo - &s3.hi) / 2u32 * scale,
+        hi: Rational::from(&s1.hi - &s3.lo) / 2u32 * scale,
+        exact: s1.exact && s3.exact,
+    }
+}
+
+/// sigma_n = max(|sigma_I|, |sigma_III|) = max(sigma_I, -sigma_III) (the largest magnitude of
+/// the three) of `scale` m enclosed at `bits`; a point interval pins the value exactly.
+fn normal_enclosure(spectrum: &mut Spectrum, scale: &Rational, bits: u32) -> Enclosure {
+    let (s3, s1) = (spectrum.enclosure(0, bits), spectrum.enclosure(2, bits));
+    let lo = Rational::from(-&s3.hi).max(s1.lo) * scale;
+    let hi = Rational::from(-&s3.lo).max(s1.hi) * scale;
+    Enclosure {
+        exact: lo == hi,
+        lo,
+        hi,
+    }
+}
+
+/// Certifies x > y for two values given by enclosures at any precision (`x(bits)`, `y(bits)`),
+/// and their correctly rounded f64s: precisions 64, 128, ..., [`DECISION_MAX_BITS`] until the
+/// decision and both roundings are certain. `None`: undecided at the cap.
+fn certified_greater(
+    mut x: impl FnMut(u32) -> Enclosure,
+    mut y: impl FnMut(u32) -> Enclosure,
+) -> (Option<bool>, Reported, Reported) {
+    let mut bits = DECISION_START_BITS;
+    let mut decision = None;
+    loop {
+        let (a, b) = (x(bits), y(bits));
+        if decision.is_none() {
+            decision = if a.exact && b.exact {
+                Some(a.lo > b.lo)
+            } else if a.lo > b.hi {
+                Some(true)
+            } else if a.hi < b.lo {
+                Some(false)
+            } else {
+                None
+            };
+        }
+        let (ar, br) = (a.rounded(), b.rounded());
+        let done = decision.is_some() && ar.is_some() && br.is_some();
+        if done || bits >= DECISION_MAX_BITS {
+            return (decision, a.report(ar), b.report(br));
+        }
+        bits *= 2;
+    }
+}
+
+/// Which of sigma_I and sigma_III has the larger magnitude (m's eigenvalues, `tau_max`'s
+/// normal test): the sign of sigma_I + sigma_III = tr(m) - sigma_II, exact when sigma_II is
+/// rational, else decided by refining sigma_II's bracket (it is irrational, tr rational: they
+/// differ). `Axis::Third` on a tie (what YADE's ascending eigenvalues and Eigen's first maximum
+/// pick). `None`: undecided at [`DECISION_MAX_BITS`].
+fn larger_magnitude(spectrum: &mut Spectrum, m: &[[Rational; 3]; 3]) -> Option<Axis> {
+    let tr = Rational::from(&m[0][0] + &m[1][1]) + &m[2][2];
+    let mut bits = DECISION_START_BITS;
+    loop {
+        let e = spectrum.enclosure(1, bits);
+        if e.exact {
+            return Some(if tr > e.lo { Axis::First } else { Axis::Third });
+        }
+        if e.hi < tr {
+            return Some(Axis::First);
+        }
+        if e.lo > tr {
+            return Some(Axis::Third);
+        }
+        if bits >= DECISION_MAX_BITS {
+            return None;
+        }
+        bits *= 2;
+    }
+}
+
+/// What [`decide`] found.
+struct Outcome {
+    decision: Decision,
+    sigma_e: Reported,
+    f_t: Option<Reported>,
+    normal: Option<NormalTest>,
+    mode: Option<Mode>,
+    /// The normal of a `tau_max` cut.
+    axis: Option<Axis>,
+    /// (equivalent stress, strength) of the test that decided ([`Check`]).
+    deciding: (Reported, Reported),
+}
+
+impl Outcome {
+    fn tie_side(&self) -> Option<Axis> {
+        self.axis
+    }
+    fn deciding(&self) -> (Reported, Reported) {
+        self.deciding.clone()
+    }
+}
+
+fn decision_of(d: Option<bool>) -> Decision {
+    match d {
+        Some(true) => Decision::Split,
+        Some(false) => Decision::Intact,
+        None => Decision::Undecided,
+    }
+}
+
+/// The certified decision of `splitting`'s criterion and the reported values, for the stress
 /// sigma = `scale` m (`scale` > 0; `spectrum` is that of m).
 fn decide(
     spectrum: &mut Spectrum,
     m: &[[Rational; 3]; 3],
     scale: &Rational,
     volume: &Rational,
-    criterion: Criterion,
-    strength: &Strength,
-) -> (Decision, Reported, Reported) {
-    // (3 tr(sigma^2) - tr(sigma)^2) / 2 = ((s1-s2)^2 + (s1-s3)^2 + (s2-s3)^2) / 2, exact.
-    let mut tr = Rational::new();
-    let mut sq = Rational::new();
-    for (i, row) in m.iter().enumerate() {
-        tr += &row[i];
-        for x in row {
-            sq += Rational::from(x * x);
-        }
-    }
-    let vm2 = (Rational::from(&sq * 3u32) - Rational::from(&tr * &tr)) / 2u32
-        * Rational::from(scale * scale);
-    let mut bits = DECISION_START_BITS;
-    let mut decision = None;
-    loop {
-        let se = equivalent_enclosure(spectrum, scale, criterion, &vm2, bits);
-        let ft = strength_enclosure(volume, strength, bits);
-        if decision.is_none() {
-            decision = if se.exact && ft.exact {
-                Some(se.lo > ft.lo)
-            } else if se.lo > ft.hi {
-                Some(true)
-            } else if se.hi < ft.lo {
-                Some(false)
+    splitting: &Splitting,
+) -> Outcome {
+    let strength = &splitting.strength;
+    let f = |s| strength_at(volume, s);
+    match splitting.criterion {
+        Criterion::Paper | Criterion::YadeVonMises => {
+            let (d, se, ft) = if splitting.criterion == Criterion::Paper {
+                certified_greater(|b| paper_enclosure(spectrum, scale, b), f(strength))
             } else {
-                None
+                // (3 tr(sigma^2) - tr(sigma)^2) / 2 = ((s1-s2)^2 + (s1-s3)^2 + (s2-s3)^2) / 2.
+                let mut tr = Rational::new();
+                let mut sq = Rational::new();
+                for (i, row) in m.iter().enumerate() {
+                    tr += &row[i];
+                    for x in row {
+                        sq += Rational::from(x * x);
+                    }
+                }
+                let vm2 = (Rational::from(&sq * 3u32) - Rational::from(&tr * &tr)) / 2u32
+                    * Rational::from(scale * scale);
+                certified_greater(|b| von_mises_enclosure(&vm2, b), f(strength))
             };
+            Outcome {
+                decision: decision_of(d),
+                deciding: (se.clone(), ft.clone()),
+                sigma_e: se,
+                f_t: Some(ft),
+                normal: None,
+                mode: None,
+                axis: None,
+            }
         }
-        let (se_r, ft_r) = (se.rounded(), ft.rounded());
-        let done = decision.is_some() && se_r.is_some() && ft_r.is_some();
-        if done || bits >= DECISION_MAX_BITS {
-            let d = match decision {
-                Some(true) => Decision::Split,
-                Some(false) => Decision::Intact,
-                None => Decision::Undecided,
+        Criterion::TauMax => {
+            let shear = splitting
+                .shear_strength
+                .as_ref()
+                .map(|s| certified_greater(|b| tau_enclosure(spectrum, scale, b), f(s)));
+            let tau = match &shear {
+                Some((_, t, _)) => t.clone(),
+                None => {
+                    let zero = |_| Enclosure::point(Rational::new());
+                    certified_greater(|b| tau_enclosure(spectrum, scale, b), zero).1
+                }
             };
-            return (d, se.report(se_r), ft.report(ft_r));
+            let (dn, sn, fnn) =
+                certified_greater(|b| normal_enclosure(spectrum, scale, b), f(strength));
+            let normal = NormalTest {
+                sigma_n: sn.clone(),
+                f_n: fnn.clone(),
+            };
+            let (decision, mode, axis, deciding) = match &shear {
+                Some((Some(true), t, ft)) => (
+                    Decision::Split,
+                    Some(Mode::Shear),
+                    Some(Axis::Sum),
+                    (t.clone(), ft.clone()),
+                ),
+                Some((None, t, ft)) => (Decision::Undecided, None, None, (t.clone(), ft.clone())),
+                _ => match dn {
+                    Some(true) => match larger_magnitude(spectrum, m) {
+                        Some(a) => (Decision::Split, Some(Mode::Normal), Some(a), (sn, fnn)),
+                        None => (Decision::Undecided, None, None, (sn, fnn)),
+                    },
+                    d => (decision_of(d), None, None, (sn, fnn)),
+                },
+            };
+            Outcome {
+                decision,
+                sigma_e: tau,
+                f_t: shear.map(|(_, _, ft)| ft),
+                normal: Some(normal),
+                mode,
+                axis,
+                deciding,
+            }
         }
-        bits *= 2;
     }
 }
 
@@ -752,12 +1153,16 @@ mod tests {
         ContactLoad { point: p, force: f }
     }
 
+    fn planes_of(s: &SplitAnalysis) -> Vec<Plane> {
+        s.cuts.iter().map(|c| c.plane.clone()).collect()
+    }
+
     fn ints(v: [i64; 3]) -> [Rational; 3] {
         v.map(Rational::from)
     }
 
     /// Exact volume and first moment of the pieces equal the parent's.
-    fn assert_additive(parent: &ConvexPolyhedron, pieces: &[Option<ConvexPolyhedron>; 4]) {
+    fn assert_additive(parent: &ConvexPolyhedron, pieces: &[Option<ConvexPolyhedron>]) {
         let (v, c) = parent.volume_centroid();
         let mut vs = Rational::new();
         let mut ms: [Rational; 3] = Default::default();
@@ -793,8 +1198,7 @@ mod tests {
         let s = split(
             &cube,
             &loads,
-            Criterion::Paper,
-            &strength,
+            &Splitting::new(Criterion::Paper, strength.clone()),
             Precision::default(),
         )
         .unwrap();
@@ -802,7 +1206,7 @@ mod tests {
         assert_eq!(s.principal.values, [0.0, 0.0, -250_000.0]);
         assert_eq!(s.principal.repeated, Repeated::FirstSecond);
         assert_eq!(s.sigma_e.exact, Some(Rational::from(125_000)));
-        assert!(s.sigma_e.correctly_rounded && s.f_t.correctly_rounded);
+        assert!(s.sigma_e.correctly_rounded && s.f_t.as_ref().unwrap().correctly_rounded);
         assert_eq!(s.decision, Decision::Split);
         // e_III = x; the axis of the pair: the projection of y (smallest |u_k|, first).
         assert_eq!(
@@ -810,7 +1214,7 @@ mod tests {
             [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]
         );
         let pl = |c: [i64; 4]| Plane::from_integers(c.map(Integer::from)).unwrap();
-        assert_eq!(s.planes, [pl([1, 1, 0, -2]), pl([-1, 1, 0, 0])]);
+        assert_eq!(planes_of(&s), [pl([1, 1, 0, -2]), pl([-1, 1, 0, 0])]);
         let pieces = s.pieces.unwrap();
         assert!(
             pieces
@@ -822,8 +1226,7 @@ mod tests {
         let vm = split(
             &cube,
             &loads,
-            Criterion::YadeVonMises,
-            &strength,
+            &Splitting::new(Criterion::YadeVonMises, strength.clone()),
             Precision::default(),
         )
         .unwrap();
@@ -833,7 +1236,13 @@ mod tests {
             f0: Rational::from(125_000),
             ..strength.clone()
         };
-        let t = split(&cube, &loads, Criterion::Paper, &tie, Precision::default()).unwrap();
+        let t = split(
+            &cube,
+            &loads,
+            &Splitting::new(Criterion::Paper, tie),
+            Precision::default(),
+        )
+        .unwrap();
         assert_eq!(t.decision, Decision::Intact);
         assert!(t.pieces.is_none());
     }
@@ -857,14 +1266,16 @@ mod tests {
             let s = split(
                 &b,
                 &loads,
-                Criterion::Paper,
-                &Strength::default(),
+                &Splitting::new(Criterion::Paper, Strength::default()),
                 Precision::default(),
             )
             .unwrap();
             assert_eq!(s.decision, want, "factor {factor}");
-            assert!(s.f_t.correctly_rounded && s.f_t.exact.is_none());
-            assert!((s.f_t.f64 - f_t).abs() < 1e-9 * f_t);
+            assert!(
+                s.f_t.as_ref().unwrap().correctly_rounded
+                    && s.f_t.as_ref().unwrap().exact.is_none()
+            );
+            assert!((s.f_t.as_ref().unwrap().f64 - f_t).abs() < 1e-9 * f_t);
         }
     }
 
@@ -885,15 +1296,14 @@ mod tests {
         let s = split(
             &cube,
             &loads,
-            Criterion::Paper,
-            &Strength::default(),
+            &Splitting::new(Criterion::Paper, Strength::default()),
             Precision::default(),
         )
         .unwrap();
         assert_eq!(s.principal.values, [3.0, 3.0, 3.0]);
         assert_eq!(s.principal.repeated, Repeated::All);
         let pl = |c: [i64; 4]| Plane::from_integers(c.map(Integer::from)).unwrap();
-        assert_eq!(s.planes, [pl([1, 0, 1, -1]), pl([1, 0, -1, 0])]);
+        assert_eq!(planes_of(&s), [pl([1, 0, 1, -1]), pl([1, 0, -1, 0])]);
         assert_eq!(s.decision, Decision::Intact);
     }
 
@@ -959,7 +1369,13 @@ mod tests {
             f0: q(1, 1000),
             ..Strength::default()
         };
-        let s = split(&g, &loads, Criterion::Paper, &weak, Precision::default()).unwrap();
+        let s = split(
+            &g,
+            &loads,
+            &Splitting::new(Criterion::Paper, weak),
+            Precision::default(),
+        )
+        .unwrap();
         assert_eq!(s.decision, Decision::Split);
         let c = Point::from_rationals(
             &s.centroid
@@ -967,8 +1383,9 @@ mod tests {
                 .map(|x| Rational::from_f64(rational_to_f64(&x)).unwrap()),
         );
         let n: Vec<[f64; 3]> = s
-            .planes
+            .cuts
             .iter()
+            .map(|cut| &cut.plane)
             .map(|p| {
                 assert_eq!(
                     p.side(&c),
@@ -1011,15 +1428,14 @@ mod tests {
         let s = split(
             &cube,
             &loads,
-            Criterion::Paper,
-            &Strength::default(),
+            &Splitting::new(Criterion::Paper, Strength::default()),
             Precision::default(),
         )
         .unwrap();
         assert_eq!(s.decision, Decision::Undecided);
         assert!(s.pieces.is_none());
-        assert!(s.sigma_e.correctly_rounded && s.f_t.correctly_rounded);
-        assert_eq!(s.sigma_e.f64, s.f_t.f64);
+        assert!(s.sigma_e.correctly_rounded && s.f_t.as_ref().unwrap().correctly_rounded);
+        assert_eq!(s.sigma_e.f64, s.f_t.as_ref().unwrap().f64);
     }
 
     #[test]
@@ -1070,5 +1486,185 @@ mod tests {
                 assert!(dot.abs() < 1e-15);
             }
         }
+    }
+
+    fn slab(p: &ConvexPolyhedron, c: &Cut) -> Option<ConvexPolyhedron> {
+        p.clip(&c.below).1.and_then(|q| q.clip(&c.above).0)
+    }
+
+    fn volume(p: &Option<ConvexPolyhedron>) -> Rational {
+        p.as_ref()
+            .map_or(Rational::new(), |p| p.volume_centroid().0)
+    }
+
+    #[test]
+    fn tau_max_shear_test_cuts_once_along_e_i_plus_e_iii() {
+        // Cube [0,2]^3 squeezed along x: sigma_I = sigma_II = 0, sigma_III = -P/4, tau = P/8.
+        let cube = boxp([0, 0, 0], [2, 2, 2]);
+        let p = Rational::from(1_000_000);
+        let loads = [
+            load(ints([2, 1, 1]), [-p.clone(), q(0, 1), q(0, 1)]),
+            load(ints([0, 1, 1]), [p.clone(), q(0, 1), q(0, 1)]),
+        ];
+        let exact = |f0: i64| Strength {
+            f0: Rational::from(f0),
+            r0: Rational::from(1),
+            alpha: Rational::from(0),
+        };
+        let mut s = Splitting::new(Criterion::TauMax, exact(1_000_000));
+        assert_eq!(s.gap, yade_gap());
+        s.gap = Rational::new();
+        // tau = 125000 = f_tau exactly: not strictly above; the normal test (250000 against
+        // 1e6) holds too: intact, no cut.
+        s.shear_strength = Some(exact(125_000));
+        let a = split(&cube, &loads, &s, Precision::default()).unwrap();
+        assert_eq!(a.decision, Decision::Intact);
+        assert_eq!(a.sigma_e.exact, Some(Rational::from(125_000)));
+        assert_eq!(
+            a.normal.as_ref().unwrap().sigma_n.exact,
+            Some(Rational::from(250_000))
+        );
+        assert!(a.cuts.is_empty() && a.pieces.is_none() && a.mode.is_none());
+        // Just below tau: a shear split, one plane x + y - 2 = 0 (e_I = y, e_III = x).
+        s.shear_strength = Some(exact(124_999));
+        let a = split(&cube, &loads, &s, Precision::default()).unwrap();
+        assert_eq!((a.decision, a.mode), (Decision::Split, Some(Mode::Shear)));
+        let pl = |c: [i64; 4]| Plane::from_integers(c.map(Integer::from)).unwrap();
+        assert_eq!(planes_of(&a), [pl([1, 1, 0, -2])]);
+        let pieces = a.pieces.unwrap();
+        assert_eq!(pieces.len(), 2);
+        assert!(pieces.iter().all(|p| volume(p) == 4));
+        assert_additive(&cube, &pieces);
+        // With YADE's gap: the below piece is x + y <= 2 - h, h = (gap/2) |n|~, |n|~ the f64 of
+        // sqrt 2: a prism of volume (2 - h)^2; the pieces and the slab partition the cube.
+        s.gap = yade_gap();
+        let a = split(&cube, &loads, &s, Precision::default()).unwrap();
+        let h = Rational::from(&s.gap / 2u32) * Rational::from_f64(2f64.sqrt()).unwrap();
+        let pieces = a.pieces.unwrap();
+        let two_minus_h = Rational::from(2) - &h;
+        assert_eq!(
+            volume(&pieces[0]),
+            Rational::from(&two_minus_h * &two_minus_h)
+        );
+        assert_eq!(volume(&pieces[1]), volume(&pieces[0]));
+        let removed = volume(&slab(&cube, &a.cuts[0]));
+        assert_eq!(volume(&pieces[0]) + volume(&pieces[1]) + removed, 8);
+        assert_eq!(
+            a.cuts[0].below,
+            Plane::from_rationals(&[q(1, 1), q(1, 1), q(0, 1), Rational::from(&h - 2u32)]).unwrap()
+        );
+    }
+
+    #[test]
+    fn tau_max_normal_test_cuts_across_the_largest_magnitude() {
+        let cube = boxp([0, 0, 0], [2, 2, 2]);
+        let p = Rational::from(1_000_000);
+        let squeeze = [
+            load(ints([2, 1, 1]), [-p.clone(), q(0, 1), q(0, 1)]),
+            load(ints([0, 1, 1]), [p.clone(), q(0, 1), q(0, 1)]),
+        ];
+        let pull = [
+            load(ints([2, 1, 1]), [p.clone(), q(0, 1), q(0, 1)]),
+            load(ints([0, 1, 1]), [-p.clone(), q(0, 1), q(0, 1)]),
+        ];
+        let weak = Strength {
+            f0: Rational::from(1),
+            r0: Rational::from(1),
+            alpha: Rational::from(0),
+        };
+        let mut s = Splitting::new(Criterion::TauMax, weak);
+        s.gap = Rational::new();
+        let pl = |c: [i64; 4]| Plane::from_integers(c.map(Integer::from)).unwrap();
+        // Compression: |sigma_III| = P/4 is the largest: the plane normal to e_III = x.
+        let a = split(&cube, &squeeze, &s, Precision::default()).unwrap();
+        assert_eq!((a.decision, a.mode), (Decision::Split, Some(Mode::Normal)));
+        assert_eq!(planes_of(&a), [pl([1, 0, 0, -1])]);
+        assert!(a.f_t.is_none());
+        assert_eq!(
+            a.normal.unwrap().sigma_n.exact,
+            Some(Rational::from(250_000))
+        );
+        // Tension: sigma_I = P/4 along x is the largest; e_I = x again.
+        let a = split(&cube, &pull, &s, Precision::default()).unwrap();
+        assert_eq!(planes_of(&a), [pl([1, 0, 0, -1])]);
+        assert_eq!(a.principal.values, [250_000.0, 0.0, 0.0]);
+        // A tie |sigma_I| = |sigma_III| (pull along y, squeeze along x): e_III = x is chosen.
+        let mut both = squeeze.to_vec();
+        both.push(load(ints([1, 2, 1]), [q(0, 1), p.clone(), q(0, 1)]));
+        both.push(load(ints([1, 0, 1]), [q(0, 1), -p.clone(), q(0, 1)]));
+        let a = split(&cube, &both, &s, Precision::default()).unwrap();
+        assert_eq!(a.principal.values, [250_000.0, 0.0, -250_000.0]);
+        assert_eq!(planes_of(&a), [pl([1, 0, 0, -1])]);
+        let pieces = a.pieces.unwrap();
+        assert_additive(&cube, &pieces);
+        // The engine's check: the same plane, twice in `planes` for `quarter`.
+        let (v, c) = cube.volume_centroid();
+        let ch = check_with(&v, &c, &both, &s, Precision::default()).unwrap();
+        assert_eq!(ch.decision, Decision::Split);
+        assert_eq!(ch.cuts.len(), 1);
+        assert_eq!(ch.planes, [pl([1, 0, 0, -1]), pl([1, 0, 0, -1])]);
+        assert_eq!(ch.sigma_e.exact, Some(Rational::from(250_000)));
+        let four = quarter(&cube, &ch.planes);
+        assert!(four[1].is_none() && four[2].is_none());
+        assert_eq!([volume(&four[0]), volume(&four[3])], [4, 4]);
+        assert_eq!(
+            super::pieces(&cube, &ch.cuts),
+            vec![four[0].clone(), four[3].clone()]
+        );
+    }
+
+    #[test]
+    fn yade_von_mises_leaves_its_gap_and_the_slabs_make_up_the_rest() {
+        // The 3 x 2 x 1 box squeezed along z; von Mises with YADE's default gap.
+        let b = boxp([0, 0, 0], [3, 2, 1]);
+        let p = Rational::from(100_000_000);
+        let loads = [
+            load([q(3, 2), q(1, 1), q(1, 1)], [q(0, 1), q(0, 1), -p.clone()]),
+            load([q(3, 2), q(1, 1), q(0, 1)], [q(0, 1), q(0, 1), p]),
+        ];
+        let s = Splitting::new(Criterion::YadeVonMises, Strength::default());
+        assert_eq!(s.gap, Rational::from((1, 50_000_000)));
+        let a = split(&b, &loads, &s, Precision::default()).unwrap();
+        assert_eq!(a.decision, Decision::Split);
+        let pieces = a.pieces.unwrap();
+        assert_eq!(pieces.len(), 4);
+        let (c1, c2) = (&a.cuts[0], &a.cuts[1]);
+        for c in [c1, c2] {
+            assert_ne!(c.below, c.above);
+            // Each bounding plane is parallel to the cut and gap/2 (1 +- 2^-53) from it.
+            let k = |p: &Plane| p.coefficients().clone().map(Rational::from);
+            let (kp, kb, ka) = (k(&c.plane), k(&c.below), k(&c.above));
+            let scale_b = Rational::from(&kb[0] / &kp[0]);
+            let scale_a = Rational::from(&ka[0] / &kp[0]);
+            let nn: Rational = (0..3).map(|i| Rational::from(&kp[i] * &kp[i])).sum();
+            for (kx, sx, sign) in [(&kb, &scale_b, 1), (&ka, &scale_a, -1)] {
+                assert!(*sx > 0);
+                for i in 0..3 {
+                    assert_eq!(Rational::from(&kx[i] / sx), kp[i]);
+                }
+                let off = (Rational::from(&kx[3] / sx) - &kp[3]) * sign;
+                let dist2 = Rational::from(&off * &off) / &nn;
+                let half = Rational::from(&s.gap / 2u32);
+                let want = Rational::from(&half * &half);
+                let tol = Rational::from((1, Integer::from(1) << 51u32));
+                assert!(off > 0);
+                assert!(Rational::from(&dist2 - &want).abs() <= want * tol);
+            }
+        }
+        // Parent = pieces + slab 1 + slab 2 - their crossing (inclusion-exclusion), exactly.
+        let (v, _) = b.volume_centroid();
+        let s1 = slab(&b, c1);
+        let s12 = s1.as_ref().and_then(|x| slab(x, c2));
+        let sum: Rational = pieces.iter().map(volume).sum();
+        assert_eq!(sum + volume(&s1) + volume(&slab(&b, c2)) - volume(&s12), v);
+        // The same planes without the gap: the pieces add up to the parent.
+        let mut no_gap = s.clone();
+        no_gap.gap = Rational::new();
+        let z = split(&b, &loads, &no_gap, Precision::default()).unwrap();
+        assert_eq!(
+            planes_of(&z),
+            planes_of(&split(&b, &loads, &s, Precision::default()).unwrap())
+        );
+        assert_additive(&b, &z.pieces.unwrap());
     }
 }

@@ -5,7 +5,7 @@
 use crate::exact::num::{NumberError, parse_json_number, parse_rational_string};
 use crate::geometry::contact::Candidate;
 use crate::geometry::grain::GrainParams;
-use crate::geometry::split::{ContactLoad, Criterion, Strength};
+use crate::geometry::split::{ContactLoad, Criterion, Splitting, Strength};
 use rug::Rational;
 use serde_json::Value;
 use std::collections::HashSet;
@@ -67,16 +67,14 @@ pub enum Op {
         /// A separating-plane candidate to try first.
         hint: Option<Candidate>,
     },
-    /// The crushing criterion of a loaded grain and, if it fails, its four pieces.
+    /// The crushing criterion of a loaded grain and, if it fails, its pieces.
     Split {
         /// The vertices (the grain is their hull).
         vertices: Vec<[Rational; 3]>,
         /// The contact forces on the grain.
         contacts: Vec<ContactLoad>,
-        /// The failure criterion.
-        criterion: Criterion,
-        /// The size-dependent strength.
-        strength: Strength,
+        /// The criterion, its strengths and the gap.
+        splitting: Splitting,
     },
 }
 
@@ -338,52 +336,89 @@ impl Ctx<'_> {
             Some(Value::String(s)) => match s.as_str() {
                 "paper" => Ok(Criterion::Paper),
                 "yade_von_mises" => Ok(Criterion::YadeVonMises),
-                "tau_max" => Err(self.err(
-                    "criterion",
-                    "\"tau_max\" is not implemented yet (known: paper, yade_von_mises)",
-                )),
+                "tau_max" => Ok(Criterion::TauMax),
                 other => Err(self.err(
                     "criterion",
-                    format!("unknown criterion \"{other}\" (known: paper, yade_von_mises)"),
+                    format!(
+                        "unknown criterion \"{other}\" (known: paper, yade_von_mises, tau_max)"
+                    ),
                 )),
             },
             Some(_) => Err(self.err("criterion", "expected a string")),
         }
     }
 
-    fn strength(&self, obj: &Value) -> Result<Strength, InputError> {
+    /// A strength object `key` (`strength`, `shear_strength`): keys f0, r0, alpha, each
+    /// optional with the defaults of [`Strength::default`] unless `f0_required`.
+    fn strength_object(
+        &self,
+        v: &Value,
+        key: &str,
+        f0_required: bool,
+    ) -> Result<Strength, InputError> {
         let mut s = Strength::default();
-        let Some(v) = obj.get("strength") else {
-            return Ok(s);
-        };
         let o = v
             .as_object()
-            .ok_or_else(|| self.err("strength", "expected an object"))?;
+            .ok_or_else(|| self.err(key, "expected an object"))?;
         if let Some(k) = o
             .keys()
             .find(|k| !["f0", "r0", "alpha"].contains(&k.as_str()))
         {
-            return Err(self.err(
-                &format!("strength.{k}"),
-                "unknown key (known: f0, r0, alpha)",
-            ));
+            return Err(self.err(&format!("{key}.{k}"), "unknown key (known: f0, r0, alpha)"));
         }
-        if let Some(x) = o.get("f0") {
-            s.f0 = self.number(x, "strength.f0")?;
+        match o.get("f0") {
+            Some(x) => s.f0 = self.number(x, &format!("{key}.f0"))?,
+            None if f0_required => return Err(self.err(&format!("{key}.f0"), "missing")),
+            None => {}
         }
         if let Some(x) = o.get("r0") {
-            s.r0 = self.number(x, "strength.r0")?;
+            s.r0 = self.number(x, &format!("{key}.r0"))?;
         }
         if let Some(x) = o.get("alpha") {
-            s.alpha = self.number(x, "strength.alpha")?;
+            s.alpha = self.number(x, &format!("{key}.alpha"))?;
         }
         if s.f0 <= 0 {
-            return Err(self.err("strength.f0", "must be positive"));
+            return Err(self.err(&format!("{key}.f0"), "must be positive"));
         }
         if s.r0 <= 0 {
-            return Err(self.err("strength.r0", "must be positive"));
+            return Err(self.err(&format!("{key}.r0"), "must be positive"));
         }
         Ok(s)
+    }
+
+    /// `criterion`, `strength`, `shear_strength` (tau_max only) and `gap` of a split case.
+    fn splitting(&self, obj: &Value) -> Result<Splitting, InputError> {
+        let criterion = self.criterion(obj)?;
+        let strength = match obj.get("strength") {
+            None => Strength::default(),
+            Some(v) => self.strength_object(v, "strength", false)?,
+        };
+        let shear_strength = match obj.get("shear_strength") {
+            None => None,
+            Some(_) if criterion != Criterion::TauMax => {
+                return Err(self.err(
+                    "shear_strength",
+                    "only for criterion tau_max (YADE's strengthTau)",
+                ));
+            }
+            Some(v) => Some(self.strength_object(v, "shear_strength", true)?),
+        };
+        let gap = match obj.get("gap") {
+            None => criterion.default_gap(),
+            Some(v) => {
+                let g = self.number(v, "gap")?;
+                if g < 0 {
+                    return Err(self.err("gap", "must be zero or positive"));
+                }
+                g
+            }
+        };
+        Ok(Splitting {
+            criterion,
+            strength,
+            shear_strength,
+            gap,
+        })
     }
 
     fn single<const N: usize>(&self, obj: &Value, key: &str) -> Result<[Rational; N], InputError> {
@@ -490,8 +525,7 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
             "split" => Op::Split {
                 vertices: ctx.list::<3>(c, "vertices")?,
                 contacts: ctx.contacts(c)?,
-                criterion: ctx.criterion(c)?,
-                strength: ctx.strength(c)?,
+                splitting: ctx.splitting(c)?,
             },
             "grain" => Op::Grain {
                 seed: ctx.u64_at(c.get("seed"), "seed")?,
@@ -604,9 +638,21 @@ mod tests {
         );
         assert_eq!(
             err(&format!(
-                r#"{head}{{"id":"s","op":"split",{cube},"contacts":[],"criterion":"tau_max"}}]}}"#
+                r#"{head}{{"id":"s","op":"split",{cube},"contacts":[],"shear_strength":{{"f0":1}}}}]}}"#
             )),
-            "case s: field criterion: \"tau_max\" is not implemented yet (known: paper, yade_von_mises)"
+            "case s: field shear_strength: only for criterion tau_max (YADE's strengthTau)"
+        );
+        assert_eq!(
+            err(&format!(
+                r#"{head}{{"id":"s","op":"split",{cube},"contacts":[],"criterion":"tau_max","shear_strength":{{"r0":1}}}}]}}"#
+            )),
+            "case s: field shear_strength.f0: missing"
+        );
+        assert_eq!(
+            err(&format!(
+                r#"{head}{{"id":"s","op":"split",{cube},"contacts":[],"gap":-1e-8}}]}}"#
+            )),
+            "case s: field gap: must be zero or positive"
         );
         assert!(
             err(&format!(

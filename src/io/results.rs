@@ -7,7 +7,7 @@ use crate::geometry::contact::{
     Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind,
 };
 use crate::geometry::grain::{Grain, grain};
-use crate::geometry::split::{Decision, Reported, SplitAnalysis, split};
+use crate::geometry::split::{Criterion, Decision, Reported, SplitAnalysis, split};
 use crate::geometry::voronoi::{VoronoiError, voronoi_cell};
 use crate::geometry::{ContactError, Intersection, contact};
 use crate::geometry::{ConvexPolyhedron, HalfspaceError, HullError};
@@ -139,7 +139,8 @@ impl From<&'static str> for NotOk {
     }
 }
 
-/// The result keys of the four pieces of a `split` (their order in `pieces`).
+/// The result keys of the pieces of a `split` (their order in `pieces`; `tau_max` has the
+/// first two).
 pub const SPLIT_PIECE_KEYS: [&str; 4] = ["pieces[0]", "pieces[1]", "pieces[2]", "pieces[3]"];
 
 /// The polyhedra a case produces, each under its result key (`polyhedron`; `below` and `above`;
@@ -186,11 +187,10 @@ pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron
         Op::Split {
             vertices,
             contacts,
-            criterion,
-            strength,
+            splitting,
         } => {
             let g = hull(vertices)?;
-            match split(&g, contacts, *criterion, strength, Precision::default()) {
+            match split(&g, contacts, splitting, Precision::default()) {
                 Ok(a) => Ok(a
                     .pieces
                     .map(|p| SPLIT_PIECE_KEYS.into_iter().zip(p).collect())
@@ -267,16 +267,16 @@ pub fn evaluate(case: &Case, prec: Precision) -> Result<Value, InputError> {
     if let Op::Split {
         vertices,
         contacts,
-        criterion,
-        strength,
+        splitting,
     } = &case.op
     {
         let g = match hull(vertices) {
             Ok(g) => g,
             Err(_) => return Ok(Value::Object(status_only(case, "degenerate"))),
         };
-        return Ok(match split(&g, contacts, *criterion, strength, prec) {
-            Ok(a) => split_json(case, &a, prec).unwrap_or_else(|Overflow| overflow_result(case)),
+        return Ok(match split(&g, contacts, splitting, prec) {
+            Ok(a) => split_json(case, &a, splitting.criterion, prec)
+                .unwrap_or_else(|Overflow| overflow_result(case)),
             Err(_) => overflow_result(case),
         });
     }
@@ -455,7 +455,12 @@ fn matrix_json(m: &[[Rational; 3]; 3]) -> Result<Value, Overflow> {
     Ok(json!({"exact": exact, "f64": f}))
 }
 
-fn split_json(case: &Case, a: &SplitAnalysis, prec: Precision) -> Result<Value, Overflow> {
+fn split_json(
+    case: &Case,
+    a: &SplitAnalysis,
+    criterion: Criterion,
+    prec: Precision,
+) -> Result<Value, Overflow> {
     let status = if a.decision == Decision::Undecided {
         "undecided"
     } else {
@@ -485,7 +490,24 @@ fn split_json(case: &Case, a: &SplitAnalysis, prec: Precision) -> Result<Value, 
                "repeated": a.principal.repeated.label(), "precision_bits": prec.bits()}),
     );
     out.insert("sigma_e".into(), reported_json(&a.sigma_e)?);
-    out.insert("f_t".into(), reported_json(&a.f_t)?);
+    out.insert(
+        "f_t".into(),
+        match &a.f_t {
+            Some(f) => reported_json(f)?,
+            None => Value::Null,
+        },
+    );
+    if criterion == Criterion::TauMax {
+        if let Some(n) = &a.normal {
+            out.insert("sigma_n".into(), reported_json(&n.sigma_n)?);
+            out.insert("f_n".into(), reported_json(&n.f_n)?);
+        }
+        out.insert(
+            "mode".into(),
+            a.mode
+                .map_or(Value::Null, |m| Value::String(m.label().into())),
+        );
+    }
     out.insert(
         "split".into(),
         match a.decision {
@@ -494,9 +516,19 @@ fn split_json(case: &Case, a: &SplitAnalysis, prec: Precision) -> Result<Value, 
             Decision::Undecided => Value::Null,
         },
     );
+    out.insert("gap".into(), exact_and_f64(&a.gap)?);
     out.insert(
         "planes".into(),
-        Value::Array(a.planes.iter().map(plane_strings).collect()),
+        Value::Array(a.cuts.iter().map(|c| plane_strings(&c.plane)).collect()),
+    );
+    out.insert(
+        "cut_planes".into(),
+        Value::Array(
+            a.cuts
+                .iter()
+                .map(|c| Value::Array(vec![plane_strings(&c.below), plane_strings(&c.above)]))
+                .collect(),
+        ),
     );
     if let Some(pieces) = &a.pieces {
         let blocks: Vec<Value> = pieces
