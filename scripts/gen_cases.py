@@ -2948,6 +2948,48 @@ def split_decide(br, vol, st, criterion, m):
     return None
 
 
+def above_strength(lo, hi, vol, st):
+    """Whether x > f_t(st) for a value x >= 0 known to lie in [lo, hi]: True / False when certain
+    from the exact bounds of f_t^(3b), else None."""
+    (flo, fhi), n = strength_power(vol, st)
+    if lo == hi and n == 1 and flo == fhi:
+        return lo > flo
+    if lo > 0 and lo ** n > fhi:
+        return True
+    if hi <= 0 or hi ** n < flo:
+        return False
+    return None
+
+
+def split_decide_tau(br, vol, st, sst, m):
+    """tau_max (YADE's SplitPolyTauMax): the shear test tau = (s1 - s3) / 2 > f_tau when a shear
+    strength sst is given, else (or when it holds) the normal test max(s1, -s3) > f_n; the mode
+    of a split: "shear", "normal-I" or "normal-III" (the sign of s1 + s3 = tr - s2, a tie
+    choosing III, also when s1 = s3). (decision, mode), or None when not certain from the brackets."""
+    if sst is not None:
+        r = above_strength((br[2][0] - br[0][1]) / 2, (br[2][1] - br[0][0]) / 2, vol, sst)
+        if r is None:
+            return None
+        if r:
+            return "split", "shear"
+    r = above_strength(max(br[2][0], -br[0][1]), max(br[2][1], -br[0][0]), vol, st)
+    if r is None:
+        return None
+    if not r:
+        return "intact", None
+    if br[0] == br[2] and br[0][0] == br[0][1]:
+        return "split", "normal-III"  # sigma = s Id: |s1| = |s3|, the tie
+    t = m[0][0] + m[1][1] + m[2][2]
+    lo2, hi2 = br[1]
+    if lo2 == hi2:
+        return "split", "normal-I" if t > lo2 else "normal-III"
+    if hi2 < t:
+        return "split", "normal-I"
+    if lo2 > t:
+        return "split", "normal-III"
+    return None
+
+
 def split_strength(raw):
     st = dict(SPLIT_DEFAULTS)
     for k, v in raw.get("strength", {}).items():
@@ -2955,20 +2997,30 @@ def split_strength(raw):
     return st
 
 
-def split_expect(vertices, contacts, criterion="paper", strength=None, eig=None):
-    """The exact expectation of a split case (also used by --check on the parsed text)."""
+def split_expect(vertices, contacts, criterion="paper", strength=None, eig=None,
+                 shear_strength=None):
+    """The exact expectation of a split case (also used by --check on the parsed text):
+    (decision, mode), mode None except for a tau_max split."""
     vm = hull_mass(vertices) if affine_rank(vertices) >= 3 else None
     if vm is None:
-        return "degenerate"
+        return "degenerate", None
     vol, cen = vm
     m = split_stress(vol, cen, [(xpt(p), xpt(f)) for p, f in contacts])
     st = dict(SPLIT_DEFAULTS)
     st.update({k: exact(v) for k, v in (strength or {}).items()})
     br = eig_brackets(m, eig)
     assert br is not None, "eigenvalues not bracketed: give a certificate"
+    if criterion == "tau_max":
+        sst = None
+        if shear_strength is not None:
+            sst = dict(SPLIT_DEFAULTS)
+            sst.update({k: exact(v) for k, v in shear_strength.items()})
+        e = split_decide_tau(br, vol, st, sst, m)
+        assert e is not None, "too close to the threshold for the check"
+        return e
     e = split_decide(br, vol, st, criterion, m)
     assert e is not None, "too close to the threshold for the check"
-    return e
+    return e, None
 
 
 def float_ratio(vertices, contacts, criterion="paper", strength=None):
@@ -2980,6 +3032,10 @@ def float_ratio(vertices, contacts, criterion="paper", strength=None):
     g = float_eigs(m)
     if criterion == "yade_von_mises":
         se = math.sqrt(max(0.0, ((g[0] - g[1]) ** 2 + (g[0] - g[2]) ** 2 + (g[1] - g[2]) ** 2) / 2))
+    elif criterion == "tau_shear":
+        se = (g[2] - g[0]) / 2
+    elif criterion == "tau_normal":
+        se = max(g[2], -g[0])
     else:
         se = g[2] - g[0] / 2
     r_eq = (3 * float(vol) / (4 * math.pi)) ** (1 / 3)
@@ -2988,18 +3044,26 @@ def float_ratio(vertices, contacts, criterion="paper", strength=None):
 
 class SplitFile(File):
     def split(self, cid, vertices, contacts, note, criterion=None, strength=None, eig=None,
-              want=None):
-        e = split_expect(vertices, contacts, criterion or "paper", strength, eig)
+              want=None, shear_strength=None, gap=None, want_mode=None):
+        e, mode = split_expect(vertices, contacts, criterion or "paper", strength, eig,
+                               shear_strength)
         if want is not None:
             assert e == want, (cid, e, want)
+        if want_mode is not None:
+            assert mode == want_mode, (cid, mode, want_mode)
         check_degen_name(cid, "degenerate" if e == "degenerate" else "ok")
-        case = {"id": cid, "op": "split", "note": f"{note}; expect: {e}",
+        tail = (f"; mode: {mode}" if mode else "") + f"; expect: {e}"
+        case = {"id": cid, "op": "split", "note": f"{note}{tail}",
                 "vertices": emit_all(vertices),
                 "contacts": [{"point": emit_all(p), "force": emit_all(f)} for p, f in contacts]}
         if criterion is not None:
             case["criterion"] = criterion
         if strength is not None:
             case["strength"] = {k: emit(v) for k, v in strength.items()}
+        if shear_strength is not None:
+            case["shear_strength"] = {k: emit(v) for k, v in shear_strength.items()}
+        if gap is not None:
+            case["gap"] = emit(gap)
         self.add(case, cert={"eig": eig})
         return e
 
@@ -3309,7 +3373,200 @@ def gen_split():
     f.split("split-degen-empty", [], [], "no vertices")
     f.split("split-degen-segment", [[0, 0, 0], [0.01, 0.02, 0.03]], [([0, 0, 0], [1, 1, 1])],
             "a segment")
+    gen_split_yade(f, boxes)
     return f
+
+
+def gen_split_yade(f, boxes):
+    """The YADE variants: tau_max (SplitPolyTauMax: shear test, then normal test; one plane)
+    and yade_von_mises / paper with explicit gaps. Strengths are YADE's form (alpha = 1,
+    r0 = 1 mm) unless a case says otherwise, so that scripts/yade/split.py can run them."""
+    TAU = "tau_max"
+    # uniaxial compression of boxes: tau = P / (2 A), sigma_n = P / A
+    for name, (lo, hi) in boxes[1:4]:
+        vol = hull_mass(box_corners(lo, hi))[0]
+        for k in range(3):
+            a = face_area(lo, hi, k)
+            ax = "xyz"[k]
+            # shear threshold P* = 2 A f_tau (f_tau = 200 MPa at 1 mm); normal strength high
+            sst = {"f0": 2e8}
+            ft = float_strength(vol, sst)
+            for side, fac in (("below", 1 - 1e-9), ("above", 1 + 1e-9)):
+                p = 2 * float(a) * ft * fac
+                pr = [0, 0, 0]
+                pr[k] = p
+                f.split(f"split-taumax-shear-{name}-{ax}-{side}", box_corners(lo, hi),
+                        box_load(lo, hi, pr),
+                        f"{name} squeezed along {ax}: tau_max = P / (2 A) just {side} f_tau "
+                        "(f0 = 200 MPa); the normal test (f0 = 5 GPa) holds",
+                        criterion=TAU, strength={"f0": 5e9}, shear_strength=sst,
+                        eig=[-exact(p) / a, Fr(0), Fr(0)],
+                        want="intact" if fac < 1 else "split",
+                        want_mode=None if fac < 1 else "shear")
+            # normal threshold P* = A f_n without a shear test
+            ft = float_strength(vol)
+            for side, fac in (("below", 1 - 1e-9), ("above", 1 + 1e-9)):
+                p = float(a) * ft * fac
+                pr = [0, 0, 0]
+                pr[k] = p
+                f.split(f"split-taumax-normal-{name}-{ax}-{side}", box_corners(lo, hi),
+                        box_load(lo, hi, pr),
+                        f"{name} squeezed along {ax}, no shear strength: sigma_n = |sigma_III| "
+                        f"= P / A just {side} f_n", criterion=TAU,
+                        eig=[-exact(p) / a, Fr(0), Fr(0)],
+                        want="intact" if fac < 1 else "split",
+                        want_mode=None if fac < 1 else "normal-III")
+    lo, hi = boxes[2][1]
+    A = [face_area(lo, hi, k) for k in range(3)]
+    vol = hull_mass(box_corners(lo, hi))[0]
+    ft = float_strength(vol)
+    # shear test fails, the normal test splits (both strengths given)
+    for i, (pr, want_mode) in enumerate([((2.0, 1.0, 0.5), "normal-III"),
+                                         ((-2.5, -1.0, 0.5), "normal-I"),
+                                         ((1.2, -0.6, 0.3), "normal-III")]):
+        pres = [pr[k] * ft * float(A[k]) for k in range(3)]
+        eig = sorted(-exact(pres[k]) / A[k] for k in range(3))
+        f.split(f"split-taumax-triaxial-{i}", box_corners(lo, hi), box_load(lo, hi, pres),
+                f"50 x 40 x 30 mm box, pressures {list(pr)} f_n: the shear test (f0 = 1.5 GPa) "
+                "holds, the normal test splits", criterion=TAU, shear_strength={"f0": 1.5e9},
+                eig=eig, want="split", want_mode=want_mode)
+    # rotated: the same triaxial loads in exact rotated frames (distinct principal stresses)
+    for i, (q, pr, sst, want_mode) in enumerate([
+            (QUATS[0], (2.0, 1.0, 0.5), {"f0": 1.5e9}, "normal-III"),
+            (QUATS[1], (-2.5, -1.0, 0.5), None, "normal-I"),
+            (QUATS[2], (0.5, 1.5, -0.8), {"f0": 4e8}, "shear"),
+            (QUATS[3], (3.0, 0.2, 1.0), {"f0": 4e8}, "shear")]):
+        pres = [pr[k] * ft * float(A[k]) for k in range(3)]
+        eig = sorted(-exact(pres[k]) / A[k] for k in range(3))
+        qs = "".join(str(x) for x in q).replace("-", "m")
+        kw = {} if sst is None else {"shear_strength": sst}
+        f.split(f"split-taumax-rotated-q{qs}", xform(box_corners(lo, hi), q),
+                rotate_load(box_load(lo, hi, pres), q),
+                f"50 x 40 x 30 mm box rotated by R({list(q)}), pressures {list(pr)} f_n",
+                criterion=TAU, eig=eig, want="split", want_mode=want_mode, **kw)
+    # ties and repeated principal stresses
+    lo2, hi2 = [0, 0, 0], [0.04, 0.04, 0.03]
+    A2 = [face_area(lo2, hi2, k) for k in range(3)]
+    vol2 = hull_mass(box_corners(lo2, hi2))[0]
+    ft2 = float_strength(vol2)
+    p = 1.5 * ft2
+    pres = [p * float(A2[0]), -p * float(A2[1]), 0]
+    f.split("split-taumax-tie", box_corners(lo2, hi2), box_load(lo2, hi2, pres),
+            "40 x 40 x 30 mm box squeezed along x and pulled along y by the same stress "
+            "1.5 f_n: |sigma_I| = |sigma_III| exactly, the tie picks e_III", criterion=TAU,
+            eig=sorted([-exact(pres[0]) / A2[0], -exact(pres[1]) / A2[1], Fr(0)]),
+            want="split", want_mode="normal-III")
+    lo3, hi3 = boxes[1][1]
+    a3 = face_area(lo3, hi3, 0)
+    ft3 = float_strength(hull_mass(box_corners(lo3, hi3))[0])
+    for name, pr, want_mode in (("compression", 1.2, "normal-III"),
+                                ("tension", -1.2, "normal-III"),
+                                ("compression-below", 0.8, None)):
+        pres = [pr * ft3 * float(a3)] * 3
+        f.split(f"split-taumax-hydrostatic-{name}", box_corners(lo3, hi3),
+                box_load(lo3, hi3, pres),
+                f"40 mm cube, equal pressures {pr} f_n on all faces: sigma = p Id (tau = 0, the "
+                "shear test holds; directions: the coordinate axes; the tie picks e_III)",
+                criterion=TAU, shear_strength={"f0": 1e8},
+                eig=[-exact(pres[0]) / a3] * 3,
+                want="intact" if want_mode is None else "split", want_mode=want_mode)
+    for name, pr, sst, want_mode in (("double-top", (0.3, 0.3, 1.4), None, "normal-III"),
+                                     ("double-bottom", (1.3, 1.3, 0.2), {"f0": 2e8}, "shear"),
+                                     ("double-bottom-normal", (1.3, 1.3, 0.2), None,
+                                      "normal-III")):
+        for rot in (None, (2, 3, -1, 1)):
+            pres = [pr[k] * ft2 * float(A2[k]) for k in range(3)]
+            eig = sorted(-exact(pres[k]) / A2[k] for k in range(3))
+            verts, load = box_corners(lo2, hi2), box_load(lo2, hi2, pres)
+            if rot:
+                verts, load = xform(verts, rot), rotate_load(load, rot)
+            tag = "" if rot is None else "-rotated"
+            kw = {} if sst is None else {"shear_strength": sst}
+            f.split(f"split-taumax-axisymmetric-{name}{tag}", verts, load,
+                    f"40 x 40 x 30 mm box, pressures {list(pr)} f_n: two equal principal "
+                    "stresses", criterion=TAU, eig=eig, want="split", want_mode=want_mode, **kw)
+    # exact ties at alpha = 0: tau = f_tau and sigma_n = f_n exactly do not split
+    cube = box_corners([0, 0, 0], [1, 1, 1])
+    exact0 = {"f0": Fr(125000), "alpha": 0}
+    f.split("split-taumax-exact-tie-shear", cube, box_load([0, 0, 0], [1, 1, 1], [250000, 0, 0]),
+            "unit cube squeezed along x by 250000 N: tau = 125000 = f_tau, sigma_n = 250000 = f_n "
+            "(alpha = 0, exact): neither strictly above", criterion=TAU,
+            strength={"f0": Fr(250000), "alpha": 0}, shear_strength=exact0,
+            eig=[Fr(-250000), Fr(0), Fr(0)], want="intact")
+    f.split("split-taumax-exact-tie-normal-plus", cube,
+            box_load([0, 0, 0], [1, 1, 1], [Fr(250000) * (1 + Fr(1, 2 ** 60)), 0, 0]),
+            "the same, P = 250000 (1 + 2^-60): the shear test holds (f_tau = 2^60-fold above), "
+            "the normal test splits by 2^-60", criterion=TAU,
+            strength={"f0": Fr(250000), "alpha": 0}, shear_strength={"f0": Fr(250000), "alpha": 0},
+            eig=[-Fr(250000) * (1 + Fr(1, 2 ** 60)), Fr(0), Fr(0)], want="split",
+            want_mode="normal-III")
+    # random grains, random loads: tau / f_tau or sigma_n / f_n about a chosen ratio
+    rng = Random(9003)
+    kinds = ["ball", "cube", "sphere", "short", "rational"]
+    for i in range(24):
+        kind = kinds[i % len(kinds)]
+        n = rng.randint(6, 24)
+        size = rng.uniform(0.015, 0.03)
+        cloud = rand_cloud(rng, n, kind)
+        if kind == "rational":
+            pts = [[c * Fr(size).limit_denominator(1000) for c in pt] for pt in cloud]
+        else:
+            pts = [[c * size for c in pt] for pt in cloud]
+        h = canonical_hull(pts)
+        nc = rng.randint(2, 8)
+        sp = surface_points(rng, h.verts, h.faces, nc)
+        base = [(pt, inward_force(rng, nrm, rng.uniform(0.2, 1.0))) for pt, nrm in sp]
+        shear = i % 2 == 0
+        pull = i % 4 == 3  # forces reversed: tension, sigma_I the largest magnitude
+        if pull:
+            base = [(pt, [-x for x in fv]) for pt, fv in base]
+        which = "tau_shear" if shear else "tau_normal"
+        ratio = float_ratio(pts, base, which)
+        target = rng.choice([rng.uniform(0.3, 0.9), rng.uniform(1.1, 3.0)])
+        sc = target / ratio
+        load = [(pt, [sc * x for x in fv]) for pt, fv in base]
+        kw = {}
+        if shear:
+            # the shear strength scales with f_n: f_tau = 0.4 f_n; the normal test keeps
+            # f_n 1.5 times above sigma_n unless the shear test has split
+            kw = {"shear_strength": {"f0": 2e8}, "strength": {"f0": 5e8 * 3 * target / 0.4}}
+        f.split(f"split-taumax-random-{i:03d}-{kind}-n{n}-c{nc}", pts, load,
+                f"hull of {n} random {kind} points ({size:.4f} m), {nc} contacts "
+                f"{'pulling outwards' if pull else 'pressing inwards'}, scaled to {'tau / f_tau' if shear else 'sigma_n / f_n'} about "
+                f"{target:.2f}", criterion=TAU, **kw)
+    # the von Mises criterion with YADE's default gap is every yade_von_mises case above; these
+    # give the gap explicitly: none, YADE's, a visible one (0.1 mm) and one wider than the grain
+    lo, hi = boxes[1][1]
+    vol = hull_mass(box_corners(lo, hi))[0]
+    ft = float_strength(vol)
+    pres = [3.0 * ft * float(face_area(lo, hi, 0)), 0.5 * ft * float(face_area(lo, hi, 1)), 0]
+    eig = sorted([-exact(pres[0]) / face_area(lo, hi, 0),
+                  -exact(pres[1]) / face_area(lo, hi, 1), Fr(0)])
+    for name, crit, gap in (("vonmises-none", "yade_von_mises", 0),
+                            ("vonmises-yade", "yade_von_mises", Fr(1, 50000000)),
+                            ("vonmises-f64", "yade_von_mises", 2e-8),
+                            ("vonmises-visible", "yade_von_mises", Fr(1, 10000)),
+                            ("paper-visible", "paper", Fr(1, 10000)),
+                            ("taumax-visible", "tau_max", Fr(1, 10000)),
+                            ("vonmises-wide", "yade_von_mises", Fr(1, 10))):
+        f.split(f"split-gap-{name}", box_corners(lo, hi), box_load(lo, hi, pres),
+                f"40 mm cube, pressures 3 f_t and 0.5 f_t on x and y, {crit} with gap {gap} m"
+                + (" (wider than the grain: every piece empty)" if name.endswith("wide") else ""),
+                criterion=crit, gap=gap, eig=eig, want="split")
+    rng = Random(9004)
+    for i in range(6):
+        n = rng.randint(8, 24)
+        pts = [[c * 0.02 for c in pt] for pt in rand_cloud(rng, n, "ball")]
+        h = canonical_hull(pts)
+        nc = rng.randint(3, 7)
+        sp = surface_points(rng, h.verts, h.faces, nc)
+        base = [(pt, inward_force(rng, nrm, rng.uniform(0.2, 1.0))) for pt, nrm in sp]
+        ratio = float_ratio(pts, base, "yade_von_mises")
+        target = rng.choice([rng.uniform(0.3, 0.9), rng.uniform(1.1, 3.0)])
+        load = [(pt, [target / ratio * x for x in fv]) for pt, fv in base]
+        f.split(f"split-vonmises-random-{i:03d}-n{n}-c{nc}", pts, load,
+                f"hull of {n} random points, {nc} contacts, von Mises stress about "
+                f"{target:.2f} f_t, YADE's gap", criterion="yade_von_mises")
 
 
 def check_split(raw, plain, exp, cert):
@@ -3318,7 +3575,8 @@ def check_split(raw, plain, exp, cert):
     against the exact characteristic polynomial)."""
     cid = raw["id"]
     assert cid.startswith("split-"), cid
-    assert set(raw) <= {"id", "op", "note", "vertices", "contacts", "criterion", "strength"}, cid
+    assert set(raw) <= {"id", "op", "note", "vertices", "contacts", "criterion", "strength",
+                        "shear_strength", "gap"}, cid
     assert all(len(p) == 3 for p in raw["vertices"]), cid
     for c in plain["contacts"]:
         assert set(c) == {"point", "force"}, cid
@@ -3327,17 +3585,32 @@ def check_split(raw, plain, exp, cert):
                 for c in raw["contacts"]]
     assert all(len(p) == 3 and len(fv) == 3 for p, fv in contacts), cid
     crit = plain.get("criterion", "paper")
-    assert crit in ("paper", "yade_von_mises"), cid
-    st = plain.get("strength", {})
-    assert set(st) <= {"f0", "r0", "alpha"}, cid
-    strength = {k: (Fr(v) if isinstance(v, str) else raw["strength"][k]) for k, v in st.items()}
-    st_exact = dict(SPLIT_DEFAULTS)
-    st_exact.update({k: exact(v) for k, v in strength.items()})
-    assert st_exact["f0"] > 0 and st_exact["r0"] > 0, cid
+    assert crit in ("paper", "yade_von_mises", "tau_max"), cid
+
+    def strength_of(key):
+        st = plain.get(key, {})
+        assert set(st) <= {"f0", "r0", "alpha"}, cid
+        strength = {k: (Fr(v) if isinstance(v, str) else raw[key][k]) for k, v in st.items()}
+        st_exact = dict(SPLIT_DEFAULTS)
+        st_exact.update({k: exact(v) for k, v in strength.items()})
+        assert st_exact["f0"] > 0 and st_exact["r0"] > 0, cid
+        return strength
+
+    strength = strength_of("strength")
+    shear = None
+    if "shear_strength" in plain:
+        assert crit == "tau_max" and "f0" in plain["shear_strength"], cid
+        shear = strength_of("shear_strength")
+    if "gap" in plain:
+        g = plain["gap"]
+        assert isinstance(g, (str, int, float)) and not isinstance(g, bool), cid
+        assert exact(Fr(g) if isinstance(g, str) else raw["gap"]) >= 0, cid
     verts = [[Fr(x) if isinstance(x, str) else x for x in p] for p in raw["vertices"]]
     HULL_CACHE.clear()
-    got = split_expect(verts, contacts, crit, strength, cert["eig"])
+    got, mode = split_expect(verts, contacts, crit, strength, cert["eig"], shear)
     assert got == exp, (cid, got, exp)
+    m = re.search(r"; mode: ([\w-]+); expect: ", raw["note"])
+    assert (m.group(1) if m else None) == mode, (cid, mode)
     if got != "degenerate":
         verify_hull(canonical_hull(verts), verts)
     return 1

@@ -223,8 +223,8 @@ fn exact_results_agree_with_cgal() {
             );
             if let (Some(p), Some(q)) = (x.get("pieces"), y.get("pieces")) {
                 let (p, q) = (p.as_array().unwrap(), q.as_array().unwrap());
-                assert_eq!(p.len(), 4, "{at}: pieces");
-                assert_eq!(q.len(), 4, "{at}: CGAL pieces");
+                assert!(p.len() == 4 || p.len() == 2, "{at}: pieces");
+                assert_eq!(q.len(), p.len(), "{at}: CGAL pieces");
                 for (k, (a, b)) in p.iter().zip(q).enumerate() {
                     compare_block(a, b, &format!("{at} pieces[{k}]"));
                 }
@@ -415,12 +415,16 @@ fn exact_rational(v: &Value) -> rug::Rational {
 }
 
 /// The golden splits against what follows from the definitions without the eigen-solver: the
-/// decision is the one `scripts/gen_cases.py --check` derived exactly (the note's "expect:"),
-/// sigma_e and f_t are certified, both planes contain the grain's exact centroid and are
-/// perpendicular to within rounding, the pieces' exact volumes and first moments sum exactly to
-/// the grain's, and CGAL's pieces (two levels of clips from the same planes) are the same blocks.
+/// decision (and, for `tau_max`, the test that split: the note's "mode:") is the one
+/// `scripts/gen_cases.py --check` derived exactly (the note's "expect:"), the reported values
+/// are certified, the directions are eigenvectors of the exact stress, the planes contain the
+/// rounded centroid and have the normals of the definition, each cut's bounding planes lie
+/// gap/2 (1 +- 2^-52) from it along its unit normal, the pieces' exact volumes and first moments
+/// plus those of the removed slabs sum exactly to the grain's, and CGAL's pieces (two levels of
+/// clips by the recorded planes) are the same blocks.
 #[test]
 fn golden_splits_add_up_and_agree_with_cgal() {
+    use polyoracle::ConvexPolyhedron;
     use polyoracle::exact::{Plane, Point};
     use polyoracle::io::Op;
     use rug::{Integer, Rational};
@@ -431,10 +435,24 @@ fn golden_splits_add_up_and_agree_with_cgal() {
     let cgal = read_json(&golden_dir().join("cgal/split.json"));
     let results = results["results"].as_array().unwrap();
     let cgal = cgal["results"].as_array().unwrap();
-    assert!(cases.len() >= 100, "only {} split cases", cases.len());
+    assert!(cases.len() >= 200, "only {} split cases", cases.len());
     assert_eq!(results.len(), cases.len());
     assert_eq!(cgal.len(), cases.len());
-    let (mut split, mut intact, mut repeated) = (0, 0, 0);
+    let plane_of = |v: &Value| {
+        let k: [Integer; 4] = std::array::from_fn(|i| v[i].as_str().unwrap().parse().unwrap());
+        Plane::from_integers(k).unwrap()
+    };
+    let coefficients = |p: &Plane| p.coefficients().clone().map(Rational::from);
+    let volume = |p: &Option<ConvexPolyhedron>| {
+        p.as_ref()
+            .map_or((Rational::new(), Default::default()), |p| {
+                let (v, c) = p.volume_centroid();
+                let m: [Rational; 3] = std::array::from_fn(|i| Rational::from(&v * &c[i]));
+                (v, m)
+            })
+    };
+    let (mut split, mut intact, mut repeated, mut gapped) = (0, 0, 0, 0);
+    let (mut tau, mut shear, mut normal) = (0, 0, 0);
     for ((case, r), (rc, cg)) in cases
         .iter()
         .zip(results)
@@ -443,69 +461,174 @@ fn golden_splits_add_up_and_agree_with_cgal() {
         let id = case.id.as_str();
         assert_eq!(r["id"], id);
         assert_eq!(cg["id"], id);
-        let expect = rc["note"]
-            .as_str()
-            .unwrap()
-            .rsplit("expect: ")
-            .next()
-            .unwrap();
-        let Op::Split { vertices, .. } = &case.op else {
+        let note = rc["note"].as_str().unwrap();
+        let expect = note.rsplit("expect: ").next().unwrap();
+        let mode = note
+            .split("; mode: ")
+            .nth(1)
+            .map(|m| m.split(';').next().unwrap());
+        let Op::Split {
+            vertices,
+            splitting,
+            ..
+        } = &case.op
+        else {
             panic!("{id}: not a split case")
         };
+        let tau_max = splitting.criterion == polyoracle::geometry::split::Criterion::TauMax;
         if expect == "degenerate" {
             assert_eq!(r["status"], "degenerate", "{id}");
             continue;
         }
         assert_eq!(r["status"], "ok", "{id}");
         assert_eq!(r["split"], expect == "split", "{id}: decision");
-        for key in ["sigma_e", "f_t"] {
+        let mut reported = vec!["sigma_e"];
+        if tau_max {
+            tau += 1;
+            reported.extend(["sigma_n", "f_n"]);
+            assert_eq!(
+                r["f_t"].is_null(),
+                splitting.shear_strength.is_none(),
+                "{id}"
+            );
+            assert_eq!(
+                r["mode"].as_str(),
+                mode.map(|m| m.split('-').next().unwrap()),
+                "{id}: mode"
+            );
+            match mode {
+                Some("shear") => shear += 1,
+                Some(_) => normal += 1,
+                None => {}
+            }
+        } else {
+            assert!(mode.is_none() && r.get("mode").is_none(), "{id}");
+        }
+        if !r["f_t"].is_null() {
+            reported.push("f_t");
+        }
+        for key in reported {
             assert_eq!(r[key]["correctly_rounded"], true, "{id}: {key}");
         }
         if r["principal"]["repeated"] != "none" {
             repeated += 1;
         }
+        // The directions are unit eigenvectors of the exact stress (to f64 accuracy).
+        let stress: Vec<Vec<f64>> = (0..3)
+            .map(|i| {
+                (0..3)
+                    .map(|j| r["stress"]["f64"][i][j].as_f64().unwrap())
+                    .collect()
+            })
+            .collect();
+        let values: Vec<f64> = (0..3)
+            .map(|k| r["principal"]["values"][k].as_f64().unwrap())
+            .collect();
+        let dirs: Vec<[f64; 3]> = (0..3)
+            .map(|k| std::array::from_fn(|i| r["principal"]["directions"][k][i].as_f64().unwrap()))
+            .collect();
+        let big = values.iter().fold(0f64, |a, x| a.max(x.abs()));
+        for (d, l) in dirs.iter().zip(&values) {
+            for i in 0..3 {
+                let sd: f64 = (0..3).map(|j| stress[i][j] * d[j]).sum();
+                assert!(
+                    (sd - l * d[i]).abs() <= 1e-12 * big,
+                    "{id}: not an eigenvector"
+                );
+            }
+        }
         let pts: Vec<Point> = vertices.iter().map(Point::from_rationals).collect();
-        let grain = polyoracle::ConvexPolyhedron::from_points(&pts).unwrap();
+        let grain = ConvexPolyhedron::from_points(&pts).unwrap();
         let (v, c) = grain.volume_centroid();
         assert_eq!(exact_rational(&r["grain"]["volume"]["exact"]), v, "{id}");
-        // The planes pass through the correctly rounded f64 of the exact centroid.
+        // The planes pass through the correctly rounded f64 of the exact centroid and have the
+        // normals of the definition.
         let centre = Point::from_rationals(
             &c.clone()
                 .map(|x| rug::Rational::from_f64(polyoracle::exact::rational_to_f64(&x)).unwrap()),
         );
-        let normals: Vec<[f64; 3]> = r["planes"]
+        let planes: Vec<Plane> = r["planes"]
             .as_array()
             .unwrap()
             .iter()
-            .map(|pl| {
-                let k: [Integer; 4] =
-                    std::array::from_fn(|i| pl[i].as_str().unwrap().parse().unwrap());
-                let plane = Plane::from_integers(k.clone()).unwrap();
-                assert_eq!(
-                    plane.value(&centre),
-                    0,
-                    "{id}: a plane misses the rounded centroid"
-                );
-                [0, 1, 2].map(|i| k[i].to_f64())
-            })
+            .map(plane_of)
             .collect();
+        let sum: [f64; 3] = std::array::from_fn(|i| dirs[0][i] + dirs[2][i]);
+        let diff: [f64; 3] = std::array::from_fn(|i| dirs[0][i] - dirs[2][i]);
+        let want: Vec<[f64; 3]> = match (tau_max, mode) {
+            (false, _) => vec![sum, diff],
+            (true, None) => vec![],
+            (true, Some("shear")) => vec![sum],
+            (true, Some("normal-I")) => vec![dirs[0]],
+            (true, Some(_)) => vec![dirs[2]],
+        };
+        assert_eq!(planes.len(), want.len(), "{id}: planes");
         let len = |n: &[f64; 3]| n.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let cos = (0..3).map(|i| normals[0][i] * normals[1][i]).sum::<f64>()
-            / (len(&normals[0]) * len(&normals[1]));
-        assert!(cos.abs() < 1e-15, "{id}: planes at cos {cos}");
+        for (plane, w) in planes.iter().zip(&want) {
+            assert_eq!(
+                plane.value(&centre),
+                0,
+                "{id}: a plane misses the rounded centroid"
+            );
+            let n: [f64; 3] = std::array::from_fn(|i| plane.coefficients()[i].to_f64());
+            let cos = (0..3).map(|i| n[i] * w[i]).sum::<f64>() / (len(&n) * len(w));
+            assert!(
+                cos > 1.0 - 1e-14,
+                "{id}: a normal at cos {cos} to the definition's"
+            );
+        }
+        // The bounding planes of each cut: parallel, gap/2 (1 +- 2^-52) from it along its unit
+        // normal, on the documented sides.
+        let gap = exact_rational(&r["gap"]["exact"]);
+        assert_eq!(gap, splitting.gap, "{id}: gap");
+        let cut_planes = r["cut_planes"].as_array().unwrap();
+        assert_eq!(cut_planes.len(), planes.len(), "{id}: cut_planes");
+        let mut cuts = Vec::new();
+        for (plane, pair) in planes.iter().zip(cut_planes) {
+            let (below, above) = (plane_of(&pair[0]), plane_of(&pair[1]));
+            let kp = coefficients(plane);
+            let nn: Rational = (0..3).map(|i| Rational::from(&kp[i] * &kp[i])).sum();
+            let half = Rational::from(&gap / 2u32);
+            for (b, sign) in [(&below, 1), (&above, -1)] {
+                let kb = coefficients(b);
+                let i = (0..3).find(|&i| kp[i] != 0).unwrap();
+                let scale = Rational::from(&kb[i] / &kp[i]);
+                assert!(scale > 0, "{id}: a bounding plane is reversed");
+                for i in 0..3 {
+                    assert_eq!(Rational::from(&kb[i] / &scale), kp[i], "{id}: not parallel");
+                }
+                let off = (Rational::from(&kb[3] / &scale) - &kp[3]) * sign;
+                let want = Rational::from(&half * &half);
+                let dist2 = Rational::from(&off * &off) / &nn;
+                let tol = Rational::from((1, Integer::from(1) << 51u32));
+                assert!(off >= 0, "{id}: a bounding plane on the wrong side");
+                assert!(
+                    Rational::from(&dist2 - &want).abs() <= want * tol,
+                    "{id}: a bounding plane not gap/2 from the cut"
+                );
+            }
+            cuts.push((below, above));
+        }
         let Some(pieces) = r.get("pieces") else {
             assert_eq!(r["split"], false, "{id}");
             assert!(cg.get("pieces").is_none(), "{id}");
             intact += 1;
             continue;
         };
+        let pieces = pieces.as_array().unwrap();
+        assert_eq!(pieces.len(), 1 << cuts.len(), "{id}: pieces");
         let mut vs = Rational::new();
         let mut ms: [Rational; 3] = Default::default();
-        for (k, p) in pieces.as_array().unwrap().iter().enumerate() {
-            assert!(
-                !p.is_null(),
-                "{id}: piece {k} is empty (both planes cut through the centroid)"
-            );
+        for (k, p) in pieces.iter().enumerate() {
+            if gap == 0 {
+                assert!(
+                    !p.is_null(),
+                    "{id}: piece {k} is empty (the planes cut through the centroid)"
+                );
+            }
+            if p.is_null() {
+                continue;
+            }
             let pv = exact_rational(&p["volume"]["exact"]);
             for (i, m) in ms.iter_mut().enumerate() {
                 *m += Rational::from(&pv * &exact_rational(&p["centroid"]["exact"][i]));
@@ -513,14 +636,56 @@ fn golden_splits_add_up_and_agree_with_cgal() {
             vs += pv;
             compare_block(p, &cg["pieces"][k], &format!("split.json {id} pieces[{k}]"));
         }
-        assert_eq!(vs, v, "{id}: the pieces' volumes do not sum to the grain's");
+        for (k, p) in cg["pieces"].as_array().unwrap().iter().enumerate() {
+            assert_eq!(p.is_null(), pieces[k].is_null(), "{id}: CGAL piece {k}");
+        }
+        // Pieces + the slabs between the bounding planes (inclusion-exclusion for two cuts) =
+        // the grain, exactly; without a gap the slabs are flat.
+        let slab =
+            |p: &ConvexPolyhedron, (b, a): &(Plane, Plane)| p.clip(b).1.and_then(|q| q.clip(a).0);
+        let mut slabs = vec![(1, slab(&grain, &cuts[0]))];
+        if cuts.len() == 2 {
+            let s1 = slabs[0].1.clone();
+            slabs.push((1, slab(&grain, &cuts[1])));
+            slabs.push((-1, s1.as_ref().and_then(|s| slab(s, &cuts[1]))));
+        }
+        for (sign, s) in &slabs {
+            let (sv, sm) = volume(s);
+            if *sign > 0 {
+                vs += sv;
+                for i in 0..3 {
+                    ms[i] += &sm[i];
+                }
+            } else {
+                vs -= sv;
+                for i in 0..3 {
+                    ms[i] -= &sm[i];
+                }
+            }
+        }
+        if gap == 0 {
+            assert!(
+                slabs.iter().all(|(_, s)| s.is_none()),
+                "{id}: a slab without a gap"
+            );
+        } else {
+            gapped += 1;
+        }
+        assert_eq!(
+            vs, v,
+            "{id}: pieces and slabs do not make up the grain's volume"
+        );
         for i in 0..3 {
             assert_eq!(ms[i], Rational::from(&v * &c[i]), "{id}: first moment {i}");
         }
         split += 1;
     }
     assert!(
-        split >= 50 && intact >= 50 && repeated >= 30,
+        split >= 100 && intact >= 60 && repeated >= 40,
         "split {split}, intact {intact}, repeated {repeated}"
+    );
+    assert!(
+        tau >= 60 && shear >= 15 && normal >= 20 && gapped >= 60,
+        "tau_max {tau} (shear {shear}, normal {normal}), with a gap {gapped}"
     );
 }

@@ -989,9 +989,13 @@ fn certified_greater(
 /// Which of sigma_I and sigma_III has the larger magnitude (m's eigenvalues, `tau_max`'s
 /// normal test): the sign of sigma_I + sigma_III = tr(m) - sigma_II, exact when sigma_II is
 /// rational, else decided by refining sigma_II's bracket (it is irrational, tr rational: they
-/// differ). `Axis::Third` on a tie (what YADE's ascending eigenvalues and Eigen's first maximum
-/// pick). `None`: undecided at [`DECISION_MAX_BITS`].
+/// differ). `Axis::Third` on a tie |sigma_I| = |sigma_III| (sigma_I = -sigma_III, or all three
+/// equal): what YADE's ascending eigenvalues and Eigen's first maximum pick. `None`: undecided
+/// at [`DECISION_MAX_BITS`].
 fn larger_magnitude(spectrum: &mut Spectrum, m: &[[Rational; 3]; 3]) -> Option<Axis> {
+    if spectrum.repeated == Repeated::All {
+        return Some(Axis::Third);
+    }
     let tr = Rational::from(&m[0][0] + &m[1][1]) + &m[2][2];
     let mut bits = DECISION_START_BITS;
     loop {
