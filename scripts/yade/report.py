@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Compare YADE's contacts (golden/yade/contact.json) with polyoracle's exact ones
 (golden/exact/contact.json) and write golden/yade/REPORT.md, with the grain section of
-grain_report.py (golden/yade/grain.json against golden/exact/grain.json) at its end.
+grain_report.py (golden/yade/grain.json against golden/exact/grain.json) and the crushing section
+of split_report.py (golden/yade/split.json against golden/exact/split.json) at its end.
 
     python3 scripts/yade/report.py [--exact PATH] [--yade PATH] [--grain-exact PATH]
-                                   [--grain-yade PATH] [--out PATH]
+                                   [--grain-yade PATH] [--split-cases PATH] [--split-exact PATH]
+                                   [--split-yade PATH] [--out PATH]
 
 Standard library only. The output depends only on the two input files (no timestamps, no
 machine names). The definitions, error models and reasons are those of tests/yade_contact.rs,
@@ -20,6 +22,7 @@ import sys
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import grain_report  # noqa: E402  (same directory)
+import split_report  # noqa: E402  (same directory)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXACT_FORMAT = "polyoracle-results/1"
@@ -344,6 +347,9 @@ def main():
     ap.add_argument("--yade", default=os.path.join(ROOT, "golden/yade/contact.json"))
     ap.add_argument("--grain-exact", default=os.path.join(ROOT, "golden/exact/grain.json"))
     ap.add_argument("--grain-yade", default=os.path.join(ROOT, "golden/yade/grain.json"))
+    ap.add_argument("--split-cases", default=os.path.join(ROOT, "golden/cases/split.json"))
+    ap.add_argument("--split-exact", default=os.path.join(ROOT, "golden/exact/split.json"))
+    ap.add_argument("--split-yade", default=os.path.join(ROOT, "golden/yade/split.json"))
     ap.add_argument("--out", default=os.path.join(ROOT, "golden/yade/REPORT.md"))
     args = ap.parse_args()
     _, results = load(args.exact, EXACT_FORMAT, "results")
@@ -496,6 +502,7 @@ def main():
       "depends on heap addresses (README, \"Reproducibility\").")
     w("")
     out.extend(grain_report.section(args.grain_exact, args.grain_yade))
+    out.extend(split_report.section(args.split_cases, args.split_exact, args.split_yade))
     text = "\n".join(out) + "\n"
     tmp = "%s.tmp.%d" % (args.out, os.getpid())
     with open(tmp, "w") as fh:

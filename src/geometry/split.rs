@@ -1,5 +1,6 @@
 //! Crushing of one grain (paper section 4): the average stress of its contact forces, the
-//! principal stresses, the splitting criterion, the two cutting planes and the four pieces.
+//! principal stresses, the splitting criterion (the paper's, or YADE's `PolyhedraSplitter` and
+//! `SplitPolyTauMax`), the cutting planes, YADE's gap and the pieces.
 //!
 //! Definitions (also in `golden/README.md`, op `split`):
 //! - **Stress** (paper eq. (2), divided by the grain volume as an average Cauchy stress is):
@@ -37,6 +38,20 @@
 //!   [`Decision::Undecided`], never a guess. (sigma_e is algebraic and f_t transcendental when
 //!   alpha != 0, so they differ and the refinement terminates in exact arithmetic; the cap only
 //!   bounds the work.)
+//! - **Criterion** `tau_max` (YADE's `SplitPolyTauMax`): first, when a shear strength f_tau is
+//!   given ([`Splitting::shear_strength`], YADE's `strengthTau` > 0), the shear test
+//!   tau_max = (sigma_I - sigma_III) / 2 > f_tau; if it holds the grain is cut once, along the
+//!   plane of normal e_I + e_III. Otherwise the normal test sigma_n = max(|sigma_I|, |sigma_III|)
+//!   (the largest magnitude of the three) > f_n ([`Splitting::strength`]); if it holds the grain
+//!   is cut once, along the plane normal to the principal direction of that stress: e_I when
+//!   |sigma_I| > |sigma_III|, else e_III (a tie |sigma_I| = |sigma_III|, including sigma = s Id,
+//!   picks e_III: YADE's ascending eigenvalues and Eigen's first maximum do the same). Both
+//!   comparisons are certified like the others (tau_max is rational exactly when sigma_I and
+//!   sigma_III are; the side of the tie is the sign of sigma_I + sigma_III = tr - sigma_II,
+//!   exact when sigma_II is rational, else by refining sigma_II's bracket, which never contains
+//!   the rational tr). A shear test that does not separate, or a normal test that does not,
+//!   makes the decision `undecided`. Reported: sigma_e = tau_max and f_t = f_tau (absent without
+//!   a shear strength), sigma_n and f_n, and which test split ([`Mode`]).
 //! - **Planes** (paper section 4): through the centroid, both containing the sigma_II
 //!   direction, at 45 degrees to sigma_I and sigma_III: normals n1 = e_I + e_III and
 //!   n2 = e_I - e_III, computed in MPFR and rounded component-wise to f64 (exact dyadics); each
@@ -46,12 +61,60 @@
 //!   denominators are the lcm of every vertex's, thousands of digits for a rotated grain, and
 //!   every piece vertex, and every later piece of a piece, would inherit them (a grain crushed
 //!   inside the engine went from 60 thousand to 280 thousand digits per shape in two
-//!   generations). Written as primitive integers.
-//! - **Pieces**: the grain clipped by plane 1 (below: n1 . x + d1 <= 0, above: >= 0), then each
-//!   part by plane 2, in the order (below 1, below 2), (below 1, above 2), (above 1, below 2),
-//!   (above 1, above 2); exact; `None` for an empty or zero-volume piece.
-//!   The planes and pieces are the same for both criteria (YADE cuts along normalize(e_max +-
-//!   e_min) too); YADE's 2e-8 m gap between the pieces is not reproduced.
+//!   generations). Written as primitive integers. `tau_max` has one plane, of normal e_I + e_III
+//!   (shear), e_I or e_III (normal), the same way.
+//! - **Gap** ([`Splitting::gap`], m, exact, >= 0; default 0 for `paper`, [`yade_gap`] = 2e-8 m
+//!   for the YADE variants): each cut removes a slab of that width. With n the cut's normal and
+//!   |n|~ the correctly rounded f64 of |n| (one MPFR square root of the exact dyadic n . n), the
+//!   piece below is bounded by n . x + d + (gap/2) |n|~ <= 0 and the piece above by
+//!   n . x + d - (gap/2) |n|~ >= 0 ([`Cut`]): exact rational planes parallel to the cut at
+//!   gap/2 (1 + delta), |delta| <= 2^-53, along its unit normal (1e-24 m for YADE's gap).
+//! - **Pieces** ([`pieces`]): the grain cut by each cut in turn, every piece so far replaced by
+//!   its part below then its part above; two cuts give (below 1, below 2), (below 1, above 2),
+//!   (above 1, below 2), (above 1, above 2), one cut (below, above); exact; `None` for an empty
+//!   or zero-volume piece. Without a gap their volumes and first moments sum exactly to the
+//!   grain's; with one, the pieces and the slabs between the bounding planes do.
+//!
+//! **What YADE does** (read from `pkg/dem/Polyhedra_splitter.cpp` and
+//! `pkg/dem/Polyhedra_support.cpp` of the YADE trunk as stored in the GitHub mirror
+//! `GuoJingjie/yade_code`, the newest version found, of the 2020s high-precision era; the older
+//! `bchareyre/yade-mpi` has the same `PolyhedraSplitter`; behaviour confirmed on the installed
+//! 2023.02a by `scripts/yade/split.py`: threshold factors, gap, piece counts and volumes):
+//! - stress (`getStressForEachBody`, l. 29-46): for every real interaction with a
+//!   `PolyhedraGeom` and a `PolyhedraPhys`, f = normalForce + shearForce, S(id1) -= f (x_c -
+//!   pos1)^T, S(id2) += f (x_c - pos2)^T: the sum of force-on-the-body times the lever about the
+//!   body's `state.pos` (its double centroid), not divided by V; `Symmetrize` (l. 62-70) takes
+//!   (S + S^T)/2; tension positive.
+//! - `getStrength(V, s)` (l. 51-57) = s / (r_eq / 1000), r_eq = (3 V / (4 pi))^(1/3) in m.
+//! - `PolyhedraSplitter::action` (l. 90-140): eigen-decomposition of S
+//!   (`matrixEigenDecomposition`), dir1 = e_max + e_min, dir2 = e_max - e_min (unit
+//!   eigenvectors of the largest and smallest eigenvalue, Eigen's signs); sigma_t = von Mises of
+//!   the eigenvalues of S divided by V; splits when sigma_t > getStrength(V, strength) =
+//!   1000 strength / r_eq (so f0 = 1e6 strength Pa at r0 = 1 mm, alpha = 1), with
+//!   normalize(dir1), normalize(dir2); `SplitPolyhedraDouble` (l. 74-85) cuts the body by dir1
+//!   through its position `pnt` (taken before any cut), then the new body by dir2 and the body
+//!   by dir2, both through the same `pnt`: four pieces, the parent keeping (below 1, below 2).
+//! - `SplitPolyTauMax::action` (l. 145-214): eigenvalues of S / V (`SelfAdjointEigenSolver`,
+//!   ascending), S1 = max, S3 = min; T2 = |S1 - S3| / 2; if strengthTau > 0 and T2 >
+//!   getStrength(V, strengthTau) x 1000 = 1e6 strengthTau / r_eq: one cut, normal
+//!   normalize(e_S1 + e_S3); else if max |eigenvalue| > getStrength(V, 1000 strength) =
+//!   1e6 strength / r_eq: one cut normal to that eigenvalue's eigenvector (Eigen's first
+//!   maximum); the cut passes through `b->state->pos`: two pieces. `PolyhedraMat` defaults:
+//!   strength 100, strengthTau -1 (no shear test).
+//! - `SplitPolyhedra` (end of `Polyhedra_support.cpp`; `SPLITTER_GAP` = 1e-8, l. 30): the body
+//!   keeps the part on the negative side of the plane through point - SPLITTER_GAP direction
+//!   (direction a unit vector), the new body gets the part on the positive side of the plane
+//!   through point + SPLITTER_GAP direction: each piece is 1e-8 m from the cutting plane, a
+//!   2e-8 m slab per cut is lost (the [`yade_gap`] here). Each piece gets vel = v0 + w0 x (pos -
+//!   pos0), angVel = w0 (the rigid field), the parent's material; the cut is computed in the
+//!   dual space about an interior point 1e-6 m from the cut (`Polyhedron_Plane_intersection`),
+//!   CGAL Epick.
+//! - Differences that remain (golden/yade/REPORT.md): YADE's eigenvector signs make
+//!   `SplitPolyTauMax`'s shear plane either of the two 45-degree planes (ours: e_I + e_III with
+//!   our signs); inside a repeated eigenspace its directions are Eigen's, ours the documented
+//!   exact choice; its stress reference is its double centroid; its piece vertices carry the
+//!   errors of its dual-space clipping (about 1e-8 relative for a 2 cm grain) and depend on the
+//!   CGAL version.
 //!
 //! See also: [`crate::geometry::mass::jacobi_mpfr`], [`ConvexPolyhedron::clip`].
 
@@ -580,11 +643,11 @@ fn cut_normals(
     }
 }
 
-/// The cut of normal `n` through `through` with `gap` (module documentation): exact planes;
-/// the offset (gap/2) |n|~ uses the correctly rounded f64 |n|~ of |n| (MPFR square root of the
-/// exact n . n), so each bounding plane is gap/2 (1 + delta), |delta| <= 2^-53, from the
-/// cutting plane.
-fn cut(n: &[Rational; 3], through: &[Rational; 3], gap: &Rational) -> Cut {
+/// The cut of normal `n` (non-zero) through `through` with `gap` (module documentation): exact
+/// planes; the offset (gap/2) |n|~ uses the correctly rounded f64 |n|~ of |n| (MPFR square root
+/// of the exact n . n), so each bounding plane is gap/2 (1 + delta), |delta| <= 2^-53, from the
+/// cutting plane. Panics on a zero normal.
+pub fn cut(n: &[Rational; 3], through: &[Rational; 3], gap: &Rational) -> Cut {
     let mut d = Rational::new();
     for k in 0..3 {
         d -= Rational::from(&n[k] * &through[k]);
