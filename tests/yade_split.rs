@@ -155,13 +155,12 @@ fn yade_splitters_agree_with_the_exact_split() {
         // The decision.
         let ours = r["split"].as_bool().unwrap();
         if y["split"].as_bool().unwrap() != ours {
-            let margin =
-                |s: &str, f: &str| (num(&r[s]["f64"], s) / num(&r[f]["f64"], f) - 1.0).abs();
-            let near = margin("sigma_e", "f_t").min(if tau_max {
-                margin("sigma_n", "f_n")
-            } else {
-                f64::INFINITY
-            });
+            // |sigma / f - 1| of each test there is (tau_max may have no shear test).
+            let margin = |s: &str, f: &str| match (r[s]["f64"].as_f64(), r[f]["f64"].as_f64()) {
+                (Some(x), Some(y)) => (x / y - 1.0).abs(),
+                _ => f64::INFINITY,
+            };
+            let near = margin("sigma_e", "f_t").min(margin("sigma_n", "f_n"));
             assert!(
                 near <= NEAR,
                 "{id}: YADE decides {} against our {ours}",
