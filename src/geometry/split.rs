@@ -77,7 +77,8 @@
 //!
 //! **What YADE does** (read from `pkg/dem/Polyhedra_splitter.cpp` and
 //! `pkg/dem/Polyhedra_support.cpp` of the YADE trunk as stored in the GitHub mirror
-//! `GuoJingjie/yade_code`, the newest version found, of the 2020s high-precision era; the older
+//! `GuoJingjie/yade_code` (blobs of commits 61c90697 and 810f622d; line numbers are theirs), the
+//! newest version found, of the 2020s high-precision era; the older
 //! `bchareyre/yade-mpi` has the same `PolyhedraSplitter`; behaviour confirmed on the installed
 //! 2023.02a by `scripts/yade/split.py`: threshold factors, gap, piece counts and volumes):
 //! - stress (`getStressForEachBody`, l. 29-46): for every real interaction with a
