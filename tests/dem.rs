@@ -340,8 +340,9 @@ fn hints_follow_spinning_bodies() {
 /// the pieces of the first breakage carry exactly the parent's volume (plus what was removed
 /// below 1 cm^3), the bookkeeping balance still holds, and the run resumes bit for bit across
 /// the breakage.
-#[test]
-fn a_grain_crushed_between_plates_breaks_conserving_mass() {
+/// A grain between two steel plates, the bottom fixed, the top driven down at 0.5 m/s, with the
+/// given `crushing` object.
+fn crush_scene(steps: u64, crushing: Value) -> Value {
     let grain = json!({"grain": {"seed": 5, "params": {"grading": ["3/80", "1/20"]}}});
     let probe = json!({"format": "polyoracle-scene/1", "name": "probe", "dt": 1e-5, "steps": 0,
         "materials": [{"name": "b", "density": 2600, "k_n": 1e10}],
@@ -350,17 +351,20 @@ fn a_grain_crushed_between_plates_breaks_conserving_mass() {
     let z: Vec<f64> = g.vertices().iter().map(|v| v.to_f64()[2]).collect();
     let lo = z.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let scene = |steps: u64| {
-        json!({"format": "polyoracle-scene/1", "name": "crush", "dt": 1e-5, "steps": steps,
+    json!({"format": "polyoracle-scene/1", "name": "crush", "dt": 1e-5, "steps": steps,
         "gravity": [0, 0, 0], "damping": 0.2, "output": {"every": 50, "checkpoint_every": 1000},
-        "crushing": {"every": 10, "f0": 5e6},
+        "crushing": crushing,
         "materials": [{"name": "ballast", "density": 2600, "k_n": 1e11, "k_s": 1e7, "friction": 0.5, "crushable": true},
                       {"name": "steel", "density": 7800, "k_n": 1e12, "k_s": 1e8, "friction": 0.5}],
         "bodies": [
             {"name": "bottom", "material": "steel", "motion": "fixed", "shape": {"box": [[-0.1, -0.1, lo - 0.02], [0.1, 0.1, lo - 1e-4]]}},
             {"name": "top", "material": "steel", "motion": "prescribed", "velocity": [0, 0, -0.5], "shape": {"box": [[-0.1, -0.1, hi + 5e-4], [0.1, 0.1, hi + 0.02]]}},
             {"name": "grain", "material": "ballast", "shape": grain.clone()}]})
-    };
+}
+
+#[test]
+fn a_grain_crushed_between_plates_breaks_conserving_mass() {
+    let scene = |steps: u64| crush_scene(steps, json!({"every": 10, "f0": 5e6}));
     let mut s = parse_scene(&scene(2500)).unwrap().scene;
     let (v0, _) = s.bodies[2].world_shape().volume_centroid();
     while s.breakages.is_empty() && s.step < 2500 {
@@ -421,4 +425,56 @@ fn a_grain_crushed_between_plates_breaks_conserving_mass() {
             .count()
             >= 2
     );
+}
+
+/// YADE's SplitPolyTauMax inside the engine (normal test, no shear strength), with YADE's gap:
+/// the grain breaks into two pieces, and what the gap removed is logged exactly: the kept
+/// pieces' exact volumes plus the logged volume give the parent's.
+#[test]
+fn tau_max_splits_in_two_and_logs_the_gap() {
+    let mut s = parse_scene(&crush_scene(
+        2500,
+        json!({"every": 10, "criterion": "tau_max", "f0": 2e6}),
+    ))
+    .unwrap()
+    .scene;
+    let v0 = s.bodies[2].volume.clone();
+    while s.breakages.is_empty() && s.step < 2500 {
+        s.advance().unwrap();
+    }
+    let b = s.breakages.first().expect("the grain never broke").clone();
+    assert_eq!(b.pieces.len(), 2, "{b:?}");
+    let kept: rug::Rational = b
+        .pieces
+        .iter()
+        .map(|&p| s.bodies[p].volume.clone())
+        .fold(rug::Rational::new(), |a, x| a + x);
+    let removed = rug::Rational::from(&v0 - &kept);
+    assert!(removed > 0, "a 2e-8 m gap removes a slab");
+    assert_eq!(
+        polyoracle::exact::rational_to_f64(&removed),
+        b.removed_volume,
+        "the logged volume is the exact difference, rounded once"
+    );
+    // The slab is about gap x the cut's area: far below a thousandth of the grain.
+    assert!(b.removed_volume < 1e-3 * polyoracle::exact::rational_to_f64(&v0));
+    // Bad crushing parameters are named.
+    for (c, field) in [
+        (json!({"criterion": "tau_max", "gap": -1}), "crushing.gap"),
+        (
+            json!({"criterion": "paper", "shear_f0": 1e6}),
+            "crushing.shear_f0",
+        ),
+        (
+            json!({"criterion": "tau_max", "shear_r0": 1}),
+            "crushing.shear_r0",
+        ),
+        (json!({"criterion": "max"}), "crushing.criterion"),
+    ] {
+        let e = parse_scene(&crush_scene(1, c))
+            .err()
+            .expect("refused")
+            .to_string();
+        assert!(e.contains(field), "{e}");
+    }
 }

@@ -26,7 +26,8 @@
 #     IsSplitable on the crushable materials; PolyhedraSplitter(iterPeriod = every,
 #     firstIterRun = every - 1) placed after the InteractionLoop and before NewtonIntegrator,
 #     which is where and when polyoracle checks (during the steps whose count after completion
-#     is a multiple of `every`); YADE removes no small pieces: the scene's min_volume must be 0
+#     is a multiple of `every`); the scene's gap must be YADE's 2e-8 m (polyoracle's default for
+#     yade_von_mises); YADE removes no small pieces: the scene's min_volume must be 0
 #     or the comparison must end before pieces get that small (the report says which).
 # Standard library only, besides YADE.
 
@@ -51,7 +52,9 @@ HEAD = "step,time,plate_z,fx,fy,fz,bodies,volume\n"
 SCENE_KEYS = {"format", "name", "dt", "steps", "gravity", "damping", "output", "materials", "bodies",
               "crushing", "precision_bits"}
 BODY_KEYS = {"name", "material", "shape", "motion", "velocity"}
-CRUSH_KEYS = {"every", "interval", "criterion", "f0", "r0", "alpha", "min_volume"}
+CRUSH_KEYS = {"every", "interval", "criterion", "f0", "r0", "alpha", "min_volume", "gap"}
+# YADE's SPLITTER_GAP on each side of a cut: polyoracle's default gap for yade_von_mises.
+YADE_GAP = scenes.Fraction(1, 50000000)
 
 
 def read(path):
@@ -84,6 +87,8 @@ def read(path):
         raise r.err("crushing.r0", "YADE's strength has r0 = 1 mm")
     if r.exact(c.get("alpha", 1), "crushing.alpha") != 1:
         raise r.err("crushing.alpha", "YADE's strength has alpha = 1")
+    if r.exact(c.get("gap", "1/50000000"), "crushing.gap") != YADE_GAP:
+        raise r.err("crushing.gap", "YADE leaves a 2e-8 m gap at each cut")
     f0 = r.number(c.get("f0"), "crushing.f0", 500e6)
     if "every" in c:
         check = c["every"]

@@ -16,18 +16,23 @@
 //! only as a divisor), while the pieces are still cut exactly from the exact world shape. A body that splits is deactivated; each of its four exact pieces with volume >=
 //! `min_volume` (default 1 cm^3, the paper's) becomes a new body (its own principal frame) that
 //! inherits the parent's rigid velocity field: v = v_0 + w_0 x (x_piece - x_0), w = w_0. Smaller
-//! pieces are removed; their mass and the kinetic energy they carried are logged. Contacts: the
+//! pieces are removed; their mass and the kinetic energy they carried are logged. With a gap
+//! (YADE's variants: 2e-8 m by default, [`Splitting`]) the slabs between the pieces are removed
+//! too: the logged volume is exactly the parent's minus the kept pieces', rounded once; the
+//! slabs' kinetic energy (about 1e-6 of the parent's) is not in `removed_kinetic`. Contacts: the
 //! parent's contact states and hints are dropped; the pieces start without contacts (their
 //! contact forces begin at the next step, shear from zero) and miss this step's forces.
-//! Mass is conserved exactly up to the removal: the pieces' exact volumes and first moments sum
-//! to the parent's ([`crate::geometry::split`]; tested there and in tests/dem.rs).
+//! Mass is conserved exactly up to the removal: without a gap the pieces' exact volumes and first
+//! moments sum to the parent's ([`crate::geometry::split`]; tested there and in tests/dem.rs).
+//! Criteria: `paper`, `yade_von_mises`, `tau_max` (YADE's `SplitPolyTauMax`: one cut, two
+//! pieces).
 
 use super::body::{Body, Motion};
 use super::scene::Scene;
 use super::vec::{add, cross, sub};
 use crate::exact::{Point, rational_to_f64};
 use crate::geometry::ConvexPolyhedron;
-use crate::geometry::split::{ContactLoad, Criterion, Decision, Strength, check, quarter};
+use crate::geometry::split::{ContactLoad, Decision, Splitting, check_with, pieces};
 use rug::Rational;
 
 /// Crushing parameters of a scene.
@@ -35,10 +40,8 @@ use rug::Rational;
 pub struct Crushing {
     /// Check every this many steps.
     pub every: u64,
-    /// The criterion.
-    pub criterion: Criterion,
-    /// Strength parameters.
-    pub strength: Strength,
+    /// The criterion, its strengths and the gap left at each cut.
+    pub splitting: Splitting,
     /// Pieces smaller than this volume (m^3, exact) are removed.
     pub min_volume: Rational,
 }
@@ -118,12 +121,11 @@ impl Scene {
                 .state
                 .pos
                 .map(|x| Rational::from_f64(x).expect("finite"));
-            let Ok(a) = check(
+            let Ok(a) = check_with(
                 &body.volume,
                 &reference,
                 &loads,
-                c.criterion,
-                &c.strength,
+                &c.splitting,
                 self.params.precision,
             ) else {
                 continue; // a stress beyond the f64 range: no decision (cannot happen for f64 loads)
@@ -149,8 +151,9 @@ impl Scene {
                 removed_kinetic: 0.0,
             };
             let (v0, w0, x0) = (parent.state.vel, parent.state.angvel, parent.state.pos);
-            let pieces = quarter(shapes[b], &a.planes);
-            for (k, piece) in pieces.into_iter().flatten().enumerate() {
+            let parts = pieces(shapes[b], &a.cuts);
+            let mut kept = Rational::new();
+            for (k, piece) in parts.into_iter().flatten().enumerate() {
                 let name = format!("{}.{k}", parent.name);
                 let (vol, _) = piece.volume_centroid();
                 let made = if vol >= c.min_volume {
@@ -167,6 +170,7 @@ impl Scene {
                 };
                 match made {
                     Some(mut nb) => {
+                        kept += &vol;
                         nb.state.vel = add(v0, cross(w0, sub(nb.state.pos, x0)));
                         nb.set_angular_velocity(w0);
                         self.pieces.push(PieceRecord {
@@ -177,18 +181,20 @@ impl Scene {
                         record.pieces.push(self.add_body(nb));
                     }
                     None => {
-                        let v = rational_to_f64(&vol);
                         let m =
                             rational_to_f64(&(Rational::from_f64(density).expect("finite") * &vol));
                         let (_, cen) = piece.volume_centroid();
                         let cen = cen.map(|x| rational_to_f64(&x));
                         let vel = add(v0, cross(w0, sub(cen, x0)));
-                        record.removed_volume += v;
-                        record.removed_mass += m;
                         record.removed_kinetic += 0.5 * m * super::vec::dot(vel, vel);
                     }
                 }
             }
+            // Removed: the pieces below the minimum and the gap's slabs, exactly.
+            let removed = Rational::from(&parent.volume - &kept);
+            record.removed_volume = rational_to_f64(&removed);
+            record.removed_mass =
+                rational_to_f64(&(Rational::from_f64(density).expect("finite") * &removed));
             self.bodies[b].active = false;
             self.contacts.retain(|p, _| p.0 != b && p.1 != b);
             self.hints.retain(|p, _| p.0 != b && p.1 != b);

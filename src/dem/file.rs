@@ -11,7 +11,7 @@ use crate::exact::{Point, Precision, Rotation};
 use crate::geometry::ConvexPolyhedron;
 use crate::geometry::contact::Candidate;
 use crate::geometry::grain::{GrainParams, grain};
-use crate::geometry::split::{Criterion, Strength};
+use crate::geometry::split::{Criterion, Splitting, Strength};
 use rug::Rational;
 use serde_json::{Value, json};
 
@@ -409,10 +409,12 @@ pub fn critical_time_step(bodies: &[Body], materials: &[Material]) -> Option<f64
 }
 
 /// The `crushing` object: `{"every": steps | "interval": seconds (default 0.001 s), "criterion":
-/// "paper" | "yade_von_mises", "f0": Pa, "r0": m, "alpha", "min_volume": m^3}` (defaults 500 MPa,
-/// 1 mm, 1, 1 cm^3; lengths and strengths exact as written).
+/// "paper" | "yade_von_mises" | "tau_max", "f0": Pa, "r0": m, "alpha", "min_volume": m^3, "gap": m,
+/// "shear_f0", "shear_r0", "shear_alpha"}` (defaults 500 MPa, 1 mm, 1, 1 cm^3, the criterion's
+/// default gap (0 for "paper", YADE's 2e-8 m for the others), no shear test; lengths and
+/// strengths exact as written).
 fn crushing(ctx: &Ctx, c: &Value, dt: f64) -> Result<Crushing, SceneError> {
-    const KNOWN: [&str; 7] = [
+    const KNOWN: [&str; 11] = [
         "every",
         "interval",
         "criterion",
@@ -420,6 +422,10 @@ fn crushing(ctx: &Ctx, c: &Value, dt: f64) -> Result<Crushing, SceneError> {
         "r0",
         "alpha",
         "min_volume",
+        "gap",
+        "shear_f0",
+        "shear_r0",
+        "shear_alpha",
     ];
     if let Some(k) = c
         .as_object()
@@ -445,10 +451,11 @@ fn crushing(ctx: &Ctx, c: &Value, dt: f64) -> Result<Crushing, SceneError> {
     let criterion = match c.get("criterion").map(|v| v.as_str()) {
         None | Some(Some("paper")) => Criterion::Paper,
         Some(Some("yade_von_mises")) => Criterion::YadeVonMises,
+        Some(Some("tau_max")) => Criterion::TauMax,
         _ => {
             return Err(ctx.err(
                 "crushing.criterion",
-                "expected \"paper\" or \"yade_von_mises\"",
+                "expected \"paper\", \"yade_von_mises\" or \"tau_max\"",
             ));
         }
     };
@@ -465,16 +472,73 @@ fn crushing(ctx: &Ctx, c: &Value, dt: f64) -> Result<Crushing, SceneError> {
     if strength.f0 <= 0 || strength.r0 <= 0 {
         return Err(ctx.err("crushing.f0", "f0 and r0 must be positive"));
     }
+    let shear_strength = if c.get("shear_f0").is_some() {
+        if criterion != Criterion::TauMax {
+            return Err(ctx.err("crushing.shear_f0", "only for the criterion \"tau_max\""));
+        }
+        let mut s = Strength {
+            f0: ctx.exact(&c["shear_f0"], "crushing.shear_f0")?,
+            ..Strength::default()
+        };
+        if let Some(v) = c.get("shear_r0") {
+            s.r0 = ctx.exact(v, "crushing.shear_r0")?;
+        }
+        if let Some(v) = c.get("shear_alpha") {
+            s.alpha = ctx.exact(v, "crushing.shear_alpha")?;
+        }
+        if s.f0 <= 0 || s.r0 <= 0 {
+            return Err(ctx.err(
+                "crushing.shear_f0",
+                "shear_f0 and shear_r0 must be positive",
+            ));
+        }
+        Some(s)
+    } else {
+        if let Some(k) = ["shear_r0", "shear_alpha"]
+            .into_iter()
+            .find(|k| c.get(*k).is_some())
+        {
+            return Err(ctx.err(&format!("crushing.{k}"), "needs crushing.shear_f0"));
+        }
+        None
+    };
+    let gap = match c.get("gap") {
+        None => criterion.default_gap(),
+        Some(v) => {
+            let g = ctx.exact(v, "crushing.gap")?;
+            if g < 0 {
+                return Err(ctx.err("crushing.gap", "must be >= 0"));
+            }
+            g
+        }
+    };
     let min_volume = match c.get("min_volume") {
         None => Rational::from((1, 1_000_000)),
         Some(v) => ctx.exact(v, "crushing.min_volume")?,
     };
     Ok(Crushing {
         every,
-        criterion,
-        strength,
+        splitting: Splitting {
+            criterion,
+            strength,
+            shear_strength,
+            gap,
+        },
         min_volume,
     })
+}
+
+/// Vertices as exact "p/q" strings (scene files and checkpoints).
+fn exact_vertices(points: &[crate::exact::Point]) -> Vec<Vec<String>> {
+    points
+        .iter()
+        .map(|v| {
+            v.coords()
+                .iter()
+                .map(crate::exact::rational_string)
+                .collect()
+        })
+        .collect()
 }
 
 fn candidate_json(c: &Candidate) -> Value {
@@ -527,17 +591,7 @@ pub fn checkpoint_json(file: &SceneFile, scene: &Scene) -> Value {
         .pieces
         .iter()
         .map(|p| {
-            let v: Vec<Vec<String>> = p
-                .vertices
-                .iter()
-                .map(|v| {
-                    v.coords()
-                        .iter()
-                        .map(crate::exact::rational_string)
-                        .collect()
-                })
-                .collect();
-            json!({"name": p.name, "material": p.material, "vertices": v})
+            json!({"name": p.name, "material": p.material, "vertices": exact_vertices(&p.vertices)})
         })
         .collect();
     let breakages: Vec<Value> = scene
@@ -580,18 +634,7 @@ pub fn scene_at(file: &SceneFile, scene: &Scene, steps: u64) -> Value {
     doc["steps"] = json!(steps);
     if let Some(bodies) = doc.get_mut("bodies").and_then(Value::as_array_mut) {
         for (b, body) in bodies.iter_mut().zip(&scene.bodies) {
-            let verts: Vec<Vec<String>> = body
-                .world_shape()
-                .vertices()
-                .iter()
-                .map(|v| {
-                    v.coords()
-                        .iter()
-                        .map(crate::exact::rational_string)
-                        .collect()
-                })
-                .collect();
-            b["shape"] = json!({"vertices": verts});
+            b["shape"] = json!({"vertices": exact_vertices(body.world_shape().vertices())});
             b["velocity"] = json!(body.state.vel);
             b["angular_velocity"] = json!(body.state.angvel);
         }
