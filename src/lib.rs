@@ -22,6 +22,7 @@ pub mod exact;
 pub mod geometry;
 pub mod io;
 pub mod report;
+pub mod scenario;
 
 pub use geometry::{
     Contact, ContactOutcome, ConvexPolyhedron, Face, HalfspaceError, HullError, Intersection,

@@ -1,4 +1,5 @@
-//! The `polyoracle` command line: `eval`, `golden`, `grains`, `grain-stats`, `demo`, timing helpers.
+//! The `polyoracle` command line: `eval`, `golden`, `grains`, `grain-stats`, `place`, `run`, `demo`,
+//! timing helpers.
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -19,6 +20,7 @@ use polyoracle::io::{
 };
 use polyoracle::report::grain_stats::{GrainSet, GrainStat, markdown, read_grains, stats_json};
 use polyoracle::report::plot::{csv_series, grain_histograms, line_chart, png_atomically};
+use polyoracle::scenario::placement::{Cylinder, PlacementSpec, SceneParams, place, scene_text};
 use polyoracle::{ContactOutcome, ConvexPolyhedron, Intersection, contact};
 use rug::Rational;
 use std::path::{Path, PathBuf};
@@ -148,6 +150,57 @@ enum Command {
         /// Output directory.
         #[arg(short, long)]
         output_dir: PathBuf,
+    },
+    /// Sequential random placement without overlap (the paper's oedometer, issue 7): grains of a
+    /// library placed one by one at random in a steel cylinder, written as a scene
+    /// (polyoracle-scene/1) ready for `polyoracle run`.
+    ///
+    /// Grain i of the library (in order, the first COUNT) gets up to MAX_TRIES random offsets
+    /// (uniform in the disc and height that keep its own extent inside); a trial is rejected
+    /// when any vertex is not strictly inside the cylinder (x^2 + y^2 < (D/2)^2, FLOOR < z <
+    /// FLOOR + HEIGHT) or when the grain overlaps or touches a grain already placed (exact
+    /// tests; so the scene starts without contact); then the grain is skipped. Deterministic
+    /// from the seed. The cylinder is make_scene.py's: a floor and STAVES planar steel staves.
+    /// Scene: gravity 5 g, dt {"auto": 0.2}, materials as scripts/crushing/make_scene.py
+    /// (src/scenario/placement.rs). Exit status 2 on bad arguments; written atomically.
+    Place {
+        /// Grain library (polyoracle-grains/1, from `polyoracle grains`).
+        #[arg(long)]
+        library: PathBuf,
+        /// Number of grains to place (the library's first COUNT).
+        #[arg(long)]
+        count: usize,
+        /// Seed of the random offsets, an integer in [0, 2^64).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Inner diameter of the cylinder in m (the paper's oedometer: 0.3).
+        #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
+        diameter: f64,
+        /// Height of the placement region in m (the paper: 1).
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+        height: f64,
+        /// Lowest z of the placement region in m (the floor's top is z = 0); the staves reach
+        /// FLOOR + HEIGHT.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        floor: f64,
+        /// Number of staves of the cylinder.
+        #[arg(long, default_value_t = 24)]
+        staves: u32,
+        /// Trials per grain before it is skipped.
+        #[arg(long, default_value_t = 1000)]
+        max_tries: u32,
+        /// Steps of the written scene.
+        #[arg(long, default_value_t = 1000)]
+        steps: u64,
+        /// Scene name.
+        #[arg(long, default_value = "oedometer-placement")]
+        name: String,
+        /// Output scene file.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Run a DEM scene (polyoracle-scene/1, golden/README.md): writes series.csv, bodies.csv,
     /// contacts.csv, VTK snapshots and checkpoints into OUTPUT_DIR.
@@ -572,6 +625,108 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 };
                 write_stats(&dir, &[set])?;
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Place {
+            library,
+            count,
+            seed,
+            diameter,
+            height,
+            floor,
+            staves,
+            max_tries,
+            steps,
+            name,
+            output,
+            quiet,
+        } => {
+            let positive = |x: f64, what: &str| {
+                if x.is_finite() && x > 0.0 {
+                    Ok(())
+                } else {
+                    Err((2, format!("{what}: must be a positive number, got {x}")))
+                }
+            };
+            positive(diameter, "--diameter")?;
+            positive(height, "--height")?;
+            if !(floor.is_finite() && floor >= 0.0) {
+                return Err((
+                    2,
+                    format!("--floor: must be >= 0 (the floor's top is z = 0), got {floor}"),
+                ));
+            }
+            if count == 0 {
+                return Err((2, "--count: must be positive".into()));
+            }
+            if staves < 3 {
+                return Err((2, format!("--staves: must be at least 3, got {staves}")));
+            }
+            if max_tries == 0 {
+                return Err((2, "--max-tries: must be positive".into()));
+            }
+            let grains = read_grains(&library).map_err(|e| (2, format!("--library: {e}")))?;
+            if count > grains.len() {
+                return Err((
+                    2,
+                    format!(
+                        "--count: {count} exceeds the {} grains of {}",
+                        grains.len(),
+                        library.display()
+                    ),
+                ));
+            }
+            let grains = &grains[..count];
+            let spec = PlacementSpec {
+                seed,
+                cylinder: Cylinder {
+                    diameter,
+                    staves,
+                    wall: 0.02,
+                    top: floor + height,
+                },
+                floor,
+                height,
+                max_tries,
+            };
+            let bar = progress_bar(
+                count as u64,
+                quiet,
+                "{elapsed_precise} [{bar:40}] {pos}/{len} grains {msg} (ETA {eta})",
+            )?;
+            let started = Instant::now();
+            let placement = place(grains, &spec, |placed, skipped| {
+                bar.set_message(format!("{placed} placed, {skipped} skipped"));
+                bar.inc(1);
+            });
+            bar.finish_and_clear();
+            let params = SceneParams {
+                name,
+                steps,
+                ..SceneParams::default()
+            };
+            let text = scene_text(
+                grains,
+                &spec,
+                &placement,
+                &params,
+                &library.display().to_string(),
+            );
+            write_atomically(&output, &text)
+                .map_err(|e| (1, format!("{}: {e}", output.display())))?;
+            say!(
+                "{} grains placed, {} skipped (after {max_tries} tries each), {} tries \
+                 ({} outside the cylinder, {} colliding; {} exact grain tests) in {:.1} s; \
+                 scene written to {}",
+                placement.placed.len(),
+                placement.skipped.len(),
+                placement.tries,
+                placement.rejected_container,
+                placement.rejected_collision,
+                placement.exact_tests,
+                started.elapsed().as_secs_f64(),
+                output.display()
+            );
             Ok(ExitCode::SUCCESS)
         }
         Command::GrainStats {

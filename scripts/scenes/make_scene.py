@@ -47,6 +47,20 @@ def rotated_box(lo, hi, theta):
     return out
 
 
+def cylinder(diameter, staves, top, wall=0.02):
+    """The floor and the staves of the cylinder (module doc) as fixed steel bodies; `polyoracle
+    place` (src/scenario/placement.rs) builds the same bodies from the same f64 values."""
+    r = diameter / 2
+    bodies = [{"name": "floor", "material": "steel", "motion": "fixed",
+               "shape": {"vertices": box([-r - wall, -r - wall, -wall], [r + wall, r + wall, 0])}}]
+    half = math.tan(math.pi / staves) * r * 1.02  # half width: closes the ring with a small overlap
+    for i in range(staves):
+        theta = 2 * math.pi * i / staves
+        bodies.append({"name": f"stave{i}", "material": "steel", "motion": "fixed",
+                       "shape": {"vertices": rotated_box([r, -half, 0], [r + wall, half, top], theta)}})
+    return bodies
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--grains", type=int, required=True)
@@ -96,15 +110,7 @@ def main():
             bodies.append({"name": name, "material": "steel", "motion": "fixed",
                            "shape": {"vertices": box(lo, hi)}})
     else:
-        r = args.diameter / 2
-        bodies.append({"name": "floor", "material": "steel", "motion": "fixed",
-                       "shape": {"vertices": box([-r - wall, -r - wall, -wall], [r + wall, r + wall, 0])}})
-        k = args.staves
-        half = math.tan(math.pi / k) * r * 1.02  # half width: closes the ring with a small overlap
-        for i in range(k):
-            theta = 2 * math.pi * i / k
-            bodies.append({"name": f"stave{i}", "material": "steel", "motion": "fixed",
-                           "shape": {"vertices": rotated_box([r, -half, 0], [r + wall, half, top], theta)}})
+        bodies += cylinder(args.diameter, args.staves, top, wall)
     for i, (g, b) in enumerate(zip(grains, bounds)):
         layer, j = divmod(i, per_layer)
         row, col = divmod(j, per_row)
