@@ -117,6 +117,7 @@ fn every_subcommand_has_help() {
         "demo",
         "grains",
         "grain-stats",
+        "place",
         "time-contacts",
         "audit",
         "state-at",
@@ -314,6 +315,7 @@ fn grain_stats_reads_vertex_files_and_names_bad_grains() {
     let out = dir.join("out");
     let o = run(&[
         "grain-stats",
+        "place",
         good.to_str().unwrap(),
         "--labels",
         "box",
@@ -333,6 +335,7 @@ fn grain_stats_reads_vertex_files_and_names_bad_grains() {
     .unwrap();
     let o = run(&[
         "grain-stats",
+        "place",
         bad.to_str().unwrap(),
         "-o",
         out.to_str().unwrap(),
