@@ -471,10 +471,10 @@ fn tau_max_splits_in_two_and_logs_the_gap() {
         ),
         (json!({"criterion": "max"}), "crushing.criterion"),
     ] {
-        let e = parse_scene(&crush_scene(1, c))
-            .err()
-            .expect("refused")
-            .to_string();
+        let e = match parse_scene(&crush_scene(1, c)) {
+            Ok(_) => panic!("{field}: accepted"),
+            Err(e) => e.to_string(),
+        };
         assert!(e.contains(field), "{e}");
     }
 }
