@@ -315,7 +315,6 @@ fn grain_stats_reads_vertex_files_and_names_bad_grains() {
     let out = dir.join("out");
     let o = run(&[
         "grain-stats",
-        "place",
         good.to_str().unwrap(),
         "--labels",
         "box",
@@ -335,7 +334,6 @@ fn grain_stats_reads_vertex_files_and_names_bad_grains() {
     .unwrap();
     let o = run(&[
         "grain-stats",
-        "place",
         bad.to_str().unwrap(),
         "-o",
         out.to_str().unwrap(),
