@@ -346,19 +346,22 @@ fn eval_text(path: &Path, cases: &[Case], prec: Precision) -> Result<String, (u8
     Ok(results_text(&results))
 }
 
-/// A scene file or a checkpoint, as a scene.
-fn read_scene_state(path: &Path) -> Result<polyoracle::dem::scene::Scene, (u8, String)> {
+/// A checkpoint (`checkpoint_only`), or a scene file or a checkpoint, read; errors exit 2 naming
+/// the file.
+fn read_scene_file(
+    path: &Path,
+    checkpoint_only: bool,
+) -> Result<polyoracle::dem::file::SceneFile, (u8, String)> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| (2, format!("{}: cannot read: {e}", path.display())))?;
     let doc: serde_json::Value = serde_json::from_str(&text)
         .map_err(|e| (2, format!("{}: not JSON: {e}", path.display())))?;
-    let file = if doc["format"] == "polyoracle-checkpoint/1" {
+    if checkpoint_only || doc["format"] == "polyoracle-checkpoint/1" {
         restore_checkpoint(&doc)
     } else {
         parse_scene(&doc)
     }
-    .map_err(|e| (2, format!("{}: {e}", path.display())))?;
-    Ok(file.scene)
+    .map_err(|e| (2, format!("{}: {e}", path.display())))
 }
 
 fn picture(
@@ -401,7 +404,7 @@ fn picture(
         ))?;
     let scenes = files
         .iter()
-        .map(|f| read_scene_state(f))
+        .map(|f| read_scene_file(f, false).map(|f| f.scene))
         .collect::<Result<Vec<_>, _>>()?;
     let shapes: Vec<Vec<_>> = scenes
         .iter()
@@ -816,12 +819,7 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             steps,
             output,
         } => {
-            let text = std::fs::read_to_string(&checkpoint)
-                .map_err(|e| (2, format!("{}: cannot read: {e}", checkpoint.display())))?;
-            let doc: serde_json::Value = serde_json::from_str(&text)
-                .map_err(|e| (2, format!("{}: not JSON: {e}", checkpoint.display())))?;
-            let file = restore_checkpoint(&doc)
-                .map_err(|e| (2, format!("{}: {e}", checkpoint.display())))?;
+            let file = read_scene_file(&checkpoint, true)?;
             let scene = scene_at(&file, &file.scene, steps);
             let mut text = String::from("{");
             let obj = scene.as_object().expect("a scene is an object");
@@ -899,12 +897,7 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             quiet,
         ),
         Command::StateAt { checkpoint, output } => {
-            let text = std::fs::read_to_string(&checkpoint)
-                .map_err(|e| (2, format!("{}: cannot read: {e}", checkpoint.display())))?;
-            let doc: serde_json::Value = serde_json::from_str(&text)
-                .map_err(|e| (2, format!("{}: not JSON: {e}", checkpoint.display())))?;
-            let file = restore_checkpoint(&doc)
-                .map_err(|e| (2, format!("{}: {e}", checkpoint.display())))?;
+            let file = read_scene_file(&checkpoint, true)?;
             let text = engine_state_text(&file.scene)
                 .map_err(|e| (1, format!("{}: {e}", checkpoint.display())))?;
             write_atomically(&output, &text)

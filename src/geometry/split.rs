@@ -402,7 +402,7 @@ pub fn grain_stress(
     load_moment(centroid, loads).map(|row| row.map(|x| x / volume))
 }
 
-/// The crushing check of a body inside the engine ([`check`], [`check_with`]).
+/// The crushing check of a body inside the engine ([`check_with`]).
 #[derive(Clone, Debug)]
 pub struct Check {
     /// Whether the body splits.
@@ -422,25 +422,6 @@ pub struct Check {
     /// The cuts (module documentation): two for `paper` and `yade_von_mises`, one for `tau_max`
     /// when it splits, none otherwise.
     pub cuts: Vec<Cut>,
-}
-
-/// [`check_with`] for `criterion` and `strength` without a gap and without a shear test: the
-/// check of the engine as it was before the YADE variants (kept for `src/dem/crush.rs`).
-pub fn check(
-    volume: &Rational,
-    reference: &[Rational; 3],
-    loads: &[ContactLoad],
-    criterion: Criterion,
-    strength: &Strength,
-    prec: Precision,
-) -> Result<Check, OutOfRange> {
-    let splitting = Splitting {
-        criterion,
-        strength: strength.clone(),
-        shear_strength: None,
-        gap: Rational::new(),
-    };
-    check_with(volume, reference, loads, &splitting, prec)
 }
 
 /// The engine's crushing check of a body of exact `volume` under `loads`, with the stress taken
