@@ -874,7 +874,7 @@ pub fn audit(
                 m.outcome = "overlap";
                 m.volume = Some(rational_to_f64(&o.volume));
                 m.point = Some(o.contact_point.clone().map(|q| rational_to_f64(&q)));
-                m.normal = Some(o.normal.clone().map(|x| x.to_f64()));
+                m.normal = Some(o.normal_f64);
                 m.normal_status = Some(o.normal_status.label());
                 m.relative_volume = rational_to_f64(&Rational::from(&o.volume / &vs));
                 m.checked = m.relative_volume > floor;

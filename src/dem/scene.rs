@@ -310,7 +310,7 @@ impl Scene {
                 }
                 ContactOutcome::Overlap(o) => {
                     let point = o.contact_point.clone().map(|x| rational_to_f64(&x));
-                    let normal = o.normal.clone().map(|x| x.to_f64());
+                    let normal = o.normal_f64;
                     let props = self.props(i, j);
                     let (f, state) = apply_law(
                         &props,

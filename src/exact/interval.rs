@@ -128,6 +128,71 @@ impl Interval {
         Some(self.extremes(o, |a, b, r| Float::with_val_round(p, a / b, r).0))
     }
 
+    /// The exact f64 `x` at precision `p` (`p >= 53`: exact).
+    pub fn from_f64(x: f64, p: Precision) -> Interval {
+        let (lo, _) = Float::with_val_round(p.bits(), x, Round::Down);
+        let (hi, _) = Float::with_val_round(p.bits(), x, Round::Up);
+        Interval { lo, hi }
+    }
+
+    /// The tightest interval at precision `p` containing the integer `x`.
+    pub fn from_integer(x: &Integer, p: Precision) -> Interval {
+        let (lo, _) = Float::with_val_round(p.bits(), x, Round::Down);
+        let (hi, _) = Float::with_val_round(p.bits(), x, Round::Up);
+        Interval { lo, hi }
+    }
+
+    /// Negation (exact).
+    pub fn neg(&self) -> Interval {
+        Interval {
+            lo: Float::with_val(self.prec(), -&self.hi),
+            hi: Float::with_val(self.prec(), -&self.lo),
+        }
+    }
+
+    /// Enclosure of the square (non-negative, also when the interval contains 0).
+    pub fn square(&self) -> Interval {
+        let p = self.prec();
+        let (a, b) = (self.lo.clone().abs(), self.hi.clone().abs());
+        let (small, large) = if a <= b { (a, b) } else { (b, a) };
+        let lo = if self.lo.is_sign_negative() && self.hi.is_sign_positive() {
+            Float::with_val(p, 0)
+        } else {
+            Float::with_val_round(p, small.square_ref(), Round::Down).0
+        };
+        let (hi, _) = Float::with_val_round(p, large.square_ref(), Round::Up);
+        Interval { lo, hi }
+    }
+
+    /// Quotient by an interval that certainly excludes 0 (`None` otherwise).
+    pub fn div_nonzero(&self, o: &Interval) -> Option<Interval> {
+        if o.is_negative() {
+            self.neg().div_positive(&o.neg())
+        } else {
+            self.div_positive(o)
+        }
+    }
+
+    /// Certainly negative.
+    pub fn is_negative(&self) -> bool {
+        self.hi.cmp0() == Some(Ordering::Less)
+    }
+
+    /// The f64 that every value of the interval rounds to (to nearest, ties to even), if there is
+    /// one: then it is the correctly rounded f64 of the enclosed exact value. A zero is written
+    /// `+0.0` (an enclosure of a tiny value of either sign proves only that the value rounds to
+    /// zero).
+    pub fn round_f64(&self) -> Option<f64> {
+        let (lo, hi) = (self.lo.to_f64(), self.hi.to_f64());
+        if !(lo.is_finite() && hi.is_finite()) {
+            return None;
+        }
+        if lo == 0.0 && hi == 0.0 {
+            return Some(0.0);
+        }
+        (lo.to_bits() == hi.to_bits()).then_some(lo)
+    }
+
     /// The midpoint (rounded to nearest).
     pub fn mid(&self) -> Float {
         Float::with_val(self.prec(), &self.lo + &self.hi) / 2u32

@@ -9,7 +9,7 @@
 //! interval arithmetic ([`crate::exact::interval`]) or reported as not certified.
 
 use super::halfspace::Intersection;
-use super::mass::jacobi_mpfr_floats;
+use super::normal::{orient_rounded, rounded_eigenvector};
 use super::polyhedron::ConvexPolyhedron;
 use crate::exact::interval::Interval;
 use crate::exact::{Plane, Point, Precision};
@@ -84,11 +84,13 @@ impl FaceOrigin {
 /// How the normal was obtained.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum NormalStatus {
-    /// Least-squares plane of the shell curve, smallest eigenvalue certified simple.
+    /// Least-squares plane of the shell curve: smallest eigenvalue certified simple and its unit
+    /// eigenvector certified to round to `normal_f64`.
     Ok,
     /// The shell curve is empty or collinear (exact test): fallback normal.
     DegenerateCurve,
-    /// The smallest eigenvalue is not certified simple at the working precision: fallback normal.
+    /// The smallest eigenvalue is not certified simple, or its eigenvector's rounding not
+    /// certified, at every level of [`NORMAL_LADDER`]: fallback normal.
     RepeatedEigenvalue,
 }
 
@@ -120,11 +122,20 @@ pub struct Overlap {
     pub length_squared: Vec<Rational>,
     /// Length-weighted covariance of the shell curve (MPFR midpoint of a rigorous enclosure).
     pub covariance: [[Float; 3]; 3],
-    /// Unit normal, oriented from A towards B.
+    /// Unit normal, oriented from A towards B (MPFR: the Jacobi eigenvector the rounding was
+    /// certified from, or the fallback normal).
     pub normal: [Float; 3],
+    /// The normal in f64: the certified correctly rounded unit eigenvector
+    /// ([`super::normal`]), or the fallback normal rounded.
+    pub normal_f64: [f64; 3],
     /// How the normal was obtained.
     pub normal_status: NormalStatus,
 }
+
+/// The precisions of the normal's certification, as multiples of the working precision: the
+/// enclosure of the covariance is recomputed at each until the rounding is certified (an exactly
+/// zero component needs an enclosure narrower than the smallest subnormal, about 1100 bits).
+pub const NORMAL_LADDER: [u32; 3] = [1, 4, 16];
 
 /// The contact of two grains.
 #[derive(Clone, Debug)]
@@ -488,32 +499,54 @@ fn overlap_quantities(
     let (ca, cb) = (a.volume_centroid().1, b.volume_centroid().1);
     let towards_b: [Rational; 3] = [0, 1, 2].map(|k| Rational::from(&cb[k] - &ca[k]));
     let zero = || Float::with_val(prec.bits(), 0);
-    let (covariance, normal, normal_status) = if segments.is_empty() {
+    let dot_towards_b = |n: &[f64; 3]| -> Option<Ordering> {
+        let d = (0..3).fold(Rational::new(), |acc, k| {
+            acc + Rational::from_f64(n[k]).unwrap_or_default() * &towards_b[k]
+        });
+        Some(d.cmp0())
+    };
+    let fallback = |covariance, status| {
+        let normal = fallback_normal(&towards_b, a, prec);
+        let normal_f64 = normal.clone().map(|x| x.to_f64());
+        (covariance, normal, normal_f64, status)
+    };
+    let (covariance, normal, normal_f64, normal_status) = if segments.is_empty() {
         // No curve, no covariance: zeros, and the fallback normal.
         let z: [[Float; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| zero()));
-        (
-            z,
-            fallback_normal(&towards_b, a, prec),
-            NormalStatus::DegenerateCurve,
-        )
+        fallback(z, NormalStatus::DegenerateCurve)
     } else {
         let cov = covariance_enclosure(&segments, &length_squared, prec);
         let mid: [[Float; 3]; 3] =
             std::array::from_fn(|i| std::array::from_fn(|j| cov[i][j].mid()));
         if curve_is_collinear(&shell_curve, v) {
-            (
-                mid,
-                fallback_normal(&towards_b, a, prec),
-                NormalStatus::DegenerateCurve,
-            )
+            fallback(mid, NormalStatus::DegenerateCurve)
         } else {
-            match certified_smallest_eigenvector(&cov, &mid, prec) {
-                Some(n) => (mid, orient(n, &towards_b), NormalStatus::Ok),
-                None => (
-                    mid,
-                    fallback_normal(&towards_b, a, prec),
-                    NormalStatus::RepeatedEigenvalue,
-                ),
+            // The certified correctly rounded normal (src/geometry/normal.rs), escalating the
+            // precision of the enclosure up to NORMAL_LADDER levels.
+            let certified = NORMAL_LADDER.iter().find_map(|&m| {
+                let level = Precision(prec.bits() * m);
+                let enclosure = if m == 1 {
+                    cov.clone()
+                } else {
+                    covariance_enclosure(&segments, &length_squared, level)
+                };
+                rounded_eigenvector(&enclosure, level)
+            });
+            match certified {
+                Some((n, jacobi)) => {
+                    let n = orient_rounded(n, dot_towards_b).expect("an exact sign");
+                    // The MPFR vector on the rounded vector's side.
+                    let side = (0..3).fold(Float::with_val(prec.bits(), 0), |acc, k| {
+                        acc + Float::with_val(prec.bits(), &jacobi[k] * n[k])
+                    });
+                    let jacobi = if side.is_sign_negative() {
+                        jacobi.map(|x| -x)
+                    } else {
+                        jacobi
+                    };
+                    (mid, jacobi, n, NormalStatus::Ok)
+                }
+                None => fallback(mid, NormalStatus::RepeatedEigenvalue),
             }
         }
     };
@@ -526,6 +559,7 @@ fn overlap_quantities(
         length_squared,
         covariance,
         normal,
+        normal_f64,
         normal_status,
     })
 }
@@ -624,63 +658,6 @@ fn covariance_enclosure(
             }
         })
     })
-}
-
-/// The unit eigenvector of the smallest eigenvalue of `mid` (Jacobi in MPFR), if the smallest
-/// eigenvalue of every matrix in the enclosure `cov` is certified simple: with t between the two
-/// smallest approximate eigenvalues, det(t I - C) > 0 and t < trace(C)/3 for the whole enclosure
-/// prove lambda_1 < t < lambda_2.
-fn certified_smallest_eigenvector(
-    cov: &[[Interval; 3]; 3],
-    mid: &[[Float; 3]; 3],
-    prec: Precision,
-) -> Option<[Float; 3]> {
-    let (vals, vecs) = jacobi_mpfr_floats(mid.clone(), prec);
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&x, &y| vals[x].partial_cmp(&vals[y]).unwrap_or(Ordering::Equal));
-    let (l1, l2) = (&vals[order[0]], &vals[order[1]]);
-    if l1 >= l2 {
-        return None;
-    }
-    let t = Float::with_val(prec.bits(), l1 + l2) / 2u32;
-    let ti = Interval::point(&t);
-    let m: [[Interval; 3]; 3] = std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            if i == j {
-                ti.sub(&cov[i][j])
-            } else {
-                Interval::point(&Float::with_val(prec.bits(), 0)).sub(&cov[i][j])
-            }
-        })
-    });
-    let det = m[0][0]
-        .mul(&m[1][1].mul(&m[2][2]).sub(&m[1][2].mul(&m[2][1])))
-        .sub(&m[0][1].mul(&m[1][0].mul(&m[2][2]).sub(&m[1][2].mul(&m[2][0]))))
-        .add(&m[0][2].mul(&m[1][0].mul(&m[2][1]).sub(&m[1][1].mul(&m[2][0]))));
-    let trace = cov[0][0].add(&cov[1][1]).add(&cov[2][2]);
-    let three_t = Interval::point(&Float::with_val(prec.bits(), &t * 3u32));
-    if !det.is_positive() || !trace.sub(&three_t).is_positive() {
-        return None;
-    }
-    let k = order[0];
-    Some([0, 1, 2].map(|r| vecs[r][k].clone()))
-}
-
-/// Orients `n` so that n . towards_b > 0 (exact: n's MPFR components are exact dyadic numbers);
-/// if the product is zero, so that its first non-zero component is positive.
-fn orient(n: [Float; 3], towards_b: &[Rational; 3]) -> [Float; 3] {
-    let dot = (0..3).fold(Rational::new(), |acc, k| {
-        acc + n[k].to_rational().unwrap_or_default() * &towards_b[k]
-    });
-    let flip = match dot.cmp0() {
-        Ordering::Less => true,
-        Ordering::Greater => false,
-        Ordering::Equal => n
-            .iter()
-            .find(|x| !x.is_zero())
-            .is_some_and(|x| x.is_sign_negative()),
-    };
-    if flip { n.map(|x| -x) } else { n }
 }
 
 /// The unit vector along c_B - c_A, or along A's first face normal when the centroids coincide.

@@ -411,7 +411,8 @@ fn contact_json(
             );
             out.insert(
                 "normal".into(),
-                json!({"status": o.normal_status.label(), "precision_bits": prec.bits(), "f64": float_f64s(&o.normal)?}),
+                json!({"status": o.normal_status.label(), "precision_bits": prec.bits(),
+                       "f64": o.normal_f64.iter().map(|&x| f64_json(x)).collect::<Result<Vec<_>, _>>()?}),
             );
             if let Some(k) = k_n {
                 let kv = Rational::from(k * &o.volume);
