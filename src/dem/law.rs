@@ -77,6 +77,26 @@ pub fn pair_props(a: &Material, b: &Material) -> PairProps {
     }
 }
 
+/// V_I and k_n V_I, each the correctly rounded f64 of the exact value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalLoad {
+    /// V_I, m^3.
+    pub volume: f64,
+    /// |F_n| = k_n V_I, N.
+    pub f_n: f64,
+}
+
+impl NormalLoad {
+    /// From the exact volume and the pair's k_n.
+    pub fn exact(props: &PairProps, volume: &Rational) -> NormalLoad {
+        let kn = Rational::from_f64(props.k_n).expect("finite stiffness");
+        NormalLoad {
+            volume: rational_to_f64(volume),
+            f_n: rational_to_f64(&(kn * volume)),
+        }
+    }
+}
+
 /// What a contact remembers between steps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactState {
@@ -121,7 +141,7 @@ pub struct Kinematics {
 #[allow(clippy::too_many_arguments)] // the law's inputs, each named as in the paper
 pub fn apply_law(
     props: &PairProps,
-    volume: &Rational,
+    volume: NormalLoad,
     point: V3,
     normal: V3,
     a: &Kinematics,
@@ -129,8 +149,7 @@ pub fn apply_law(
     state: Option<&ContactState>,
     dt: f64,
 ) -> (ContactForces, ContactState) {
-    let kn = Rational::from_f64(props.k_n).expect("finite stiffness");
-    let f_n = rational_to_f64(&(kn * volume));
+    let f_n = volume.f_n;
     let mut fs = match state {
         None => [0.0; 3],
         Some(s) => {
@@ -165,7 +184,7 @@ pub fn apply_law(
         ContactForces {
             point,
             normal,
-            volume: rational_to_f64(volume),
+            volume: volume.volume,
             f_n,
             shear: fs,
             force,

@@ -22,7 +22,8 @@ use super::body::{Body, Motion};
 use super::crush::{Breakage, Crushing, PieceRecord};
 use super::integrator::{Energy, integrate_body, move_prescribed};
 use super::law::{
-    ContactForces, ContactState, Kinematics, Material, PairProps, apply_law, pair_props,
+    ContactForces, ContactState, Kinematics, Material, NormalLoad, PairProps, apply_law,
+    pair_props,
 };
 use super::vec::{V3, add, cross, sub};
 use crate::exact::{Precision, rational_to_f64};
@@ -30,6 +31,7 @@ use crate::geometry::ConvexPolyhedron;
 use crate::geometry::broad_phase::{Aabb, candidate_pairs};
 use crate::geometry::contact::{Candidate, ContactError, ContactOutcome, contact};
 use crate::geometry::enclosure::{LocalEnclosure, WorldEnclosure, hint_separates};
+use crate::geometry::lazy::{FilterCounts, Lazy, Posed, certified_enabled, lazy_contact};
 use std::collections::BTreeMap;
 
 /// Global parameters.
@@ -90,6 +92,11 @@ pub struct Scene {
     pub removed_mass: f64,
     /// Crushing checks that stayed undecided at the precision cap (counted as intact).
     pub undecided: u64,
+    /// How the certified path resolved the pairs since this scene was made or read.
+    pub filter_counts: FilterCounts,
+    /// Whether the certified lazy contact runs ([`certified_enabled`]); otherwise every pair the
+    /// hint filter leaves goes to the exact path.
+    pub certified: bool,
     fixed_shapes: Vec<Option<WorldShape>>,
     /// Per body: the enclosures of its local shape, and for a fixed body its world enclosure.
     filters: Vec<(LocalEnclosure, Option<WorldEnclosure>)>,
@@ -158,6 +165,61 @@ fn inverse(m: &[usize]) -> Vec<usize> {
     inv
 }
 
+/// What the pairs of one step add up to.
+struct Accumulated {
+    forces: Vec<V3>,
+    torques: Vec<V3>,
+    contacts: BTreeMap<(usize, usize), ContactState>,
+    records: Vec<ContactRecord>,
+    friction: f64,
+}
+
+/// The law on an overlap of bodies `(i, j)` (`old`: last step's shear states): forces and torques
+/// summed, the shear state and the record kept.
+#[allow(clippy::too_many_arguments)]
+fn law_step(
+    bodies: &[Body],
+    old: &BTreeMap<(usize, usize), ContactState>,
+    dt: f64,
+    acc: &mut Accumulated,
+    (i, j): (usize, usize),
+    props: &PairProps,
+    load: NormalLoad,
+    point: V3,
+    normal: V3,
+) {
+    let kin = |k: usize| {
+        let s = &bodies[k].state;
+        Kinematics {
+            pos: s.pos,
+            vel: s.vel,
+            angvel: s.angvel,
+        }
+    };
+    let (f, state) = apply_law(
+        props,
+        load,
+        point,
+        normal,
+        &kin(i),
+        &kin(j),
+        old.get(&(i, j)),
+        dt,
+    );
+    acc.friction += f.friction_dissipation;
+    acc.forces[j] = add(acc.forces[j], f.force);
+    acc.forces[i] = sub(acc.forces[i], f.force);
+    let arm_j = sub(f.point, bodies[j].state.pos);
+    let arm_i = sub(f.point, bodies[i].state.pos);
+    acc.torques[j] = add(acc.torques[j], cross(arm_j, f.force));
+    acc.torques[i] = sub(acc.torques[i], cross(arm_i, f.force));
+    acc.contacts.insert((i, j), state);
+    acc.records.push(ContactRecord {
+        pair: (i, j),
+        forces: f,
+    });
+}
+
 /// Why a step failed (an internal inconsistency of the exact contact: a bug, reported, not a
 /// panic).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -196,6 +258,8 @@ impl Scene {
             pieces: Vec::new(),
             removed_mass: 0.0,
             undecided: 0,
+            filter_counts: FilterCounts::default(),
+            certified: certified_enabled(),
             fixed_shapes,
             filters,
         }
@@ -206,15 +270,6 @@ impl Scene {
             &self.materials[self.bodies[i].material],
             &self.materials[self.bodies[j].material],
         )
-    }
-
-    fn kinematics(&self, i: usize) -> Kinematics {
-        let s = &self.bodies[i].state;
-        Kinematics {
-            pos: s.pos,
-            vel: s.vel,
-            angvel: s.angvel,
-        }
     }
 
     /// One time step (module documentation).
@@ -244,11 +299,16 @@ impl Scene {
         let boxes: Vec<Aabb> = enc.iter().map(|e| e.aabb).collect();
         // Exact world shapes, formed only for bodies of a pair the filter cannot decide.
         let mut moving: Vec<Option<WorldShape>> = vec![None; n];
-        let mut forces = vec![[0.0; 3]; n];
-        let mut torques = vec![[0.0; 3]; n];
-        let mut contacts = BTreeMap::new();
+        // The friction dissipation starts from the running total and adds each contact's in
+        // pair order (the same sums as adding to the total directly).
+        let mut acc = Accumulated {
+            forces: vec![[0.0; 3]; n],
+            torques: vec![[0.0; 3]; n],
+            contacts: BTreeMap::new(),
+            records: Vec::new(),
+            friction: self.energy.friction,
+        };
         let mut hints = BTreeMap::new();
-        let mut records = Vec::new();
         let dt = self.params.dt;
         for (a, b) in candidate_pairs(&boxes) {
             let (i, j) = (active[a], active[b]);
@@ -260,7 +320,49 @@ impl Scene {
             // the exact search would return first (src/geometry/enclosure.rs), hint kept.
             if let Some(h) = self.hints.get(&(i, j)) {
                 if hint_separates(&self.filters[i].0, enc[a], &self.filters[j].0, enc[b], h) {
+                    self.filter_counts.hint += 1;
                     hints.insert((i, j), h.clone());
+                    continue;
+                }
+            }
+            let props = self.props(i, j);
+            // The certified lazy contact (src/geometry/lazy.rs): an overlap's outputs are the
+            // exact path's bits; anything it cannot prove goes to the exact path.
+            if self.certified {
+                let (bi, li, ei) = (&self.bodies[i], &self.filters[i].0, enc[a]);
+                let (bj, lj, ej) = (&self.bodies[j], &self.filters[j].0, enc[b]);
+                let pa = Posed {
+                    shape: &bi.local,
+                    local: li,
+                    world: ei,
+                    q: bi.state.ori,
+                    t: bi.state.pos,
+                };
+                let pb = Posed {
+                    shape: &bj.local,
+                    local: lj,
+                    world: ej,
+                    q: bj.state.ori,
+                    t: bj.state.pos,
+                };
+                let (lazy, level) = lazy_contact(&pa, &pb, props.k_n);
+                self.filter_counts.count(&lazy, level);
+                if let Lazy::Overlap(o) = lazy {
+                    let load = NormalLoad {
+                        volume: o.volume,
+                        f_n: o.f_n,
+                    };
+                    law_step(
+                        &self.bodies,
+                        &self.contacts,
+                        dt,
+                        &mut acc,
+                        (i, j),
+                        &props,
+                        load,
+                        o.point,
+                        o.normal,
+                    );
                     continue;
                 }
             }
@@ -303,40 +405,38 @@ impl Scene {
             })?;
             match c.outcome {
                 ContactOutcome::Separated(p) => {
+                    self.filter_counts.exact_separation += 1;
                     hints.insert((i, j), to_local(&p.candidate));
                 }
                 ContactOutcome::Touching { plane, .. } => {
+                    self.filter_counts.exact_separation += 1;
                     hints.insert((i, j), to_local(&plane.candidate));
                 }
                 ContactOutcome::Overlap(o) => {
                     let point = o.contact_point.clone().map(|x| rational_to_f64(&x));
-                    let normal = o.normal_f64;
-                    let props = self.props(i, j);
-                    let (f, state) = apply_law(
-                        &props,
-                        &o.volume,
-                        point,
-                        normal,
-                        &self.kinematics(i),
-                        &self.kinematics(j),
-                        self.contacts.get(&(i, j)),
+                    let load = NormalLoad::exact(&props, &o.volume);
+                    law_step(
+                        &self.bodies,
+                        &self.contacts,
                         dt,
+                        &mut acc,
+                        (i, j),
+                        &props,
+                        load,
+                        point,
+                        o.normal_f64,
                     );
-                    self.energy.friction += f.friction_dissipation;
-                    forces[j] = add(forces[j], f.force);
-                    forces[i] = sub(forces[i], f.force);
-                    let arm_j = sub(f.point, self.bodies[j].state.pos);
-                    let arm_i = sub(f.point, self.bodies[i].state.pos);
-                    torques[j] = add(torques[j], cross(arm_j, f.force));
-                    torques[i] = sub(torques[i], cross(arm_i, f.force));
-                    contacts.insert((i, j), state);
-                    records.push(ContactRecord {
-                        pair: (i, j),
-                        forces: f,
-                    });
                 }
             }
         }
+        let Accumulated {
+            mut forces,
+            mut torques,
+            contacts,
+            records,
+            friction,
+        } = acc;
+        self.energy.friction = friction;
         self.contacts = contacts;
         self.hints = hints;
         self.last_contacts = records;

@@ -38,8 +38,10 @@ type V = [F64Interval; 3];
 pub struct LocalEnclosure {
     vertices: Vec<V>,
     /// Per face: an enclosure of a positive multiple of its outward normal, and one corner.
-    faces: Vec<(V, usize)>,
+    pub(crate) faces: Vec<(V, usize)>,
     edges: Vec<(usize, usize)>,
+    /// The exact centroid.
+    pub(crate) centroid: V,
 }
 
 impl LocalEnclosure {
@@ -67,10 +69,12 @@ impl LocalEnclosure {
                 (n, f.corners[0])
             })
             .collect();
+        let centroid = p.volume_centroid().1.map(|x| F64Interval::from_rational(&x));
         LocalEnclosure {
             vertices,
             faces,
             edges: edges(p),
+            centroid,
         }
     }
 }
@@ -78,8 +82,8 @@ impl LocalEnclosure {
 /// Enclosures of the exact world vertices of a local shape under a rigid motion.
 #[derive(Clone, Debug)]
 pub struct WorldEnclosure {
-    rotation: [[F64Interval; 3]; 3],
-    vertices: Vec<V>,
+    pub(crate) rotation: [[F64Interval; 3]; 3],
+    pub(crate) vertices: Vec<V>,
     /// A box containing the exact world shape (possibly larger than the exact [`Aabb::of`] by
     /// the enclosure widths: a superset of its candidate pairs).
     pub aabb: Aabb,

@@ -7,6 +7,7 @@ pub mod enclosure;
 pub mod grain;
 pub mod halfspace;
 pub mod hull;
+pub mod lazy;
 pub mod mass;
 pub mod normal;
 pub mod polyhedron;

@@ -4,7 +4,8 @@
 //! eigenvalue of the shell curve's exact length-weighted covariance C (its entries involve the
 //! square roots of the segments' exact squared lengths, so C is irrational), rounded component by
 //! component to the nearest f64 (ties to even; a component that rounds to zero is written `+0.0`),
-//! then oriented from A towards B: the rounded vector n is negated when `n . (c_B - c_A) < 0`
+//! then oriented from A towards B: the rounded vector n is negated (IEEE negation: a zero
+//! component becomes `-0.0`) when `n . (c_B - c_A) < 0`
 //! exactly (c the exact centroids of the grains), and when that product is exactly zero, when its
 //! first non-zero component is negative. Rounding commutes with negation, so this is well defined
 //! although u is only defined up to its sign.
@@ -130,10 +131,5 @@ pub fn orient_rounded(
             .find(|x| **x != 0.0)
             .is_some_and(|x| x.is_sign_negative()),
     };
-    // Negation keeps a zero component +0.0.
-    Some(if flip {
-        n.map(|x| if x == 0.0 { 0.0 } else { -x })
-    } else {
-        n
-    })
+    Some(if flip { n.map(|x| -x) } else { n })
 }

@@ -1,0 +1,671 @@
+//! The certified lazy contact of two posed grains: the exact contact's classification and its
+//! rounded outputs, obtained without forming exact world shapes.
+//!
+//! A grain is posed: its exact local shape moved by the exact rigid motion `x -> R(q) x + t` of an
+//! f64 quaternion and translation (the motion of [`ConvexPolyhedron::rigid_image_mapped`]). The
+//! exact contact ([`super::contact::contact`]) of the two exact world shapes is the reference;
+//! [`lazy_contact`] returns what it would give, or [`Lazy::Undecided`], never anything else.
+//!
+//! **Combinatorics (f64 filter).** A ∩ B is A clipped by B's face planes. Its vertices are kept
+//! implicit, by what defines them: a vertex of A, or the meet of three face planes (two faces
+//! along the clipped edge and the cutting plane). Every side test is the sign of an outward-rounded
+//! f64 interval ([`crate::exact::f64_interval`]) of the plane's value at an enclosure of the
+//! vertex (A's world vertices from [`WorldEnclosure`]; a meet by Cramer's rule on enclosures of the
+//! three world planes). When every sign is certain (no vertex on a plane: a degenerate contact
+//! always falls back), the combinatorics are those of the exact intersection: empty when every
+//! vertex is strictly outside one plane, otherwise a solid whose faces are exactly the cut faces of
+//! A and the caps of B's planes (a strict cut of a solid is solid; no two faces share a plane, as
+//! coplanar faces would put vertices exactly on a plane).
+//!
+//! **Constructions (MPFR intervals).** For a solid, the world planes of its faces and its vertices
+//! are enclosed in MPFR intervals at a precision level ([`LEVELS`]); from them, rigorous
+//! enclosures of V_I (fan of tetrahedra from one vertex: every term non-negative), k_n V_I, the
+//! centroid, and the shell curve's length-weighted covariance (the same formula as the exact
+//! path). An output is the f64 both ends of its enclosure round to ([`Interval::round_f64`]): the
+//! correctly rounded value of the exact quantity. The normal is certified as in
+//! [`super::normal`] and oriented by the sign of `n . (c_B - c_A)` on f64 enclosures of the
+//! exact world centroids. Any rounding not certified at a level is retried at the next; after
+//! the last, the caller runs the exact path. A solid without faces of both grains (one grain
+//! inside the other: no shell curve) is left to the exact path, whose fallback normal applies.
+//!
+//! The shell curve is the set of edges between a face of A and a face of B: with certified
+//! combinatorics, exactly the exact path's curve.
+
+use super::enclosure::{LocalEnclosure, WorldEnclosure};
+use super::normal::{orient_rounded, rounded_eigenvector};
+use super::polyhedron::ConvexPolyhedron;
+use crate::exact::Precision;
+use crate::exact::f64_interval::{F64Interval, cross, dot, sub};
+use crate::exact::interval::Interval;
+use rug::Float;
+use std::cmp::Ordering;
+use std::collections::HashMap;
+use std::ops::{Add, Mul};
+
+type V = [F64Interval; 3];
+type M3 = [Interval; 3];
+
+/// The MPFR precisions of the constructions, tried in order.
+pub const LEVELS: [u32; 2] = [128, 320];
+
+/// The environment variable that turns the certified path off (any value): every pair then goes
+/// to the exact path, which must give the same outputs.
+pub const EXACT_ONLY_VAR: &str = "POLYORACLE_EXACT_ONLY";
+
+/// Whether the certified path runs (not turned off by [`EXACT_ONLY_VAR`]).
+pub fn certified_enabled() -> bool {
+    std::env::var_os(EXACT_ONLY_VAR).is_none()
+}
+
+/// A grain at a pose: its exact local shape, the enclosures of its local data and of its world
+/// vertices, and the pose.
+#[derive(Clone, Copy, Debug)]
+pub struct Posed<'a> {
+    /// Exact local shape.
+    pub shape: &'a ConvexPolyhedron,
+    /// Enclosures of the local shape.
+    pub local: &'a LocalEnclosure,
+    /// Enclosures of the world vertices at the pose.
+    pub world: &'a WorldEnclosure,
+    /// Orientation quaternion (its exact value).
+    pub q: [f64; 4],
+    /// Translation.
+    pub t: [f64; 3],
+}
+
+/// The certified outputs of an overlap, each the correctly rounded f64 of the exact contact's
+/// value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CertifiedOverlap {
+    /// V_I.
+    pub volume: f64,
+    /// k_n V_I.
+    pub f_n: f64,
+    /// The centroid of A ∩ B.
+    pub point: [f64; 3],
+    /// The unit normal from A towards B ([`super::normal`]).
+    pub normal: [f64; 3],
+}
+
+/// Where the certified path stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// A side test was uncertain (a vertex on or near a plane).
+    Combinatorics,
+    /// The intersection is solid but a rounding was not certified at the last level, or the
+    /// overlap has no shell curve.
+    Construction,
+}
+
+/// What [`lazy_contact`] proved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Lazy {
+    /// A ∩ B is empty (the exact contact is `Separated`; its separating plane is the exact
+    /// search's).
+    Empty,
+    /// A ∩ B is solid, with these outputs.
+    Overlap(CertifiedOverlap),
+    /// Not proved: run the exact contact.
+    Undecided(Stage),
+}
+
+/// How the certified path resolved the pairs of a run: health counters of the filters.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FilterCounts {
+    /// Pairs proved separated by last step's separating candidate (no contact computed).
+    pub hint: u64,
+    /// Pairs whose intersection was proved empty by the f64 filter.
+    pub empty: u64,
+    /// Overlaps certified at each level of [`LEVELS`].
+    pub overlap: [u64; 2],
+    /// Pairs left to the exact path after an uncertain side test.
+    pub exact_combinatorics: u64,
+    /// Overlaps left to the exact path after the last construction level.
+    pub exact_construction: u64,
+    /// Pairs the exact path separated (their separating candidate is the exact search's).
+    pub exact_separation: u64,
+}
+
+impl FilterCounts {
+    /// Counts `outcome`.
+    pub fn count(&mut self, outcome: &Lazy, level: usize) {
+        match outcome {
+            Lazy::Empty => self.empty += 1,
+            Lazy::Overlap(_) => self.overlap[level] += 1,
+            Lazy::Undecided(Stage::Combinatorics) => self.exact_combinatorics += 1,
+            Lazy::Undecided(Stage::Construction) => self.exact_construction += 1,
+        }
+    }
+
+    /// Adds `o`.
+    pub fn add(&mut self, o: &FilterCounts) {
+        self.hint += o.hint;
+        self.empty += o.empty;
+        self.overlap[0] += o.overlap[0];
+        self.overlap[1] += o.overlap[1];
+        self.exact_combinatorics += o.exact_combinatorics;
+        self.exact_construction += o.exact_construction;
+        self.exact_separation += o.exact_separation;
+    }
+
+    /// The counters as named JSON fields.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "hint_separated": self.hint,
+            "filter_empty": self.empty,
+            "overlap_128_bits": self.overlap[0],
+            "overlap_320_bits": self.overlap[1],
+            "exact_after_uncertain_sign": self.exact_combinatorics,
+            "exact_after_uncertain_rounding": self.exact_construction,
+            "exact_separating_search": self.exact_separation,
+        })
+    }
+}
+
+/// A face plane of A or of B (local face index).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum PlaneId {
+    A(usize),
+    B(usize),
+}
+
+/// How a vertex of the clipped polyhedron is defined.
+#[derive(Clone, Copy, Debug)]
+enum Def {
+    /// A's vertex (local index).
+    A(usize),
+    /// The meet of three planes.
+    Meet([PlaneId; 3]),
+}
+
+/// A world plane in f64 enclosures: `n . (y - c) = 0`, n outward, and `h = n . c`.
+#[derive(Clone, Copy, Debug)]
+struct FPlane {
+    n: V,
+    c: V,
+    h: F64Interval,
+}
+
+fn f_plane(p: &Posed, face: usize) -> FPlane {
+    let (n_local, corner) = &p.local.faces[face];
+    let r = &p.world.rotation;
+    let n: V = std::array::from_fn(|i| dot(&r[i], n_local));
+    let c = p.world.vertices[*corner];
+    FPlane { n, c, h: dot(&n, &c) }
+}
+
+/// Strict side of `y`: +1 outside, -1 inside, 0 uncertain.
+fn side(pl: &FPlane, y: &V) -> i8 {
+    let s = dot(&pl.n, &sub(y, &pl.c));
+    if s.is_positive() {
+        1
+    } else if s.is_negative() {
+        -1
+    } else {
+        0
+    }
+}
+
+/// Cramer's rule on three plane enclosures; `None` when the determinant's sign is uncertain.
+fn f_meet(p: [&FPlane; 3]) -> Option<V> {
+    let (n1, n2, n3) = (&p[0].n, &p[1].n, &p[2].n);
+    let (c23, c31, c12) = (cross(n2, n3), cross(n3, n1), cross(n1, n2));
+    let det = dot(n1, &c23);
+    let neg = |x: F64Interval| F64Interval { lo: -x.hi, hi: -x.lo };
+    let (sign, det) = if det.is_positive() {
+        (false, det)
+    } else if det.is_negative() {
+        (true, neg(det))
+    } else {
+        return None;
+    };
+    let mut out = [F64Interval::point(0.0); 3];
+    for k in 0..3 {
+        let num = p[0].h.mul(c23[k]).add(p[1].h.mul(c31[k])).add(p[2].h.mul(c12[k]));
+        let num = if sign { neg(num) } else { num };
+        out[k] = num.div_positive(det)?;
+    }
+    Some(out)
+}
+
+/// The clipped polyhedron: vertices by definition with f64 enclosures, faces as (plane, loop).
+struct Clipped {
+    verts: Vec<(Def, V)>,
+    faces: Vec<(PlaneId, Vec<usize>)>,
+}
+
+enum Clip {
+    Empty,
+    Solid(Clipped),
+    Uncertain,
+}
+
+fn clip_all(a: &Posed, b: &Posed) -> Clip {
+    let mut planes: HashMap<PlaneId, FPlane> = HashMap::new();
+    for f in 0..a.local.faces.len() {
+        planes.insert(PlaneId::A(f), f_plane(a, f));
+    }
+    for g in 0..b.local.faces.len() {
+        planes.insert(PlaneId::B(g), f_plane(b, g));
+    }
+    let mut poly = Clipped {
+        verts: (0..a.world.vertices.len())
+            .map(|i| (Def::A(i), a.world.vertices[i]))
+            .collect(),
+        faces: a
+            .shape
+            .faces()
+            .iter()
+            .enumerate()
+            .map(|(f, face)| (PlaneId::A(f), face.corners.clone()))
+            .collect(),
+    };
+    for g in 0..b.local.faces.len() {
+        let id = PlaneId::B(g);
+        match clip_one(&poly, id, &planes) {
+            Step::Inside => {}
+            Step::Cut(p) => poly = p,
+            Step::Outside => return Clip::Empty,
+            Step::Uncertain => return Clip::Uncertain,
+        }
+    }
+    Clip::Solid(poly)
+}
+
+enum Step {
+    Inside,
+    Outside,
+    Cut(Clipped),
+    Uncertain,
+}
+
+fn clip_one(poly: &Clipped, id: PlaneId, planes: &HashMap<PlaneId, FPlane>) -> Step {
+    let pl = &planes[&id];
+    let mut sides = vec![0i8; poly.verts.len()];
+    let mut used = vec![false; poly.verts.len()];
+    for (_, l) in &poly.faces {
+        for &v in l {
+            used[v] = true;
+        }
+    }
+    let (mut any_in, mut any_out) = (false, false);
+    for (v, s) in sides.iter_mut().enumerate() {
+        if !used[v] {
+            continue;
+        }
+        *s = side(pl, &poly.verts[v].1);
+        match *s {
+            1 => any_out = true,
+            -1 => any_in = true,
+            _ => return Step::Uncertain,
+        }
+    }
+    if !any_out {
+        return Step::Inside;
+    }
+    if !any_in {
+        return Step::Outside;
+    }
+    // Directed edge -> the face that has it.
+    let mut owner: HashMap<(usize, usize), usize> = HashMap::new();
+    for (fi, (_, l)) in poly.faces.iter().enumerate() {
+        for k in 0..l.len() {
+            owner.insert((l[k], l[(k + 1) % l.len()]), fi);
+        }
+    }
+    let mut verts: Vec<(Def, V)> = Vec::new();
+    let mut renum: HashMap<usize, usize> = HashMap::new();
+    let mut crossing: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut next: HashMap<usize, usize> = HashMap::new();
+    let mut faces = Vec::new();
+    for (fi, (fid, l)) in poly.faces.iter().enumerate() {
+        if l.iter().all(|&v| sides[v] > 0) {
+            continue;
+        }
+        if l.iter().all(|&v| sides[v] < 0) {
+            let nl = l
+                .iter()
+                .map(|&v| {
+                    *renum.entry(v).or_insert_with(|| {
+                        verts.push(poly.verts[v]);
+                        verts.len() - 1
+                    })
+                })
+                .collect();
+            faces.push((*fid, nl));
+            continue;
+        }
+        let mut nl = Vec::new();
+        let (mut entry, mut exit) = (None, None);
+        for k in 0..l.len() {
+            let (u, w) = (l[k], l[(k + 1) % l.len()]);
+            if sides[u] < 0 {
+                let nu = *renum.entry(u).or_insert_with(|| {
+                    verts.push(poly.verts[u]);
+                    verts.len() - 1
+                });
+                nl.push(nu);
+            }
+            if sides[u] != sides[w] {
+                let key = (u.min(w), u.max(w));
+                let x = match crossing.get(&key) {
+                    Some(&x) => x,
+                    None => {
+                        let Some(&other) = owner.get(&(w, u)) else {
+                            return Step::Uncertain;
+                        };
+                        let ids = [*fid, poly.faces[other].0, id];
+                        let Some(y) = f_meet(ids.map(|i| &planes[&i])) else {
+                            return Step::Uncertain;
+                        };
+                        verts.push((Def::Meet(ids), y));
+                        crossing.insert(key, verts.len() - 1);
+                        verts.len() - 1
+                    }
+                };
+                nl.push(x);
+                if sides[u] < 0 {
+                    exit = Some(x);
+                } else {
+                    entry = Some(x);
+                }
+            }
+        }
+        let (Some(en), Some(ex)) = (entry, exit) else {
+            return Step::Uncertain;
+        };
+        // The face runs exit -> entry along the cut; the cap runs entry -> exit.
+        next.insert(en, ex);
+        let _ = fi;
+        faces.push((*fid, nl));
+    }
+    // The cap: chain entry -> exit around the cut.
+    let Some((&start, _)) = next.iter().min_by_key(|(k, _)| **k) else {
+        return Step::Uncertain;
+    };
+    let mut cap = vec![start];
+    let mut at = start;
+    loop {
+        let Some(&n) = next.get(&at) else {
+            return Step::Uncertain;
+        };
+        if n == start {
+            break;
+        }
+        if cap.len() > next.len() {
+            return Step::Uncertain;
+        }
+        cap.push(n);
+        at = n;
+    }
+    if cap.len() != next.len() || cap.len() < 3 {
+        return Step::Uncertain;
+    }
+    faces.push((id, cap));
+    Step::Cut(Clipped { verts, faces })
+}
+
+/// MPFR enclosures of the exact rotation `R(q) / |q|^2` at precision `p`.
+fn rotation_mpfr(q: [f64; 4], p: Precision) -> Option<[[Interval; 3]; 3]> {
+    let [a, b, c, d] = q.map(|x| Interval::from_f64(x, p));
+    let (aa, bb, cc, dd) = (a.square(), b.square(), c.square(), d.square());
+    let norm = aa.add(&bb).add(&cc).add(&dd);
+    let two = Interval::from_f64(2.0, p);
+    let m = [
+        [
+            aa.add(&bb).sub(&cc).sub(&dd),
+            two.mul(&b.mul(&c).sub(&a.mul(&d))),
+            two.mul(&b.mul(&d).add(&a.mul(&c))),
+        ],
+        [
+            two.mul(&b.mul(&c).add(&a.mul(&d))),
+            aa.sub(&bb).add(&cc).sub(&dd),
+            two.mul(&c.mul(&d).sub(&a.mul(&b))),
+        ],
+        [
+            two.mul(&b.mul(&d).sub(&a.mul(&c))),
+            two.mul(&c.mul(&d).add(&a.mul(&b))),
+            aa.sub(&bb).sub(&cc).add(&dd),
+        ],
+    ];
+    let mut out: Vec<Interval> = Vec::with_capacity(9);
+    for row in &m {
+        for x in row {
+            out.push(x.div_positive(&norm)?);
+        }
+    }
+    let mut it = out.into_iter();
+    Some(std::array::from_fn(|_| {
+        std::array::from_fn(|_| it.next().expect("nine entries"))
+    }))
+}
+
+fn m_dot(a: &M3, b: &M3) -> Interval {
+    a[0].mul(&b[0]).add(&a[1].mul(&b[1])).add(&a[2].mul(&b[2]))
+}
+
+fn m_sub(a: &M3, b: &M3) -> M3 {
+    std::array::from_fn(|k| a[k].sub(&b[k]))
+}
+
+fn m_cross(a: &M3, b: &M3) -> M3 {
+    [
+        a[1].mul(&b[2]).sub(&a[2].mul(&b[1])),
+        a[2].mul(&b[0]).sub(&a[0].mul(&b[2])),
+        a[0].mul(&b[1]).sub(&a[1].mul(&b[0])),
+    ]
+}
+
+/// One grain's exact data in MPFR at one precision.
+struct Mpfr<'a> {
+    posed: &'a Posed<'a>,
+    p: Precision,
+    r: [[Interval; 3]; 3],
+    t: M3,
+}
+
+impl<'a> Mpfr<'a> {
+    fn new(posed: &'a Posed<'a>, p: Precision) -> Option<Mpfr<'a>> {
+        Some(Mpfr {
+            posed,
+            p,
+            r: rotation_mpfr(posed.q, p)?,
+            t: posed.t.map(|x| Interval::from_f64(x, p)),
+        })
+    }
+
+    /// World vertex `i`: R x + t.
+    fn vertex(&self, i: usize) -> M3 {
+        let h = self.posed.shape.vertices()[i].homogeneous();
+        let x: M3 = std::array::from_fn(|k| Interval::from_ratio(&h[k], &h[3], self.p));
+        std::array::from_fn(|k| m_dot(&self.r[k], &x).add(&self.t[k]))
+    }
+
+    /// World plane of face `f` as (n, h) with n . y = h: n = R n_local, h = n . t - d_local.
+    fn plane(&self, f: usize) -> (M3, Interval) {
+        let c = self.posed.shape.faces()[f].plane.coefficients();
+        let nl: M3 = std::array::from_fn(|k| Interval::from_integer(&c[k], self.p));
+        let n: M3 = std::array::from_fn(|k| m_dot(&self.r[k], &nl));
+        let h = m_dot(&n, &self.t).sub(&Interval::from_integer(&c[3], self.p));
+        (n, h)
+    }
+}
+
+fn m_meet(pl: [&(M3, Interval); 3]) -> Option<M3> {
+    let (n1, n2, n3) = (&pl[0].0, &pl[1].0, &pl[2].0);
+    let (c23, c31, c12) = (m_cross(n2, n3), m_cross(n3, n1), m_cross(n1, n2));
+    let det = m_dot(n1, &c23);
+    let mut out: Vec<Interval> = Vec::with_capacity(3);
+    for k in 0..3 {
+        let num = pl[0].1.mul(&c23[k]).add(&pl[1].1.mul(&c31[k])).add(&pl[2].1.mul(&c12[k]));
+        out.push(num.div_nonzero(&det)?);
+    }
+    let mut it = out.into_iter();
+    Some(std::array::from_fn(|_| it.next().expect("three")))
+}
+
+fn zero(p: Precision) -> Interval {
+    Interval::point(&Float::with_val(p.bits(), 0))
+}
+
+/// The outputs at one precision, or `None` when a rounding is not certified.
+fn construct(
+    a: &Posed,
+    b: &Posed,
+    poly: &Clipped,
+    k_n: f64,
+    p: Precision,
+) -> Option<CertifiedOverlap> {
+    let (ma, mb) = (Mpfr::new(a, p)?, Mpfr::new(b, p)?);
+    let mut planes: HashMap<PlaneId, (M3, Interval)> = HashMap::new();
+    for (id, _) in &poly.faces {
+        let pl = match *id {
+            PlaneId::A(f) => ma.plane(f),
+            PlaneId::B(g) => mb.plane(g),
+        };
+        planes.insert(*id, pl);
+    }
+    // Vertices, relative to the first one (translation invariance of the covariance; small
+    // differences for the volume).
+    let mut verts: Vec<M3> = Vec::with_capacity(poly.verts.len());
+    for (def, _) in &poly.verts {
+        verts.push(match def {
+            Def::A(i) => ma.vertex(*i),
+            Def::Meet(ids) => m_meet(ids.map(|i| &planes[&i]))?,
+        });
+    }
+    let o = verts[poly.faces[0].1[0]].clone();
+    let rel: Vec<M3> = verts.iter().map(|v| m_sub(v, &o)).collect();
+    let origin = poly.faces[0].1[0];
+    // Volume and first moment: fans of tetrahedra from the origin vertex.
+    let mut six_v = zero(p);
+    let mut moment: M3 = std::array::from_fn(|_| zero(p));
+    for (_, l) in &poly.faces {
+        if l.contains(&origin) {
+            continue;
+        }
+        for k in 1..l.len() - 1 {
+            let (x, y, z) = (&rel[l[0]], &rel[l[k]], &rel[l[k + 1]]);
+            let d = m_dot(x, &m_cross(y, z));
+            for c in 0..3 {
+                moment[c] = moment[c].add(&d.mul(&x[c].add(&y[c]).add(&z[c])));
+            }
+            six_v = six_v.add(&d);
+        }
+    }
+    let six = Interval::from_f64(6.0, p);
+    let volume = six_v.div_positive(&six)?;
+    let volume_f64 = volume.round_f64()?;
+    let f_n = volume.mul(&Interval::from_f64(k_n, p)).round_f64()?;
+    let four = Interval::from_f64(4.0, p);
+    let mut point = [0.0; 3];
+    for c in 0..3 {
+        let offset = moment[c].div_positive(&six_v.mul(&four))?;
+        point[c] = offset.add(&o[c]).round_f64()?;
+    }
+    // Shell curve: edges between a face of A and a face of B.
+    let mut owner: HashMap<(usize, usize), PlaneId> = HashMap::new();
+    for (id, l) in &poly.faces {
+        for k in 0..l.len() {
+            owner.insert((l[k], l[(k + 1) % l.len()]), *id);
+        }
+    }
+    let mut segments: Vec<(usize, usize)> = Vec::new();
+    for ((u, w), id) in &owner {
+        if u < w {
+            let other = owner.get(&(*w, *u))?;
+            if matches!(
+                (id, other),
+                (PlaneId::A(_), PlaneId::B(_)) | (PlaneId::B(_), PlaneId::A(_))
+            ) {
+                segments.push((*u, *w));
+            }
+        }
+    }
+    if segments.is_empty() {
+        return None;
+    }
+    segments.sort_unstable();
+    let cov = covariance(&rel, &segments, p)?;
+    let (n, _) = rounded_eigenvector(&cov, p)?;
+    let ca = world_centroid(a);
+    let cb = world_centroid(b);
+    let towards_b = sub(&cb, &ca);
+    let normal = orient_rounded(n, |n| {
+        let s = dot(&n.map(F64Interval::point), &towards_b);
+        if s.is_positive() {
+            Some(Ordering::Greater)
+        } else if s.is_negative() {
+            Some(Ordering::Less)
+        } else {
+            None
+        }
+    })?;
+    Some(CertifiedOverlap {
+        volume: volume_f64,
+        f_n,
+        point,
+        normal,
+    })
+}
+
+fn world_centroid(p: &Posed) -> V {
+    let r = &p.world.rotation;
+    let c = &p.local.centroid;
+    std::array::from_fn(|i| dot(&r[i], c).add(F64Interval::point(p.t[i])))
+}
+
+/// The enclosure of the length-weighted covariance of the segments (the exact path's formula,
+/// [`super::contact`]): sum L [(a a^T + b b^T)/3 + (a b^T + b a^T)/6] - (sum L) m m^T.
+fn covariance(
+    v: &[M3],
+    segments: &[(usize, usize)],
+    p: Precision,
+) -> Option<[[Interval; 3]; 3]> {
+    let mut sum_l = zero(p);
+    let mut sum_lm: M3 = std::array::from_fn(|_| zero(p));
+    let mut sum_lq: [[Interval; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| zero(p)));
+    let (two, six) = (Interval::from_f64(2.0, p), Interval::from_f64(6.0, p));
+    for &(i, j) in segments {
+        let (a, b) = (&v[i], &v[j]);
+        let d = m_sub(b, a);
+        let l = d[0].square().add(&d[1].square()).add(&d[2].square()).sqrt();
+        sum_l = sum_l.add(&l);
+        for r in 0..3 {
+            let m = a[r].add(&b[r]).div_positive(&two)?;
+            sum_lm[r] = sum_lm[r].add(&l.mul(&m));
+            for c in r..3 {
+                let q = two
+                    .mul(&a[r].mul(&a[c]).add(&b[r].mul(&b[c])))
+                    .add(&a[r].mul(&b[c]).add(&b[r].mul(&a[c])))
+                    .div_positive(&six)?;
+                sum_lq[r][c] = sum_lq[r][c].add(&l.mul(&q));
+            }
+        }
+    }
+    let mut out: [[Interval; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| zero(p)));
+    for r in 0..3 {
+        for c in r..3 {
+            let cc = sum_lm[r].mul(&sum_lm[c]).div_positive(&sum_l)?;
+            out[r][c] = sum_lq[r][c].sub(&cc);
+            out[c][r] = out[r][c].clone();
+        }
+    }
+    Some(out)
+}
+
+/// The certified contact of the posed grains `a` and `b` (module documentation), with `k_n` the
+/// pair's normal stiffness (for the rounded `k_n V_I`), and the level that certified an overlap.
+pub fn lazy_contact(a: &Posed, b: &Posed, k_n: f64) -> (Lazy, usize) {
+    let poly = match clip_all(a, b) {
+        Clip::Empty => return (Lazy::Empty, 0),
+        Clip::Uncertain => return (Lazy::Undecided(Stage::Combinatorics), 0),
+        Clip::Solid(p) => p,
+    };
+    for (level, &bits) in LEVELS.iter().enumerate() {
+        if let Some(o) = construct(a, b, &poly, k_n, Precision(bits)) {
+            return (Lazy::Overlap(o), level);
+        }
+    }
+    (Lazy::Undecided(Stage::Construction), LEVELS.len() - 1)
+}
