@@ -8,6 +8,7 @@ pub mod grain;
 pub mod halfspace;
 pub mod hull;
 pub mod lazy;
+pub mod lazy_check;
 pub mod mass;
 pub mod normal;
 pub mod polyhedron;
