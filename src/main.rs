@@ -12,7 +12,10 @@ use polyoracle::dem::file::{parse_scene, restore_checkpoint, scene_at};
 use polyoracle::dem::run::{RunError, run as run_scene};
 use polyoracle::exact::num::parse_decimal_exact;
 use polyoracle::exact::{Point, Precision};
+use polyoracle::geometry::enclosure::{LocalEnclosure, WorldEnclosure};
 use polyoracle::geometry::grain::{GrainParams, nuclei};
+use polyoracle::geometry::lazy::{Lazy, Posed, lazy_contact};
+use polyoracle::geometry::plain::{PlainShape, plain_contact};
 use polyoracle::io::library::{LibraryError, LibrarySpec, grain_seed, write_library};
 use polyoracle::io::results::temporary_beside;
 use polyoracle::io::{
@@ -83,8 +86,11 @@ enum Command {
         check: bool,
     },
     /// Time the contact computation alone (hulls built beforehand, no I/O) for every `contact`
-    /// case of a file: prints `ID<TAB>status<TAB>faces of A<TAB>faces of B<TAB>seconds per contact<TAB>seconds for
-    /// the intersection with its exact volume and centroid only` (see scripts/bench_contact).
+    /// case of a file: prints `ID<TAB>status<TAB>faces of A<TAB>faces of B<TAB>seconds per exact
+    /// contact<TAB>seconds for the intersection with its exact volume and centroid only<TAB>seconds
+    /// for the engine's certified path (world enclosures, certified contact, the exact contact
+    /// when undecided)<TAB>seconds for the plain-f64 baseline<TAB>certified|exact` (see
+    /// scripts/bench_contact).
     TimeContacts {
         /// Case file with `contact` cases (other ops are skipped).
         cases: PathBuf,
@@ -365,6 +371,21 @@ enum Command {
         /// Output state file (written atomically).
         #[arg(short, long)]
         output: PathBuf,
+    },
+    /// Check the certified lazy contact against the exact path on a seeded stream of pairs
+    /// (random, bisected to 1 ulp from a change of contact, touching and coplanar cubes, scaled
+    /// by 2^+-990): every classification and every f64 bit must agree. Exit status 1 on any
+    /// disagreement.
+    CertifyCheck {
+        /// Number of pairs.
+        #[arg(long, default_value_t = 100_000)]
+        pairs: u64,
+        /// Seed of the stream.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Evaluate the embedded example cases and print a summary (the README's first command).
     Demo {
@@ -700,8 +721,44 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                     }
                 }
                 let part = t.elapsed().as_secs_f64() / n as f64;
+                // The engine's path: world enclosures at the pose (here the identity), the
+                // certified lazy contact, and the exact contact when it cannot decide.
+                let (la, lb) = (LocalEnclosure::of(&a), LocalEnclosure::of(&b));
+                let (q, t0) = ([1.0, 0.0, 0.0, 0.0], [0.0; 3]);
+                let certified_once = || {
+                    let (wa, wb) = (
+                        WorldEnclosure::new(&la, q, t0).expect("identity pose"),
+                        WorldEnclosure::new(&lb, q, t0).expect("identity pose"),
+                    );
+                    let pose = |shape, local, world| Posed {
+                        shape,
+                        local,
+                        world,
+                        q,
+                        t: t0,
+                    };
+                    let (lazy, _) = lazy_contact(&pose(&a, &la, &wa), &pose(&b, &lb, &wb), 1e9);
+                    if matches!(lazy, Lazy::Undecided(_)) {
+                        let _ = std::hint::black_box(contact(&a, &b, hint.clone(), prec));
+                    }
+                    lazy
+                };
+                let decided = !matches!(certified_once(), Lazy::Undecided(_));
+                let t = Instant::now();
+                for _ in 0..n {
+                    std::hint::black_box(certified_once());
+                }
+                let certified = t.elapsed().as_secs_f64() / n as f64;
+                // The uncertified plain-f64 baseline of the same contact.
+                let (pa, pb) = (PlainShape::of(&a), PlainShape::of(&b));
+                let t = Instant::now();
+                for _ in 0..n {
+                    std::hint::black_box(plain_contact(&pa, &pb));
+                }
+                let plain = t.elapsed().as_secs_f64() / n as f64;
+                let how = if decided { "certified" } else { "exact" };
                 say!(
-                    "{}\t{status}\t{}\t{}\t{full:.9}\t{part:.9}",
+                    "{}\t{status}\t{}\t{}\t{full:.9}\t{part:.9}\t{certified:.9}\t{plain:.9}\t{how}",
                     c.id,
                     a.faces().len(),
                     b.faces().len()
@@ -935,6 +992,12 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 other => (1, other.to_string()),
             })?;
             bar.finish_and_clear();
+            let fc = &end.filter_counts;
+            let certified = fc.hint + fc.empty + fc.overlap[0] + fc.overlap[1];
+            let exact = fc.exact_combinatorics + fc.exact_construction + fc.exact_separation;
+            say!(
+                "certified path: {certified} pairs decided without exact arithmetic, {exact} by the exact path (filter_counts.json)"
+            );
             say!(
                 "scene {name}: {} steps, t = {:.6e} s, {} contacts at the end, {:.1} s wall; output in {}",
                 end.step,
@@ -1071,6 +1134,44 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 output.display()
             );
             Ok(ExitCode::SUCCESS)
+        }
+        Command::CertifyCheck { pairs, seed, quiet } => {
+            let bar = progress_bar(
+                pairs,
+                quiet,
+                "{elapsed_precise} [{bar:40}] pair {pos}/{len} ({per_sec}, ETA {eta})",
+            )?;
+            let c = polyoracle::geometry::lazy_check::check_range(
+                seed,
+                0,
+                pairs,
+                Precision::default(),
+                |done| bar.set_position(done),
+            );
+            bar.finish_and_clear();
+            say!(
+                "{} pairs (seed {seed}): exact outcomes {} separated, {} touching, {} overlapping; certified {} empty and {} overlaps (every bit equal), left to the exact path {} (uncertain sign) and {} (uncertain rounding); random pairs decided {} of {}; {} overlaps below 1e-30 of the grain volume, {} pairs scaled by 2^+-990",
+                c.pairs,
+                c.exact[0],
+                c.exact[1],
+                c.exact[2],
+                c.empty,
+                c.overlap,
+                c.undecided_sign,
+                c.undecided_rounding,
+                c.random[1],
+                c.random[0],
+                c.tiny_overlaps,
+                c.extreme_scale
+            );
+            if c.mismatches.is_empty() {
+                Ok(ExitCode::SUCCESS)
+            } else {
+                for m in c.mismatches.iter().take(20) {
+                    say!("disagreement: {m}");
+                }
+                Err((1, format!("{} disagreements", c.mismatches.len())))
+            }
         }
         Command::Demo { output } => {
             let cases =

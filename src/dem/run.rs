@@ -16,7 +16,11 @@
 //! - `checkpoint.json` (every `checkpoint_every` steps and at the end) and `final.json` (the
 //!   final checkpoint), written atomically. `--resume` continues from `checkpoint.json`: the CSV
 //!   rows after its step are dropped and the run goes on; the result is bit-identical to an
-//!   uninterrupted run (tested).
+//!   uninterrupted run (tested);
+//! - `filter_counts.json`: how the certified lazy contact ([`crate::geometry::lazy`]) resolved
+//!   the pairs of the steps this process ran: proved separated by the hint, proved empty,
+//!   certified overlaps per precision level, and pairs left to the exact path (health counters:
+//!   they change with the filters, never the other outputs).
 
 use super::file::{SceneFile, checkpoint_json, restore_checkpoint};
 use super::scene::Scene;
@@ -328,9 +332,25 @@ pub fn run(
         }
         progress(scene.step, steps, scene.time);
         if stop {
+            write_filter_counts(&scene, out)?;
             return Ok(scene);
         }
     }
     write_ckpt(&scene, &out.join("final.json"))?;
+    write_filter_counts(&scene, out)?;
     Ok(scene)
+}
+
+/// Writes `filter_counts.json`: how the certified path resolved the pairs of the steps this
+/// process ran (format `polyoracle-filter-counts/1`, golden/README.md).
+pub fn write_filter_counts(scene: &Scene, out: &Path) -> Result<(), RunError> {
+    let path = out.join("filter_counts.json");
+    let doc = serde_json::json!({
+        "format": "polyoracle-filter-counts/1",
+        "certified": scene.certified,
+        "step": scene.step,
+        "counts": scene.filter_counts.to_json(),
+    });
+    let text = serde_json::to_string_pretty(&doc).expect("JSON") + "\n";
+    write_atomically(&path, &text).map_err(|e| RunError::Io(path.clone(), e))
 }

@@ -22,8 +22,7 @@ use super::body::{Body, Motion};
 use super::crush::{Breakage, Crushing, PieceRecord};
 use super::integrator::{Energy, integrate_body, move_prescribed};
 use super::law::{
-    ContactForces, ContactState, Kinematics, Material, NormalLoad, PairProps, apply_law,
-    pair_props,
+    ContactForces, ContactState, Kinematics, Material, NormalLoad, PairProps, apply_law, pair_props,
 };
 use super::vec::{V3, add, cross, sub};
 use crate::exact::{Precision, rational_to_f64};

@@ -9,7 +9,7 @@
 //! interval arithmetic ([`crate::exact::interval`]) or reported as not certified.
 
 use super::halfspace::Intersection;
-use super::normal::{orient_rounded, rounded_eigenvector};
+use super::normal::{certify_simple, orient_rounded, rounded_eigenvector, rounded_unit};
 use super::polyhedron::ConvexPolyhedron;
 use crate::exact::interval::Interval;
 use crate::exact::{Plane, Point, Precision};
@@ -523,15 +523,33 @@ fn overlap_quantities(
         } else {
             // The certified correctly rounded normal (src/geometry/normal.rs), escalating the
             // precision of the enclosure up to NORMAL_LADDER levels.
-            let certified = NORMAL_LADDER.iter().find_map(|&m| {
-                let level = Precision(prec.bits() * m);
-                let enclosure = if m == 1 {
-                    cov.clone()
-                } else {
-                    covariance_enclosure(&segments, &length_squared, level)
-                };
-                rounded_eigenvector(&enclosure, level)
+            // A planar curve (every curve vertex on one face plane of P_I, exact test): the
+            // eigenvalue 0's eigenvector is the plane's normal (src/geometry/normal.rs).
+            let plane = p.faces().iter().map(|f| &f.plane).find(|pl| {
+                shell_curve
+                    .iter()
+                    .all(|&(i, j)| pl.side(&v[i]).is_eq() && pl.side(&v[j]).is_eq())
             });
+            let certified = match plane {
+                Some(pl) => certify_simple(&cov, prec).and_then(|_| {
+                    let c = pl.coefficients();
+                    let n: [Interval; 3] =
+                        std::array::from_fn(|k| Interval::from_integer(&c[k], prec));
+                    let rounded = rounded_unit(&n)?;
+                    let norm = n[0].square().add(&n[1].square()).add(&n[2].square()).sqrt();
+                    let unit = n.map(|x| Float::with_val(prec.bits(), &x.mid() / &norm.mid()));
+                    Some((rounded, unit))
+                }),
+                None => NORMAL_LADDER.iter().find_map(|&m| {
+                    let level = Precision(prec.bits() * m);
+                    let enclosure = if m == 1 {
+                        cov.clone()
+                    } else {
+                        covariance_enclosure(&segments, &length_squared, level)
+                    };
+                    rounded_eigenvector(&enclosure, level)
+                }),
+            };
             match certified {
                 Some((n, jacobi)) => {
                     let n = orient_rounded(n, dot_towards_b).expect("an exact sign");

@@ -69,7 +69,10 @@ impl LocalEnclosure {
                 (n, f.corners[0])
             })
             .collect();
-        let centroid = p.volume_centroid().1.map(|x| F64Interval::from_rational(&x));
+        let centroid = p
+            .volume_centroid()
+            .1
+            .map(|x| F64Interval::from_rational(&x));
         LocalEnclosure {
             vertices,
             faces,

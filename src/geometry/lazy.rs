@@ -32,7 +32,7 @@
 //! combinatorics, exactly the exact path's curve.
 
 use super::enclosure::{LocalEnclosure, WorldEnclosure};
-use super::normal::{orient_rounded, rounded_eigenvector};
+use super::normal::{certify_simple, orient_rounded, rounded_eigenvector, rounded_unit};
 use super::polyhedron::ConvexPolyhedron;
 use crate::exact::Precision;
 use crate::exact::f64_interval::{F64Interval, cross, dot, sub};
@@ -191,7 +191,11 @@ fn f_plane(p: &Posed, face: usize) -> FPlane {
     let r = &p.world.rotation;
     let n: V = std::array::from_fn(|i| dot(&r[i], n_local));
     let c = p.world.vertices[*corner];
-    FPlane { n, c, h: dot(&n, &c) }
+    FPlane {
+        n,
+        c,
+        h: dot(&n, &c),
+    }
 }
 
 /// Strict side of `y`: +1 outside, -1 inside, 0 uncertain.
@@ -211,7 +215,10 @@ fn f_meet(p: [&FPlane; 3]) -> Option<V> {
     let (n1, n2, n3) = (&p[0].n, &p[1].n, &p[2].n);
     let (c23, c31, c12) = (cross(n2, n3), cross(n3, n1), cross(n1, n2));
     let det = dot(n1, &c23);
-    let neg = |x: F64Interval| F64Interval { lo: -x.hi, hi: -x.lo };
+    let neg = |x: F64Interval| F64Interval {
+        lo: -x.hi,
+        hi: -x.lo,
+    };
     let (sign, det) = if det.is_positive() {
         (false, det)
     } else if det.is_negative() {
@@ -221,7 +228,11 @@ fn f_meet(p: [&FPlane; 3]) -> Option<V> {
     };
     let mut out = [F64Interval::point(0.0); 3];
     for k in 0..3 {
-        let num = p[0].h.mul(c23[k]).add(p[1].h.mul(c31[k])).add(p[2].h.mul(c12[k]));
+        let num = p[0]
+            .h
+            .mul(c23[k])
+            .add(p[1].h.mul(c31[k]))
+            .add(p[2].h.mul(c12[k]));
         let num = if sign { neg(num) } else { num };
         out[k] = num.div_positive(det)?;
     }
@@ -497,7 +508,11 @@ fn m_meet(pl: [&(M3, Interval); 3]) -> Option<M3> {
     let det = m_dot(n1, &c23);
     let mut out: Vec<Interval> = Vec::with_capacity(3);
     for k in 0..3 {
-        let num = pl[0].1.mul(&c23[k]).add(&pl[1].1.mul(&c31[k])).add(&pl[2].1.mul(&c12[k]));
+        let num = pl[0]
+            .1
+            .mul(&c23[k])
+            .add(&pl[1].1.mul(&c31[k]))
+            .add(&pl[2].1.mul(&c12[k]));
         out.push(num.div_nonzero(&det)?);
     }
     let mut it = out.into_iter();
@@ -587,7 +602,18 @@ fn construct(
     }
     segments.sort_unstable();
     let cov = covariance(&rel, &segments, p)?;
-    let (n, _) = rounded_eigenvector(&cov, p)?;
+    let n = match curve_plane(a, poly, &segments) {
+        // A planar curve: the plane's normal is the eigenvector of the eigenvalue 0.
+        Some(id) => {
+            certify_simple(&cov, p)?;
+            let (n, _) = match id {
+                PlaneId::A(f) => ma.plane(f),
+                PlaneId::B(g) => mb.plane(g),
+            };
+            rounded_unit(&n)?
+        }
+        None => rounded_eigenvector(&cov, p)?.0,
+    };
     let ca = world_centroid(a);
     let cb = world_centroid(b);
     let towards_b = sub(&cb, &ca);
@@ -609,6 +635,34 @@ fn construct(
     })
 }
 
+/// A face plane containing every vertex of the curve (from the vertices' definitions), if any.
+fn curve_plane(a: &Posed, poly: &Clipped, segments: &[(usize, usize)]) -> Option<PlaneId> {
+    let planes_of = |v: usize| -> Vec<PlaneId> {
+        match poly.verts[v].0 {
+            Def::Meet(ids) => ids.to_vec(),
+            Def::A(i) => a
+                .shape
+                .faces()
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| f.corners.contains(&i))
+                .map(|(f, _)| PlaneId::A(f))
+                .collect(),
+        }
+    };
+    let mut common = planes_of(segments[0].0);
+    for &(u, w) in segments {
+        for v in [u, w] {
+            let p = planes_of(v);
+            common.retain(|x| p.contains(x));
+        }
+        if common.is_empty() {
+            return None;
+        }
+    }
+    common.first().copied()
+}
+
 fn world_centroid(p: &Posed) -> V {
     let r = &p.world.rotation;
     let c = &p.local.centroid;
@@ -617,11 +671,7 @@ fn world_centroid(p: &Posed) -> V {
 
 /// The enclosure of the length-weighted covariance of the segments (the exact path's formula,
 /// [`super::contact`]): sum L [(a a^T + b b^T)/3 + (a b^T + b a^T)/6] - (sum L) m m^T.
-fn covariance(
-    v: &[M3],
-    segments: &[(usize, usize)],
-    p: Precision,
-) -> Option<[[Interval; 3]; 3]> {
+fn covariance(v: &[M3], segments: &[(usize, usize)], p: Precision) -> Option<[[Interval; 3]; 3]> {
     let mut sum_l = zero(p);
     let mut sum_lm: M3 = std::array::from_fn(|_| zero(p));
     let mut sum_lq: [[Interval; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| zero(p)));

@@ -96,7 +96,11 @@ impl Rng {
     fn quaternion(&mut self) -> [f64; 4] {
         let q: [f64; 4] = std::array::from_fn(|_| self.range(-1.0, 1.0));
         let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if n < 1e-3 { [1.0, 0.0, 0.0, 0.0] } else { q.map(|x| x / n) }
+        if n < 1e-3 {
+            [1.0, 0.0, 0.0, 0.0]
+        } else {
+            q.map(|x| x / n)
+        }
     }
     fn direction(&mut self) -> [f64; 3] {
         loop {
@@ -119,7 +123,11 @@ fn exact(x: f64) -> Rational {
 /// the exact path), and sometimes a piece of either cut by a random plane through its interior.
 fn shape(rng: &mut Rng) -> ConvexPolyhedron {
     loop {
-        let aspect = [rng.range(0.6, 1.4), rng.range(0.6, 1.4), rng.range(0.6, 1.4)];
+        let aspect = [
+            rng.range(0.6, 1.4),
+            rng.range(0.6, 1.4),
+            rng.range(0.6, 1.4),
+        ];
         let made = if rng.below(5) == 0 {
             let n = 8 + rng.below(23) as usize;
             let pts: Vec<Point> = (0..n)
@@ -137,8 +145,10 @@ fn shape(rng: &mut Rng) -> ConvexPolyhedron {
                 .map(|_| {
                     let d = rng.direction();
                     let r = 0.05 * rng.range(0.7, 1.0);
-                    let u: [f64; 3] = std::array::from_fn(|k| d[k] / aspect[k]);
-                    [exact(u[0]), exact(u[1]), exact(u[2]), exact(-r)]
+                    // Coefficients on a 2^-12 grid: small exact rationals, fast exact checks.
+                    let grid = |x: f64| (x * 4096.0).round() / 4096.0;
+                    let u: [f64; 3] = std::array::from_fn(|k| grid(d[k] / aspect[k]));
+                    [exact(u[0]), exact(u[1]), exact(u[2]), exact(-grid(r))]
                 })
                 .collect();
             ConvexPolyhedron::from_halfspaces(&planes).ok()
@@ -211,8 +221,12 @@ pub struct Pair {
 }
 
 /// Classifies with the certified path only: Some(true) overlap, Some(false) empty.
-fn quick(shapes: &[ConvexPolyhedron; 2], q: [[f64; 4]; 2], t: [[f64; 3]; 2]) -> Option<bool> {
-    let l = [LocalEnclosure::of(&shapes[0]), LocalEnclosure::of(&shapes[1])];
+fn quick(
+    shapes: &[ConvexPolyhedron; 2],
+    l: &[LocalEnclosure; 2],
+    q: [[f64; 4]; 2],
+    t: [[f64; 3]; 2],
+) -> Option<bool> {
     let w0 = WorldEnclosure::new(&l[0], q[0], t[0])?;
     let w1 = WorldEnclosure::new(&l[1], q[1], t[1])?;
     let a = posed(&shapes[0], &l[0], &w0, q[0], t[0]);
@@ -257,11 +271,16 @@ pub fn pair(seed: u64, i: u64) -> Pair {
             let q = [rng.quaternion(), rng.quaternion()];
             let ta: [f64; 3] = std::array::from_fn(|_| rng.range(-0.1, 0.1));
             let dir = rng.direction();
-            let at = |d: f64| -> [[f64; 3]; 2] { [ta, std::array::from_fn(|k| ta[k] + d * dir[k])] };
+            let at =
+                |d: f64| -> [[f64; 3]; 2] { [ta, std::array::from_fn(|k| ta[k] + d * dir[k])] };
             let t = if kind == Kind::Random {
                 at(rng.range(0.0, 0.1))
             } else {
                 // Bisection between an overlapping and a disjoint distance.
+                let l = [
+                    LocalEnclosure::of(&shapes[0]),
+                    LocalEnclosure::of(&shapes[1]),
+                ];
                 let (mut lo, mut hi) = (0.0f64, 0.2f64);
                 let mut last = at(hi);
                 for _ in 0..80 {
@@ -269,7 +288,7 @@ pub fn pair(seed: u64, i: u64) -> Pair {
                     if mid <= lo || mid >= hi {
                         break;
                     }
-                    match quick(&shapes, q, at(mid)) {
+                    match quick(&shapes, &l, q, at(mid)) {
                         Some(true) => lo = mid,
                         Some(false) => hi = mid,
                         None => {
@@ -344,7 +363,8 @@ pub fn check_pair(p: &Pair, k_n: f64, prec: Precision, name: &str) -> CheckCount
         WorldEnclosure::new(&l[0], p.q[0], p.t[0]),
         WorldEnclosure::new(&l[1], p.q[1], p.t[1]),
     ) else {
-        c.mismatches.push(format!("{name}: no enclosure of a finite pose"));
+        c.mismatches
+            .push(format!("{name}: no enclosure of a finite pose"));
         return c;
     };
     let a = posed(&p.shapes[0], &l[0], &w0, p.q[0], p.t[0]);
@@ -362,7 +382,8 @@ pub fn check_pair(p: &Pair, k_n: f64, prec: Precision, name: &str) -> CheckCount
     let exact_contact = match contact(&wa, &wb, None, prec) {
         Ok(x) => x,
         Err(e) => {
-            c.mismatches.push(format!("{name}: exact contact failed: {e}"));
+            c.mismatches
+                .push(format!("{name}: exact contact failed: {e}"));
             return c;
         }
     };
@@ -425,7 +446,12 @@ pub fn check_range(
     for i in from..to {
         let p = pair(seed, i);
         let k_n = 1e9 * (1.0 + (i % 7) as f64 / 3.0);
-        total.add(check_pair(&p, k_n, prec, &format!("pair {i} of seed {seed}")));
+        total.add(check_pair(
+            &p,
+            k_n,
+            prec,
+            &format!("pair {i} of seed {seed}"),
+        ));
         if (i - from + 1) % 100 == 0 {
             progress(i - from + 1);
         }

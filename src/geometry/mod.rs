@@ -11,6 +11,7 @@ pub mod lazy;
 pub mod lazy_check;
 pub mod mass;
 pub mod normal;
+pub mod plain;
 pub mod polyhedron;
 pub mod sieve;
 pub mod split;

@@ -23,6 +23,11 @@
 //! 4. each component's enclosure is widened by that bound; when both ends of every component round
 //!    to the same f64, that f64 is the correctly rounded component of u (rounding is monotone).
 //!
+//! A planar shell curve (every curve vertex on one face plane, known from the combinatorics) has
+//! the smallest eigenvalue exactly 0 with the plane's normal as eigenvector: once step 2 proves
+//! it simple, the normal is the plane's unit normal, rounded ([`rounded_unit`]; its zero
+//! components are exact, which no enclosure of an eigenvector could prove at a bounded precision).
+//!
 //! Anything not proved returns `None`; callers escalate the precision and, at their last level,
 //! report the normal as not certified (the documented fallback normal). No tolerance is involved.
 
@@ -33,14 +38,14 @@ use rug::Float;
 use rug::float::Round;
 use std::cmp::Ordering;
 
-/// The certified correctly rounded unit eigenvector of the smallest eigenvalue of every matrix
-/// in the symmetric enclosure `cov` (precision `prec`), up to its sign, with the MPFR Jacobi
-/// eigenvector it was certified from (unit to working precision, on the same side); `None` when
-/// not proved at this precision (module documentation).
-pub fn rounded_eigenvector(
+/// Steps 1 and 2 of the module documentation: Jacobi on the midpoint of the symmetric
+/// enclosure `cov`, and the proof that the smallest eigenvalue of every matrix in it is simple
+/// (below t, the others above). Returns (l1, t, v): the approximate smallest eigenvalue, the
+/// separating value and the Jacobi eigenvector; `None` when not proved at this precision.
+pub fn certify_simple(
     cov: &[[Interval; 3]; 3],
     prec: Precision,
-) -> Option<([f64; 3], [Float; 3])> {
+) -> Option<(Float, Float, [Float; 3])> {
     let p = prec.bits();
     let mid: [[Float; 3]; 3] = std::array::from_fn(|i| {
         std::array::from_fn(|j| {
@@ -57,7 +62,6 @@ pub fn rounded_eigenvector(
     }
     let t = Float::with_val(p, l1 + l2) / 2u32;
     let sym = |i: usize, j: usize| &cov[i.min(j)][i.max(j)];
-    // Step 2: one eigenvalue below t, two above, for every matrix in the enclosure.
     let ti = Interval::point(&t);
     let m: [[Interval; 3]; 3] = std::array::from_fn(|i| {
         std::array::from_fn(|j| {
@@ -77,9 +81,23 @@ pub fn rounded_eigenvector(
     if !det.is_positive() || !trace.sub(&three_t).is_positive() {
         return None;
     }
-    // Step 3: the residual of v against mu = l1 over the enclosure.
     let k = order[0];
-    let v: [Float; 3] = [0, 1, 2].map(|r| vecs[r][k].clone());
+    Some((l1.clone(), t, [0, 1, 2].map(|r| vecs[r][k].clone())))
+}
+
+/// The certified correctly rounded unit eigenvector of the smallest eigenvalue of every matrix
+/// in the symmetric enclosure `cov` (precision `prec`), up to its sign, with the MPFR Jacobi
+/// eigenvector it was certified from (unit to working precision, on the same side); `None` when
+/// not proved at this precision (module documentation).
+pub fn rounded_eigenvector(
+    cov: &[[Interval; 3]; 3],
+    prec: Precision,
+) -> Option<([f64; 3], [Float; 3])> {
+    let p = prec.bits();
+    let (l1, t, v) = certify_simple(cov, prec)?;
+    let l1 = &l1;
+    let sym = |i: usize, j: usize| &cov[i.min(j)][i.max(j)];
+    // Step 3: the residual of v against mu = l1 over the enclosure.
     let vi = v.clone().map(|x| Interval::point(&x));
     let mu = Interval::point(l1);
     let mut r2 = Interval::point(&Float::with_val(p, 0));
@@ -92,9 +110,11 @@ pub fn rounded_eigenvector(
     }
     let r_norm = r2.sqrt().hi;
     let gap = Float::with_val_round(p, &t - l1, Round::Down).0;
-    let v2 = vi.iter().fold(Interval::point(&Float::with_val(p, 0)), |acc, x| {
-        acc.add(&x.square())
-    });
+    let v2 = vi
+        .iter()
+        .fold(Interval::point(&Float::with_val(p, 0)), |acc, x| {
+            acc.add(&x.square())
+        });
     let v_norm = v2.sqrt();
     if gap.cmp0() != Some(Ordering::Greater) || v_norm.lo.cmp0() != Some(Ordering::Greater) {
         return None;
@@ -114,6 +134,18 @@ pub fn rounded_eigenvector(
         out[i] = widened.round_f64()?;
     }
     Some((out, v))
+}
+
+/// The correctly rounded unit vector along the enclosure `n` of a non-zero vector (for a planar
+/// shell curve, whose smallest covariance eigenvalue is exactly 0 with the plane's normal as its
+/// eigenvector); `None` when a component's rounding is not certified.
+pub fn rounded_unit(n: &[Interval; 3]) -> Option<[f64; 3]> {
+    let norm = n[0].square().add(&n[1].square()).add(&n[2].square()).sqrt();
+    let mut out = [0.0; 3];
+    for k in 0..3 {
+        out[k] = n[k].div_positive(&norm)?.round_f64()?;
+    }
+    Some(out)
 }
 
 /// Orients a rounded normal by the sign of `n . (c_B - c_A)` as given by `dot` (module

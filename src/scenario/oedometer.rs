@@ -41,6 +41,7 @@ use crate::dem::vec::{add, norm, scale};
 use crate::exact::{rational_string, rational_to_f64};
 use crate::geometry::ConvexPolyhedron;
 use crate::geometry::grain::{GrainParams, grain};
+use crate::geometry::lazy::FilterCounts;
 use crate::io::library::grain_seed;
 use crate::io::write_atomically;
 use rug::{Float, Rational};
@@ -411,8 +412,9 @@ fn restore(path: &Path) -> Res<SceneFile> {
         .map_err(|e| OedometerError::Failed(format!("{}: {e}", path.display())))
 }
 
-/// Steps left in this process before a requested stop.
-struct Budget(Option<u64>, u64);
+/// Steps left in this process before a requested stop, steps done, and the certified path's
+/// filter counts of the stages this process ran (written to timing.json).
+struct Budget(Option<u64>, u64, FilterCounts);
 
 /// Runs (or resumes, or skips when done) one stage in `dir`.
 fn run_stage(
@@ -470,6 +472,7 @@ fn run_stage(
             break;
         }
         if budget.0 == Some(budget.1) {
+            budget.2.add(&scene.filter_counts);
             write_ck(&scene, &ckpt)?;
             return Err(OedometerError::Interrupted(budget.1));
         }
@@ -504,6 +507,7 @@ fn run_stage(
             break;
         }
     }
+    budget.2.add(&scene.filter_counts);
     write_ck(&scene, &fin)?;
     let _ = std::fs::remove_file(&ckpt);
     Ok((file, scene))
@@ -984,10 +988,11 @@ pub fn run(
     write_json(&cfg_path, doc)?;
     let started = std::time::Instant::now();
     let mut timing = read_json(&out.join("timing.json")).unwrap_or_else(|_| json!({}));
-    let mut budget = Budget(opts.stop_after, 0);
+    let mut budget = Budget(opts.stop_after, 0, FilterCounts::default());
     let prep = prepare(cfg, out, &mut budget, progress)?;
     timing["prep"] =
         json!(timing["prep"].as_f64().unwrap_or(0.0) + started.elapsed().as_secs_f64());
+    timing["filter_counts"] = budget.2.to_json();
     write_json(&out.join("timing.json"), &timing)?;
     let mut record = json!({
         "format": "polyoracle-oedometer-summary/1",
@@ -1011,6 +1016,7 @@ pub fn run(
         let v = load_variant(cfg, out, &prep, &top, f0, &mut budget, progress)?;
         let key = variant_name(f0);
         timing[&key] = json!(timing[&key].as_f64().unwrap_or(0.0) + t.elapsed().as_secs_f64());
+        timing["filter_counts"] = budget.2.to_json();
         write_json(&out.join("timing.json"), &timing)?;
         variants.push(v);
     }
