@@ -113,10 +113,40 @@ impl Interval {
         }
     }
 
-    /// Product (the extremes of the four end products).
+    /// Product (the extremes of the four end products). When the signs of the ends are known,
+    /// only the two extreme products are formed (the same ends: rounding is monotone).
     pub fn mul(&self, o: &Interval) -> Interval {
         let p = self.prec();
-        self.extremes(o, |a, b, r| Float::with_val_round(p, a * b, r).0)
+        let finite = |x: &Interval| x.lo.is_finite() && x.hi.is_finite();
+        if !(finite(self) && finite(o)) {
+            return self.extremes(o, |a, b, r| Float::with_val_round(p, a * b, r).0);
+        }
+        // Sign class: 1 non-negative, -1 non-positive, 0 both signs.
+        let class = |x: &Interval| {
+            if x.lo.cmp0() != Some(Ordering::Less) {
+                1
+            } else if x.hi.cmp0() != Some(Ordering::Greater) {
+                -1
+            } else {
+                0
+            }
+        };
+        let (a, b) = (self, o);
+        let (lo, hi) = match (class(a), class(b)) {
+            (1, 1) => ((&a.lo, &b.lo), (&a.hi, &b.hi)),
+            (1, -1) => ((&a.hi, &b.lo), (&a.lo, &b.hi)),
+            (1, _) => ((&a.hi, &b.lo), (&a.hi, &b.hi)),
+            (-1, 1) => ((&a.lo, &b.hi), (&a.hi, &b.lo)),
+            (-1, -1) => ((&a.hi, &b.hi), (&a.lo, &b.lo)),
+            (-1, _) => ((&a.lo, &b.hi), (&a.lo, &b.lo)),
+            (_, 1) => ((&a.lo, &b.hi), (&a.hi, &b.hi)),
+            (_, -1) => ((&a.hi, &b.lo), (&a.lo, &b.lo)),
+            _ => return self.extremes(o, |a, b, r| Float::with_val_round(p, a * b, r).0),
+        };
+        Interval {
+            lo: Float::with_val_round(p, lo.0 * lo.1, Round::Down).0,
+            hi: Float::with_val_round(p, hi.0 * hi.1, Round::Up).0,
+        }
     }
 
     /// Quotient by an interval that is strictly positive (`None` otherwise).

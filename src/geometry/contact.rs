@@ -9,7 +9,9 @@
 //! interval arithmetic ([`crate::exact::interval`]) or reported as not certified.
 
 use super::halfspace::Intersection;
-use super::normal::{certify_simple, orient_rounded, rounded_eigenvector, rounded_unit};
+use super::normal::{
+    Approximation, certify_simple, orient_rounded, rounded_eigenvector, rounded_unit,
+};
 use super::polyhedron::ConvexPolyhedron;
 use crate::exact::interval::Interval;
 use crate::exact::{Plane, Point, Precision};
@@ -531,7 +533,7 @@ fn overlap_quantities(
                     .all(|&(i, j)| pl.side(&v[i]).is_eq() && pl.side(&v[j]).is_eq())
             });
             let certified = match plane {
-                Some(pl) => certify_simple(&cov, prec).and_then(|_| {
+                Some(pl) => certify_simple(&cov, prec, Approximation::Jacobi).and_then(|_| {
                     let c = pl.coefficients();
                     let n: [Interval; 3] =
                         std::array::from_fn(|k| Interval::from_integer(&c[k], prec));
@@ -547,7 +549,7 @@ fn overlap_quantities(
                     } else {
                         covariance_enclosure(&segments, &length_squared, level)
                     };
-                    rounded_eigenvector(&enclosure, level)
+                    rounded_eigenvector(&enclosure, level, Approximation::Jacobi)
                 }),
             };
             match certified {

@@ -32,7 +32,9 @@
 //! combinatorics, exactly the exact path's curve.
 
 use super::enclosure::{LocalEnclosure, WorldEnclosure};
-use super::normal::{certify_simple, orient_rounded, rounded_eigenvector, rounded_unit};
+use super::normal::{
+    Approximation, certify_simple, orient_rounded, rounded_eigenvector, rounded_unit,
+};
 use super::polyhedron::ConvexPolyhedron;
 use crate::exact::Precision;
 use crate::exact::f64_interval::{F64Interval, cross, dot, sub};
@@ -605,14 +607,14 @@ fn construct(
     let n = match curve_plane(a, poly, &segments) {
         // A planar curve: the plane's normal is the eigenvector of the eigenvalue 0.
         Some(id) => {
-            certify_simple(&cov, p)?;
+            certify_simple(&cov, p, Approximation::Refined)?;
             let (n, _) = match id {
                 PlaneId::A(f) => ma.plane(f),
                 PlaneId::B(g) => mb.plane(g),
             };
             rounded_unit(&n)?
         }
-        None => rounded_eigenvector(&cov, p)?.0,
+        None => rounded_eigenvector(&cov, p, Approximation::Refined)?.0,
     };
     let ca = world_centroid(a);
     let cb = world_centroid(b);

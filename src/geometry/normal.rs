@@ -45,6 +45,7 @@ use std::cmp::Ordering;
 pub fn certify_simple(
     cov: &[[Interval; 3]; 3],
     prec: Precision,
+    approx: Approximation,
 ) -> Option<(Float, Float, [Float; 3])> {
     let p = prec.bits();
     let mid: [[Float; 3]; 3] = std::array::from_fn(|i| {
@@ -53,13 +54,13 @@ pub fn certify_simple(
             cov[r][c].mid()
         })
     });
-    let (vals, vecs) = jacobi_mpfr_floats(mid, prec);
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&x, &y| vals[x].partial_cmp(&vals[y]).unwrap_or(Ordering::Equal));
-    let (l1, l2) = (&vals[order[0]], &vals[order[1]]);
-    if l1 >= l2 {
-        return None;
-    }
+    let (l1, l2, v) = match approx {
+        Approximation::Jacobi => jacobi_smallest(mid, prec)?,
+        Approximation::Refined => {
+            refined_smallest(&mid, prec).or_else(|| jacobi_smallest(mid, prec))?
+        }
+    };
+    let (l1, l2) = (&l1, &l2);
     let t = Float::with_val(p, l1 + l2) / 2u32;
     let sym = |i: usize, j: usize| &cov[i.min(j)][i.max(j)];
     let ti = Interval::point(&t);
@@ -81,8 +82,96 @@ pub fn certify_simple(
     if !det.is_positive() || !trace.sub(&three_t).is_positive() {
         return None;
     }
+    Some((l1.clone(), t, v))
+}
+
+/// How step 1 approximates the smallest eigenpair (the certificate does not depend on it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Approximation {
+    /// MPFR Jacobi on the midpoint (the exact path: its eigenvector is the MPFR normal written
+    /// to result files).
+    Jacobi,
+    /// An f64 eigen-decomposition of the scaled midpoint refined by two Rayleigh-quotient steps
+    /// in MPFR (each: the Rayleigh quotient mu, then the largest cross product of two rows of
+    /// M - mu I); Jacobi where the f64 step fails.
+    Refined,
+}
+
+/// (l1, l2, v) from Jacobi: the two smallest approximate eigenvalues and l1's eigenvector.
+fn jacobi_smallest(mid: [[Float; 3]; 3], prec: Precision) -> Option<(Float, Float, [Float; 3])> {
+    let (vals, vecs) = jacobi_mpfr_floats(mid, prec);
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&x, &y| vals[x].partial_cmp(&vals[y]).unwrap_or(Ordering::Equal));
+    let (l1, l2) = (&vals[order[0]], &vals[order[1]]);
+    if l1 >= l2 {
+        return None;
+    }
     let k = order[0];
-    Some((l1.clone(), t, [0, 1, 2].map(|r| vecs[r][k].clone())))
+    Some((
+        l1.clone(),
+        l2.clone(),
+        [0, 1, 2].map(|r| vecs[r][k].clone()),
+    ))
+}
+
+/// [`Approximation::Refined`].
+fn refined_smallest(mid: &[[Float; 3]; 3], prec: Precision) -> Option<(Float, Float, [Float; 3])> {
+    let p = prec.bits();
+    // Scale by a power of two (exact) so that the f64 copy neither overflows nor underflows.
+    let e = mid.iter().flatten().filter_map(|x| x.get_exp()).max()?;
+    let scaled: [[Float; 3]; 3] =
+        std::array::from_fn(|i| std::array::from_fn(|j| Float::with_val(p, &mid[i][j] >> e)));
+    let m = nalgebra::Matrix3::from_fn(|i, j| scaled[i][j].to_f64());
+    let eig = nalgebra::SymmetricEigen::new(m);
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&x, &y| {
+        eig.eigenvalues[x]
+            .partial_cmp(&eig.eigenvalues[y])
+            .unwrap_or(Ordering::Equal)
+    });
+    let l2 = eig.eigenvalues[order[1]];
+    if !(eig.eigenvalues[order[0]] < l2) {
+        return None;
+    }
+    let col = eig.eigenvectors.column(order[0]);
+    let mut v: [Float; 3] = [0, 1, 2].map(|k| Float::with_val(p, col[k]));
+    let dot = |a: &[Float; 3], b: &[Float; 3]| {
+        (0..3).fold(Float::with_val(p, 0), |acc, k| {
+            acc + Float::with_val(p, &a[k] * &b[k])
+        })
+    };
+    let apply =
+        |v: &[Float; 3]| -> [Float; 3] { std::array::from_fn(|i| dot(&scaled[i].clone(), v)) };
+    for _ in 0..2 {
+        let mu = dot(&v, &apply(&v)) / dot(&v, &v);
+        let rows: [[Float; 3]; 3] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                if i == j {
+                    Float::with_val(p, &scaled[i][j] - &mu)
+                } else {
+                    scaled[i][j].clone()
+                }
+            })
+        });
+        let cross = |a: &[Float; 3], b: &[Float; 3]| -> [Float; 3] {
+            [
+                Float::with_val(p, &a[1] * &b[2]) - Float::with_val(p, &a[2] * &b[1]),
+                Float::with_val(p, &a[2] * &b[0]) - Float::with_val(p, &a[0] * &b[2]),
+                Float::with_val(p, &a[0] * &b[1]) - Float::with_val(p, &a[1] * &b[0]),
+            ]
+        };
+        let best = [(0, 1), (0, 2), (1, 2)]
+            .iter()
+            .map(|&(i, j)| cross(&rows[i], &rows[j]))
+            .max_by(|x, y| dot(x, x).partial_cmp(&dot(y, y)).unwrap_or(Ordering::Equal))?;
+        let n = dot(&best, &best).sqrt();
+        if !n.is_normal() {
+            return None;
+        }
+        v = best.map(|x| x / &n);
+    }
+    let mu = dot(&v, &apply(&v)) / dot(&v, &v);
+    Some((mu << e, Float::with_val(p, l2) << e, v))
 }
 
 /// The certified correctly rounded unit eigenvector of the smallest eigenvalue of every matrix
@@ -92,9 +181,10 @@ pub fn certify_simple(
 pub fn rounded_eigenvector(
     cov: &[[Interval; 3]; 3],
     prec: Precision,
+    approx: Approximation,
 ) -> Option<([f64; 3], [Float; 3])> {
     let p = prec.bits();
-    let (l1, t, v) = certify_simple(cov, prec)?;
+    let (l1, t, v) = certify_simple(cov, prec, approx)?;
     let l1 = &l1;
     let sym = |i: usize, j: usize| &cov[i.min(j)][i.max(j)];
     // Step 3: the residual of v against mu = l1 over the enclosure.
