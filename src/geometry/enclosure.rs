@@ -27,7 +27,9 @@
 use super::broad_phase::Aabb;
 use super::contact::{Candidate, edges};
 use super::polyhedron::ConvexPolyhedron;
+use crate::exact::Precision;
 use crate::exact::f64_interval::{F64Interval, cross, dot, rotation_enclosure, sub};
+use crate::exact::interval::Interval;
 use rug::Rational;
 use std::ops::Add;
 
@@ -42,6 +44,10 @@ pub struct LocalEnclosure {
     edges: Vec<(usize, usize)>,
     /// The exact centroid.
     pub(crate) centroid: V,
+    /// MPFR enclosures at [`super::lazy::LEVELS`]`[0]` bits of the exact vertices and of the face
+    /// planes' integer coefficients (the certified contact's first level; once per shape).
+    pub(crate) mpfr_vertices: Vec<[Interval; 3]>,
+    pub(crate) mpfr_planes: Vec<[Interval; 4]>,
 }
 
 impl LocalEnclosure {
@@ -73,11 +79,30 @@ impl LocalEnclosure {
             .volume_centroid()
             .1
             .map(|x| F64Interval::from_rational(&x));
+        let bits = Precision(super::lazy::LEVELS[0]);
+        let mpfr_vertices = p
+            .vertices()
+            .iter()
+            .map(|v| {
+                let h = v.homogeneous();
+                std::array::from_fn(|k| Interval::from_ratio(&h[k], &h[3], bits))
+            })
+            .collect();
+        let mpfr_planes = p
+            .faces()
+            .iter()
+            .map(|f| {
+                let c = f.plane.coefficients();
+                std::array::from_fn(|k| Interval::from_integer(&c[k], bits))
+            })
+            .collect();
         LocalEnclosure {
             vertices,
             faces,
             edges: edges(p),
             centroid,
+            mpfr_vertices,
+            mpfr_planes,
         }
     }
 }
@@ -90,6 +115,17 @@ pub struct WorldEnclosure {
     /// A box containing the exact world shape (possibly larger than the exact [`Aabb::of`] by
     /// the enclosure widths: a superset of its candidate pairs).
     pub aabb: Aabb,
+    /// The world face planes, formed on first use ([`WorldEnclosure::planes`]).
+    planes: std::cell::OnceCell<Vec<WorldPlane>>,
+}
+
+/// Enclosure of a world face plane: `n . (y - c) = 0` with n a positive multiple of the outward
+/// normal, c a corner, and `h = n . c`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct WorldPlane {
+    pub(crate) n: V,
+    pub(crate) c: V,
+    pub(crate) h: F64Interval,
 }
 
 fn apply(r: &[[F64Interval; 3]; 3], x: &V) -> V {
@@ -135,6 +171,22 @@ impl WorldEnclosure {
             rotation,
             vertices,
             aabb: Aabb { min, max },
+            planes: std::cell::OnceCell::new(),
+        })
+    }
+
+    /// The world face planes of the shape whose local enclosure is `local` (formed once).
+    pub(crate) fn planes(&self, local: &LocalEnclosure) -> &[WorldPlane] {
+        self.planes.get_or_init(|| {
+            local
+                .faces
+                .iter()
+                .map(|(n_local, corner)| {
+                    let n = apply(&self.rotation, n_local);
+                    let c = self.vertices[*corner];
+                    WorldPlane { n, c, h: dot(&n, &c) }
+                })
+                .collect()
         })
     }
 }

@@ -31,7 +31,7 @@
 //! The shell curve is the set of edges between a face of A and a face of B: with certified
 //! combinatorics, exactly the exact path's curve.
 
-use super::enclosure::{LocalEnclosure, WorldEnclosure};
+use super::enclosure::{LocalEnclosure, WorldEnclosure, WorldPlane};
 use super::normal::{
     Approximation, certify_simple, orient_rounded, rounded_eigenvector, rounded_unit,
 };
@@ -180,25 +180,7 @@ enum Def {
     Meet([PlaneId; 3]),
 }
 
-/// A world plane in f64 enclosures: `n . (y - c) = 0`, n outward, and `h = n . c`.
-#[derive(Clone, Copy, Debug)]
-struct FPlane {
-    n: V,
-    c: V,
-    h: F64Interval,
-}
-
-fn f_plane(p: &Posed, face: usize) -> FPlane {
-    let (n_local, corner) = &p.local.faces[face];
-    let r = &p.world.rotation;
-    let n: V = std::array::from_fn(|i| dot(&r[i], n_local));
-    let c = p.world.vertices[*corner];
-    FPlane {
-        n,
-        c,
-        h: dot(&n, &c),
-    }
-}
+type FPlane = WorldPlane;
 
 /// Strict side of `y`: +1 outside, -1 inside, 0 uncertain.
 fn side(pl: &FPlane, y: &V) -> i8 {
@@ -253,14 +235,26 @@ enum Clip {
     Uncertain,
 }
 
+/// The world planes of A and B, by id.
+struct Planes<'a> {
+    a: &'a [FPlane],
+    b: &'a [FPlane],
+}
+
+impl Planes<'_> {
+    fn get(&self, id: PlaneId) -> &FPlane {
+        match id {
+            PlaneId::A(f) => &self.a[f],
+            PlaneId::B(g) => &self.b[g],
+        }
+    }
+}
+
 fn clip_all(a: &Posed, b: &Posed) -> Clip {
-    let mut planes: HashMap<PlaneId, FPlane> = HashMap::new();
-    for f in 0..a.local.faces.len() {
-        planes.insert(PlaneId::A(f), f_plane(a, f));
-    }
-    for g in 0..b.local.faces.len() {
-        planes.insert(PlaneId::B(g), f_plane(b, g));
-    }
+    let planes = Planes {
+        a: a.world.planes(a.local),
+        b: b.world.planes(b.local),
+    };
     let mut poly = Clipped {
         verts: (0..a.world.vertices.len())
             .map(|i| (Def::A(i), a.world.vertices[i]))
@@ -273,7 +267,7 @@ fn clip_all(a: &Posed, b: &Posed) -> Clip {
             .map(|(f, face)| (PlaneId::A(f), face.corners.clone()))
             .collect(),
     };
-    for g in 0..b.local.faces.len() {
+    for g in 0..planes.b.len() {
         let id = PlaneId::B(g);
         match clip_one(&poly, id, &planes) {
             Step::Inside => {}
@@ -292,8 +286,8 @@ enum Step {
     Uncertain,
 }
 
-fn clip_one(poly: &Clipped, id: PlaneId, planes: &HashMap<PlaneId, FPlane>) -> Step {
-    let pl = &planes[&id];
+fn clip_one(poly: &Clipped, id: PlaneId, planes: &Planes) -> Step {
+    let pl = planes.get(id);
     let mut sides = vec![0i8; poly.verts.len()];
     let mut used = vec![false; poly.verts.len()];
     for (_, l) in &poly.faces {
@@ -368,7 +362,7 @@ fn clip_one(poly: &Clipped, id: PlaneId, planes: &HashMap<PlaneId, FPlane>) -> S
                             return Step::Uncertain;
                         };
                         let ids = [*fid, poly.faces[other].0, id];
-                        let Some(y) = f_meet(ids.map(|i| &planes[&i])) else {
+                        let Some(y) = f_meet(ids.map(|i| planes.get(i))) else {
                             return Step::Uncertain;
                         };
                         verts.push((Def::Meet(ids), y));
@@ -487,19 +481,33 @@ impl<'a> Mpfr<'a> {
         })
     }
 
+    /// Whether the shape's cached first-level enclosures serve this precision.
+    fn cached(&self) -> bool {
+        self.p.bits() == LEVELS[0]
+    }
+
     /// World vertex `i`: R x + t.
     fn vertex(&self, i: usize) -> M3 {
-        let h = self.posed.shape.vertices()[i].homogeneous();
-        let x: M3 = std::array::from_fn(|k| Interval::from_ratio(&h[k], &h[3], self.p));
+        let x: M3 = if self.cached() {
+            self.posed.local.mpfr_vertices[i].clone()
+        } else {
+            let h = self.posed.shape.vertices()[i].homogeneous();
+            std::array::from_fn(|k| Interval::from_ratio(&h[k], &h[3], self.p))
+        };
         std::array::from_fn(|k| m_dot(&self.r[k], &x).add(&self.t[k]))
     }
 
     /// World plane of face `f` as (n, h) with n . y = h: n = R n_local, h = n . t - d_local.
     fn plane(&self, f: usize) -> (M3, Interval) {
-        let c = self.posed.shape.faces()[f].plane.coefficients();
-        let nl: M3 = std::array::from_fn(|k| Interval::from_integer(&c[k], self.p));
+        let c: [Interval; 4] = if self.cached() {
+            self.posed.local.mpfr_planes[f].clone()
+        } else {
+            let c = self.posed.shape.faces()[f].plane.coefficients();
+            std::array::from_fn(|k| Interval::from_integer(&c[k], self.p))
+        };
+        let nl: M3 = [c[0].clone(), c[1].clone(), c[2].clone()];
         let n: M3 = std::array::from_fn(|k| m_dot(&self.r[k], &nl));
-        let h = m_dot(&n, &self.t).sub(&Interval::from_integer(&c[3], self.p));
+        let h = m_dot(&n, &self.t).sub(&c[3]);
         (n, h)
     }
 }
