@@ -993,7 +993,7 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             })?;
             bar.finish_and_clear();
             let fc = &end.filter_counts;
-            let certified = fc.hint + fc.empty + fc.overlap[0] + fc.overlap[1];
+            let certified = fc.hint + fc.separation + fc.overlap[0] + fc.overlap[1];
             let exact = fc.exact_combinatorics + fc.exact_construction + fc.exact_separation;
             say!(
                 "certified path: {certified} pairs decided without exact arithmetic, {exact} by the exact path (filter_counts.json)"
@@ -1150,12 +1150,13 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             );
             bar.finish_and_clear();
             say!(
-                "{} pairs (seed {seed}): exact outcomes {} separated, {} touching, {} overlapping; certified {} empty and {} overlaps (every bit equal), left to the exact path {} (uncertain sign) and {} (uncertain rounding); random pairs decided {} of {}; {} overlaps below 1e-30 of the grain volume, {} pairs scaled by 2^+-990",
+                "{} pairs (seed {seed}): exact outcomes {} separated, {} touching, {} overlapping; certified {} empty ({} separating candidates) and {} overlaps (every bit equal), left to the exact path {} (uncertain sign) and {} (uncertain rounding); random pairs decided {} of {}; {} overlaps below 1e-30 of the grain volume, {} pairs scaled by 2^+-990",
                 c.pairs,
                 c.exact[0],
                 c.exact[1],
                 c.exact[2],
                 c.empty,
+                c.separation,
                 c.overlap,
                 c.undecided_sign,
                 c.undecided_rounding,

@@ -21,7 +21,10 @@ fn certified_contact_equals_the_exact_path_on_5000_pairs() {
         c.random[1] * 10 >= c.random[0] * 8,
         "random pairs decided: {c:?}"
     );
-    assert!(c.overlap * 4 >= n && c.empty * 20 >= n, "{c:?}");
+    assert!(
+        c.overlap * 4 >= n && c.empty * 20 >= n && c.separation * 20 >= n,
+        "{c:?}"
+    );
     assert!(c.exact[1] > 0 && c.undecided_sign > 0, "{c:?}");
     assert!(c.tiny_overlaps > 0 && c.extreme_scale > 0, "{c:?}");
 }

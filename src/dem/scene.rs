@@ -30,7 +30,9 @@ use crate::geometry::ConvexPolyhedron;
 use crate::geometry::broad_phase::{Aabb, candidate_pairs};
 use crate::geometry::contact::{Candidate, ContactError, ContactOutcome, contact};
 use crate::geometry::enclosure::{LocalEnclosure, WorldEnclosure, hint_separates};
-use crate::geometry::lazy::{FilterCounts, Lazy, Posed, certified_enabled, lazy_contact};
+use crate::geometry::lazy::{
+    FilterCounts, Lazy, Posed, certified_enabled, lazy_contact, lazy_separation,
+};
 use std::collections::BTreeMap;
 
 /// Global parameters.
@@ -346,6 +348,14 @@ impl Scene {
                 };
                 let (lazy, level) = lazy_contact(&pa, &pb, props.k_n);
                 self.filter_counts.count(&lazy, level);
+                if lazy == Lazy::Empty {
+                    if let Some(c) = lazy_separation(&pa, &pb, self.hints.get(&(i, j))) {
+                        self.filter_counts.separation += 1;
+                        hints.insert((i, j), c);
+                        continue;
+                    }
+                    self.filter_counts.exact_separation += 1;
+                }
                 if let Lazy::Overlap(o) = lazy {
                     let load = NormalLoad {
                         volume: o.volume,
@@ -404,11 +414,9 @@ impl Scene {
             })?;
             match c.outcome {
                 ContactOutcome::Separated(p) => {
-                    self.filter_counts.exact_separation += 1;
                     hints.insert((i, j), to_local(&p.candidate));
                 }
                 ContactOutcome::Touching { plane, .. } => {
-                    self.filter_counts.exact_separation += 1;
                     hints.insert((i, j), to_local(&plane.candidate));
                 }
                 ContactOutcome::Overlap(o) => {

@@ -41,7 +41,7 @@ pub struct LocalEnclosure {
     vertices: Vec<V>,
     /// Per face: an enclosure of a positive multiple of its outward normal, and one corner.
     pub(crate) faces: Vec<(V, usize)>,
-    edges: Vec<(usize, usize)>,
+    pub(crate) edges: Vec<(usize, usize)>,
     /// The exact centroid.
     pub(crate) centroid: V,
     /// MPFR enclosures at [`super::lazy::LEVELS`]`[0]` bits of the exact vertices and of the face
@@ -184,7 +184,11 @@ impl WorldEnclosure {
                 .map(|(n_local, corner)| {
                     let n = apply(&self.rotation, n_local);
                     let c = self.vertices[*corner];
-                    WorldPlane { n, c, h: dot(&n, &c) }
+                    WorldPlane {
+                        n,
+                        c,
+                        h: dot(&n, &c),
+                    }
                 })
                 .collect()
         })

@@ -13,12 +13,13 @@
 //! - any of these scaled by 2^±990 (coordinates near 1e±298).
 //!
 //! A claim of the certified path is checked against [`contact`] on the exact world shapes:
-//! `Empty` must be `Separated`; `Overlap` must be an overlap whose correctly rounded V_I,
+//! `Empty` must be `Separated`, and a certified separating candidate ([`lazy_separation`],
+//! without a hint and with two) the exact search's; `Overlap` must be an overlap whose correctly rounded V_I,
 //! k_n V_I, centroid and normal have the same bits. `Undecided` claims nothing and is counted.
 
-use super::contact::{ContactOutcome, contact};
+use super::contact::{Candidate, ContactOutcome, contact};
 use super::enclosure::{LocalEnclosure, WorldEnclosure};
-use super::lazy::{Lazy, Posed, Stage, lazy_contact};
+use super::lazy::{Lazy, Posed, Stage, lazy_contact, lazy_separation};
 use super::polyhedron::ConvexPolyhedron;
 use crate::exact::rng::Xoshiro256StarStar;
 use crate::exact::{Plane, Point, Precision, Rotation, rational_to_f64};
@@ -43,6 +44,8 @@ pub struct CheckCounts {
     pub pairs: u64,
     /// Certified `Empty`, confirmed.
     pub empty: u64,
+    /// Certified separating candidates (without a hint and with two hints), confirmed.
+    pub separation: u64,
     /// Certified overlaps, every bit confirmed.
     pub overlap: u64,
     /// Left to the exact path after an uncertain sign.
@@ -66,6 +69,7 @@ impl CheckCounts {
     pub fn add(&mut self, o: CheckCounts) {
         self.pairs += o.pairs;
         self.empty += o.empty;
+        self.separation += o.separation;
         self.overlap += o.overlap;
         self.undecided_sign += o.undecided_sign;
         self.undecided_rounding += o.undecided_rounding;
@@ -376,9 +380,21 @@ pub fn check_pair(p: &Pair, k_n: f64, prec: Precision, name: &str) -> CheckCount
     }
     let world = |k: usize| {
         let r = Rotation::from_f64_quaternion(p.q[k]).expect("finite");
-        p.shapes[k].rigid_image(&r, &p.t[k].map(exact))
+        p.shapes[k].rigid_image_mapped(&r, &p.t[k].map(exact))
     };
-    let (wa, wb) = (world(0), world(1));
+    let ((wa, va, fa), (wb, vb, fb)) = (world(0), world(1));
+    let to_world = |c: &Candidate| match c {
+        Candidate::FaceA(f) => Candidate::FaceA(fa[*f]),
+        Candidate::FaceB(g) => Candidate::FaceB(fb[*g]),
+        Candidate::Edges { a: ea, b: eb } => {
+            let (x, y) = (va[ea.0], va[ea.1]);
+            let (u, w) = (vb[eb.0], vb[eb.1]);
+            Candidate::Edges {
+                a: (x.min(y), x.max(y)),
+                b: (u.min(w), u.max(w)),
+            }
+        }
+    };
     let exact_contact = match contact(&wa, &wb, None, prec) {
         Ok(x) => x,
         Err(e) => {
@@ -394,7 +410,42 @@ pub fn check_pair(p: &Pair, k_n: f64, prec: Precision, name: &str) -> CheckCount
         ContactOutcome::Overlap(_) => c.exact[2] += 1,
     }
     match (lazy, &exact_contact.outcome) {
-        (Lazy::Empty, ContactOutcome::Separated(_)) => c.empty += 1,
+        (Lazy::Empty, ContactOutcome::Separated(sp)) => {
+            c.empty += 1;
+            // The certified separating candidate, without a hint and with one.
+            let hints = [
+                None,
+                Some(Candidate::FaceB(p.shapes[1].faces().len() - 1)),
+                Some(Candidate::Edges {
+                    a: super::contact::edges(&p.shapes[0])[0],
+                    b: super::contact::edges(&p.shapes[1])[1],
+                }),
+            ];
+            for h in &hints {
+                let Some(found) = lazy_separation(&a, &b, h.as_ref()) else {
+                    continue;
+                };
+                let want = if h.is_none() {
+                    sp.candidate.clone()
+                } else {
+                    match contact(&wa, &wb, h.as_ref().map(to_world), prec).map(|x| x.outcome) {
+                        Ok(ContactOutcome::Separated(q)) => q.candidate,
+                        other => {
+                            bad(format!("exact contact with hint {h:?}: {other:?}"));
+                            continue;
+                        }
+                    }
+                };
+                if to_world(&found) == want {
+                    c.separation += 1;
+                } else {
+                    bad(format!(
+                        "hint {h:?}: certified candidate {found:?} (world {:?}) != exact {want:?}",
+                        to_world(&found)
+                    ));
+                }
+            }
+        }
         (Lazy::Empty, other) => bad(format!("certified empty, exact {other:?}")),
         (Lazy::Overlap(o), ContactOutcome::Overlap(e)) => {
             let kn = exact(k_n);

@@ -130,7 +130,7 @@ fn refined_smallest(mid: &[[Float; 3]; 3], prec: Precision) -> Option<(Float, Fl
             .unwrap_or(Ordering::Equal)
     });
     let l2 = eig.eigenvalues[order[1]];
-    if !(eig.eigenvalues[order[0]] < l2) {
+    if eig.eigenvalues[order[0]].partial_cmp(&l2) != Some(Ordering::Less) {
         return None;
     }
     let col = eig.eigenvectors.column(order[0]);
