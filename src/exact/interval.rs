@@ -8,6 +8,7 @@
 
 use super::mpfr::Precision;
 use rug::float::Round;
+use rug::ops::AssignRound;
 use rug::{Float, Integer, Rational};
 use std::cmp::Ordering;
 
@@ -223,6 +224,70 @@ impl Interval {
         (lo.to_bits() == hi.to_bits()).then_some(lo)
     }
 
+    /// Enclosure of `sum_k s_k x_k y_k` (s_k = -1 where `negate` is set, else +1) with one
+    /// rounding per term and end: each end accumulates with a fused multiply-add rounded outward,
+    /// on the product of the ends that bound the term (sign cases as in [`Interval::mul`]); a term
+    /// whose factors both straddle 0, or any infinite end, is formed by [`Interval::mul`] and
+    /// added. Rigorous for the same reason as the separate operations: every rounding is outward.
+    pub fn dot(terms: &[(&Interval, &Interval, bool)], p: Precision) -> Interval {
+        let p = p.bits();
+        let mut lo = Float::with_val(p, 0);
+        let mut hi = Float::with_val(p, 0);
+        let mut tmp = Float::new(p);
+        let class = |x: &Interval| {
+            if x.lo.cmp0() != Some(Ordering::Less) {
+                1
+            } else if x.hi.cmp0() != Some(Ordering::Greater) {
+                -1
+            } else {
+                0
+            }
+        };
+        for &(x, y, negate) in terms {
+            let finite =
+                x.lo.is_finite() && x.hi.is_finite() && y.lo.is_finite() && y.hi.is_finite();
+            // (ends of the minimum product), (ends of the maximum product) of x y.
+            let ends = match (class(x), class(y)) {
+                _ if !finite => None,
+                (1, 1) => Some(((&x.lo, &y.lo), (&x.hi, &y.hi))),
+                (1, -1) => Some(((&x.hi, &y.lo), (&x.lo, &y.hi))),
+                (1, _) => Some(((&x.hi, &y.lo), (&x.hi, &y.hi))),
+                (-1, 1) => Some(((&x.lo, &y.hi), (&x.hi, &y.lo))),
+                (-1, -1) => Some(((&x.hi, &y.hi), (&x.lo, &y.lo))),
+                (-1, _) => Some(((&x.lo, &y.hi), (&x.lo, &y.lo))),
+                (_, 1) => Some(((&x.lo, &y.hi), (&x.hi, &y.hi))),
+                (_, -1) => Some(((&x.hi, &y.lo), (&x.lo, &y.lo))),
+                _ => None,
+            };
+            match ends {
+                Some((min, max)) => {
+                    // The term's lower end: min(x y), or -max(x y) when negated.
+                    let (l, u) = if negate { (max, min) } else { (min, max) };
+                    if negate {
+                        tmp.assign_round(l.0.as_neg().mul_add_ref(l.1, &lo), Round::Down);
+                        std::mem::swap(&mut lo, &mut tmp);
+                        tmp.assign_round(u.0.as_neg().mul_add_ref(u.1, &hi), Round::Up);
+                        std::mem::swap(&mut hi, &mut tmp);
+                    } else {
+                        tmp.assign_round(l.0.mul_add_ref(l.1, &lo), Round::Down);
+                        std::mem::swap(&mut lo, &mut tmp);
+                        tmp.assign_round(u.0.mul_add_ref(u.1, &hi), Round::Up);
+                        std::mem::swap(&mut hi, &mut tmp);
+                    }
+                }
+                None => {
+                    let m = x.mul(y);
+                    let m = if negate { m.neg() } else { m };
+                    tmp.assign_round(&lo + &m.lo, Round::Down);
+                    std::mem::swap(&mut lo, &mut tmp);
+                    tmp.assign_round(&hi + &m.hi, Round::Up);
+                    std::mem::swap(&mut hi, &mut tmp);
+                }
+            }
+        }
+        Interval { lo, hi }
+    }
+
     /// The midpoint (rounded to nearest).
     pub fn mid(&self) -> Float {
         Float::with_val(self.prec(), &self.lo + &self.hi) / 2u32
@@ -237,6 +302,49 @@ impl Interval {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fused_dot_encloses_the_separate_operations() {
+        let p = Precision(64);
+        let q = |a: i64, b: i64| Interval::from_rational(&Rational::from((a, b)), p);
+        let vals = [
+            q(1, 3),
+            q(-2, 7),
+            Interval {
+                lo: q(-1, 5).lo,
+                hi: q(3, 11).hi,
+            },
+            q(5, 1),
+            Interval {
+                lo: q(-4, 9).lo,
+                hi: q(1, 13).hi,
+            },
+            q(-7, 3),
+        ];
+        for i in 0..vals.len() {
+            for j in 0..vals.len() {
+                for k in 0..vals.len() {
+                    let (x, y, z) = (&vals[i], &vals[j], &vals[k]);
+                    let fused = Interval::dot(&[(x, y, false), (y, z, true), (z, x, false)], p);
+                    let separate = x.mul(y).sub(&y.mul(z)).add(&z.mul(x));
+                    // Both enclose the exact range; the fused one is never wider at the ends'
+                    // exact products, and both contain the midpoints' exact value.
+                    let mid = |v: &Interval| {
+                        Rational::from(v.lo.to_rational().unwrap() + v.hi.to_rational().unwrap())
+                            / 2u32
+                    };
+                    let exact = mid(x) * mid(y) - mid(y) * mid(z) + mid(z) * mid(x);
+                    for iv in [&fused, &separate] {
+                        assert!(iv.lo <= exact && iv.hi >= exact, "{i} {j} {k}");
+                    }
+                    assert!(
+                        fused.lo >= separate.lo.clone() - 1e-12
+                            && fused.hi <= separate.hi.clone() + 1e-12
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn sqrt2_enclosure() {

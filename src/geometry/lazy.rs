@@ -452,8 +452,19 @@ fn rotation_mpfr(q: [f64; 4], p: Precision) -> Option<[[Interval; 3]; 3]> {
     }))
 }
 
+fn prec_of(x: &Interval) -> Precision {
+    Precision(x.lo.prec())
+}
+
 fn m_dot(a: &M3, b: &M3) -> Interval {
-    a[0].mul(&b[0]).add(&a[1].mul(&b[1])).add(&a[2].mul(&b[2]))
+    Interval::dot(
+        &[
+            (&a[0], &b[0], false),
+            (&a[1], &b[1], false),
+            (&a[2], &b[2], false),
+        ],
+        prec_of(&a[0]),
+    )
 }
 
 fn m_sub(a: &M3, b: &M3) -> M3 {
@@ -461,11 +472,9 @@ fn m_sub(a: &M3, b: &M3) -> M3 {
 }
 
 fn m_cross(a: &M3, b: &M3) -> M3 {
-    [
-        a[1].mul(&b[2]).sub(&a[2].mul(&b[1])),
-        a[2].mul(&b[0]).sub(&a[0].mul(&b[2])),
-        a[0].mul(&b[1]).sub(&a[1].mul(&b[0])),
-    ]
+    let p = prec_of(&a[0]);
+    let two = |i: usize, j: usize| Interval::dot(&[(&a[i], &b[j], false), (&a[j], &b[i], true)], p);
+    [two(1, 2), two(2, 0), two(0, 1)]
 }
 
 /// One grain's exact data in MPFR at one precision.
@@ -523,11 +532,14 @@ fn m_meet(pl: [&(M3, Interval); 3]) -> Option<M3> {
     let det = m_dot(n1, &c23);
     let mut out: Vec<Interval> = Vec::with_capacity(3);
     for k in 0..3 {
-        let num = pl[0]
-            .1
-            .mul(&c23[k])
-            .add(&pl[1].1.mul(&c31[k]))
-            .add(&pl[2].1.mul(&c12[k]));
+        let num = Interval::dot(
+            &[
+                (&pl[0].1, &c23[k], false),
+                (&pl[1].1, &c31[k], false),
+                (&pl[2].1, &c12[k], false),
+            ],
+            prec_of(&det),
+        );
         out.push(num.div_nonzero(&det)?);
     }
     let mut it = out.into_iter();
@@ -569,7 +581,7 @@ fn construct(
     let origin = poly.faces[0].1[0];
     // Volume and first moment: fans of tetrahedra from the origin vertex.
     let mut six_v = zero(p);
-    let mut moment: M3 = std::array::from_fn(|_| zero(p));
+    let mut tets: Vec<(Interval, M3)> = Vec::new();
     for (_, l) in &poly.faces {
         if l.contains(&origin) {
             continue;
@@ -577,12 +589,16 @@ fn construct(
         for k in 1..l.len() - 1 {
             let (x, y, z) = (&rel[l[0]], &rel[l[k]], &rel[l[k + 1]]);
             let d = m_dot(x, &m_cross(y, z));
-            for c in 0..3 {
-                moment[c] = moment[c].add(&d.mul(&x[c].add(&y[c]).add(&z[c])));
-            }
             six_v = six_v.add(&d);
+            let sum: M3 = std::array::from_fn(|c| x[c].add(&y[c]).add(&z[c]));
+            tets.push((d, sum));
         }
     }
+    let moment: M3 = std::array::from_fn(|c| {
+        let terms: Vec<(&Interval, &Interval, bool)> =
+            tets.iter().map(|(d, sum)| (d, &sum[c], false)).collect();
+        Interval::dot(&terms, p)
+    });
     let six = Interval::from_f64(6.0, p);
     let volume = six_v.div_positive(&six)?;
     let volume_f64 = volume.round_f64()?;
@@ -687,32 +703,49 @@ fn world_centroid(p: &Posed) -> V {
 /// The enclosure of the length-weighted covariance of the segments (the exact path's formula,
 /// [`super::contact`]): sum L [(a a^T + b b^T)/3 + (a b^T + b a^T)/6] - (sum L) m m^T.
 fn covariance(v: &[M3], segments: &[(usize, usize)], p: Precision) -> Option<[[Interval; 3]; 3]> {
+    // With s = a + b: (a a^T + b b^T)/3 + (a b^T + b a^T)/6 = (s s^T + a a^T + b b^T)/6, and
+    // m = s/2.
     let mut sum_l = zero(p);
-    let mut sum_lm: M3 = std::array::from_fn(|_| zero(p));
-    let mut sum_lq: [[Interval; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| zero(p)));
-    let (two, six) = (Interval::from_f64(2.0, p), Interval::from_f64(6.0, p));
+    let mut per: Vec<(Interval, M3, [[Interval; 3]; 3])> = Vec::with_capacity(segments.len());
     for &(i, j) in segments {
         let (a, b) = (&v[i], &v[j]);
         let d = m_sub(b, a);
-        let l = d[0].square().add(&d[1].square()).add(&d[2].square()).sqrt();
+        let l = m_dot(&d, &d).sqrt();
         sum_l = sum_l.add(&l);
-        for r in 0..3 {
-            let m = a[r].add(&b[r]).div_positive(&two)?;
-            sum_lm[r] = sum_lm[r].add(&l.mul(&m));
-            for c in r..3 {
-                let q = two
-                    .mul(&a[r].mul(&a[c]).add(&b[r].mul(&b[c])))
-                    .add(&a[r].mul(&b[c]).add(&b[r].mul(&a[c])))
-                    .div_positive(&six)?;
-                sum_lq[r][c] = sum_lq[r][c].add(&l.mul(&q));
-            }
-        }
+        let s: M3 = std::array::from_fn(|k| a[k].add(&b[k]));
+        let q: [[Interval; 3]; 3] = std::array::from_fn(|r| {
+            std::array::from_fn(|c| {
+                if c < r {
+                    zero(p)
+                } else {
+                    Interval::dot(
+                        &[
+                            (&s[r], &s[c], false),
+                            (&a[r], &a[c], false),
+                            (&b[r], &b[c], false),
+                        ],
+                        p,
+                    )
+                }
+            })
+        });
+        per.push((l, s, q));
     }
+    let sum_ls: M3 = std::array::from_fn(|r| {
+        let terms: Vec<(&Interval, &Interval, bool)> =
+            per.iter().map(|(l, s, _)| (l, &s[r], false)).collect();
+        Interval::dot(&terms, p)
+    });
+    let (four, six) = (Interval::from_f64(4.0, p), Interval::from_f64(6.0, p));
+    let four_l = sum_l.mul(&four);
     let mut out: [[Interval; 3]; 3] = std::array::from_fn(|_| std::array::from_fn(|_| zero(p)));
     for r in 0..3 {
         for c in r..3 {
-            let cc = sum_lm[r].mul(&sum_lm[c]).div_positive(&sum_l)?;
-            out[r][c] = sum_lq[r][c].sub(&cc);
+            let terms: Vec<(&Interval, &Interval, bool)> =
+                per.iter().map(|(l, _, q)| (l, &q[r][c], false)).collect();
+            let lq = Interval::dot(&terms, p).div_positive(&six)?;
+            let cc = sum_ls[r].mul(&sum_ls[c]).div_positive(&four_l)?;
+            out[r][c] = lq.sub(&cc);
             out[c][r] = out[r][c].clone();
         }
     }
