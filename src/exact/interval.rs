@@ -156,7 +156,21 @@ impl Interval {
             return None;
         }
         let p = self.prec();
-        Some(self.extremes(o, |a, b, r| Float::with_val_round(p, a / b, r).0))
+        if !(self.lo.is_finite() && self.hi.is_finite() && o.hi.is_finite()) {
+            return Some(self.extremes(o, |a, b, r| Float::with_val_round(p, a / b, r).0));
+        }
+        // The two extreme quotients by sign case (the same ends as all four: monotone rounding).
+        let (lo, hi) = if self.lo.cmp0() != Some(Ordering::Less) {
+            ((&self.lo, &o.hi), (&self.hi, &o.lo))
+        } else if self.hi.cmp0() != Some(Ordering::Greater) {
+            ((&self.lo, &o.lo), (&self.hi, &o.hi))
+        } else {
+            ((&self.lo, &o.lo), (&self.hi, &o.lo))
+        };
+        Some(Interval {
+            lo: Float::with_val_round(p, lo.0 / lo.1, Round::Down).0,
+            hi: Float::with_val_round(p, hi.0 / hi.1, Round::Up).0,
+        })
     }
 
     /// The exact f64 `x` at precision `p` (`p >= 53`: exact).

@@ -43,7 +43,7 @@ use crate::exact::interval::Interval;
 use rug::Float;
 use std::cmp::Ordering;
 use std::collections::HashMap;
-use std::ops::{Add, Mul};
+use std::ops::{Add, Mul, Sub};
 
 type V = [F64Interval; 3];
 type M3 = [Interval; 3];
@@ -272,8 +272,35 @@ fn clip_all(a: &Posed, b: &Posed) -> Clip {
             .map(|(f, face)| (PlaneId::A(f), face.corners.clone()))
             .collect(),
     };
+    // A's box (it contains A, so every clipped polyhedron): a plane whose value is certainly
+    // negative over the whole box keeps everything (no vertex test needed).
+    let bx = &a.world.aabb;
+    let half = F64Interval::point(0.5);
+    let centre: V = std::array::from_fn(|k| {
+        F64Interval::point(bx.min[k])
+            .add(F64Interval::point(bx.max[k]))
+            .mul(half)
+    });
+    let extent: V = std::array::from_fn(|k| {
+        F64Interval::point(bx.max[k])
+            .sub(F64Interval::point(bx.min[k]))
+            .mul(half)
+    });
+    let finite_box = bx.min.iter().chain(&bx.max).all(|x| x.is_finite());
     for g in 0..planes.b.len() {
         let id = PlaneId::B(g);
+        if finite_box {
+            let pl = planes.get(id);
+            // max over the box of n . (y - c) <= n . (centre - c) + sum |n_k| extent_k.
+            let mut support = dot(&pl.n, &sub(&centre, &pl.c));
+            for k in 0..3 {
+                let abs = pl.n[k].lo.abs().max(pl.n[k].hi.abs());
+                support = support.add(F64Interval::point(abs).mul(extent[k]));
+            }
+            if support.is_negative() {
+                continue;
+            }
+        }
         match clip_one(&poly, id, &planes) {
             Step::Inside => {}
             Step::Cut(p) => poly = p,
