@@ -35,6 +35,8 @@ pub enum Kind {
     Boundary,
     /// Cubes touching, coplanar, or one ulp into each other.
     Cubes,
+    /// Given by the caller (e.g. a golden case at the identity pose).
+    Given,
 }
 
 /// Counts of a check.
