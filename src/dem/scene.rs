@@ -31,8 +31,9 @@ use crate::geometry::broad_phase::{Aabb, candidate_pairs};
 use crate::geometry::contact::{Candidate, ContactError, ContactOutcome, contact};
 use crate::geometry::enclosure::{LocalEnclosure, WorldEnclosure, hint_separates};
 use crate::geometry::lazy::{
-    FilterCounts, Lazy, Posed, certified_enabled, lazy_contact, lazy_separation,
+    FilterCounts, Lazy, Posed, certified_enabled, lazy_contact, lazy_separation, plain_baseline,
 };
+use crate::geometry::plain::{PlainShape, plain_contact};
 use std::collections::BTreeMap;
 
 /// Global parameters.
@@ -98,6 +99,9 @@ pub struct Scene {
     /// Whether the certified lazy contact runs ([`certified_enabled`]); otherwise every pair the
     /// hint filter leaves goes to the exact path.
     pub certified: bool,
+    /// The benchmark baseline ([`crate::geometry::lazy::PLAIN_BASELINE_VAR`]): every pair by the
+    /// uncertified plain-f64 contact, local shapes rounded once per body.
+    plain: Option<Vec<PlainShape>>,
     fixed_shapes: Vec<Option<WorldShape>>,
     /// Per body: the enclosures of its local shape, and for a fixed body its world enclosure.
     filters: Vec<(LocalEnclosure, Option<WorldEnclosure>)>,
@@ -261,6 +265,7 @@ impl Scene {
             undecided: 0,
             filter_counts: FilterCounts::default(),
             certified: certified_enabled(),
+            plain: plain_baseline().then(Vec::new),
             fixed_shapes,
             filters,
         }
@@ -327,6 +332,41 @@ impl Scene {
                 }
             }
             let props = self.props(i, j);
+            if let Some(plain) = &mut self.plain {
+                // The benchmark baseline: plain f64, no certificate, no hints.
+                while plain.len() < self.bodies.len() {
+                    plain.push(PlainShape::of(&self.bodies[plain.len()].local));
+                }
+                let (bi, bj) = (&self.bodies[i].state, &self.bodies[j].state);
+                let (wa, wb) = (
+                    plain[i].posed(bi.ori, bi.pos),
+                    plain[j].posed(bj.ori, bj.pos),
+                );
+                if let Some((v, point, n)) = plain_contact(&wa, &wb) {
+                    let towards = sub(bj.pos, bi.pos);
+                    let n = if super::vec::dot(n, towards) < 0.0 {
+                        n.map(|x| -x)
+                    } else {
+                        n
+                    };
+                    let load = NormalLoad {
+                        volume: v,
+                        f_n: props.k_n * v,
+                    };
+                    law_step(
+                        &self.bodies,
+                        &self.contacts,
+                        dt,
+                        &mut acc,
+                        (i, j),
+                        &props,
+                        load,
+                        point,
+                        n,
+                    );
+                }
+                continue;
+            }
             // The certified lazy contact (src/geometry/lazy.rs): an overlap's outputs are the
             // exact path's bits; anything it cannot prove goes to the exact path.
             if self.certified {

@@ -42,8 +42,33 @@ use crate::exact::f64_interval::{F64Interval, cross, dot, sub};
 use crate::exact::interval::Interval;
 use rug::Float;
 use std::cmp::Ordering;
-use std::collections::HashMap;
+use std::collections::HashMap as StdHashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::ops::{Add, Mul, Sub};
+
+/// A small multiplicative hasher for the index maps of one contact (keys are small integers; the
+/// maps are only looked up, never iterated into an output, so the order cannot matter).
+#[derive(Default)]
+struct IndexHasher(u64);
+
+impl Hasher for IndexHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+}
+
+type HashMap<K, V> = StdHashMap<K, V, BuildHasherDefault<IndexHasher>>;
 
 type V = [F64Interval; 3];
 type M3 = [Interval; 3];
@@ -54,6 +79,15 @@ pub const LEVELS: [u32; 2] = [128, 320];
 /// The environment variable that turns the certified path off (any value): every pair then goes
 /// to the exact path, which must give the same outputs.
 pub const EXACT_ONLY_VAR: &str = "POLYORACLE_EXACT_ONLY";
+
+/// The environment variable that replaces every contact by the uncertified plain-f64 baseline
+/// ([`super::plain`]): for benchmarks only (its outputs are not polyoracle's).
+pub const PLAIN_BASELINE_VAR: &str = "POLYORACLE_BENCH_PLAIN_F64";
+
+/// Whether the plain-f64 benchmark baseline is asked for ([`PLAIN_BASELINE_VAR`]).
+pub fn plain_baseline() -> bool {
+    std::env::var_os(PLAIN_BASELINE_VAR).is_some()
+}
 
 /// Whether the certified path runs (not turned off by [`EXACT_ONLY_VAR`]).
 pub fn certified_enabled() -> bool {
@@ -346,16 +380,16 @@ fn clip_one(poly: &Clipped, id: PlaneId, planes: &Planes) -> Step {
         return Step::Outside;
     }
     // Directed edge -> the face that has it.
-    let mut owner: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut owner: HashMap<(usize, usize), usize> = HashMap::default();
     for (fi, (_, l)) in poly.faces.iter().enumerate() {
         for k in 0..l.len() {
             owner.insert((l[k], l[(k + 1) % l.len()]), fi);
         }
     }
     let mut verts: Vec<(Def, V)> = Vec::new();
-    let mut renum: HashMap<usize, usize> = HashMap::new();
-    let mut crossing: HashMap<(usize, usize), usize> = HashMap::new();
-    let mut next: HashMap<usize, usize> = HashMap::new();
+    let mut renum: HashMap<usize, usize> = HashMap::default();
+    let mut crossing: HashMap<(usize, usize), usize> = HashMap::default();
+    let mut next: HashMap<usize, usize> = HashMap::default();
     let mut faces = Vec::new();
     for (fi, (fid, l)) in poly.faces.iter().enumerate() {
         if l.iter().all(|&v| sides[v] > 0) {
@@ -586,7 +620,7 @@ fn construct(
     p: Precision,
 ) -> Option<CertifiedOverlap> {
     let (ma, mb) = (Mpfr::new(a, p)?, Mpfr::new(b, p)?);
-    let mut planes: HashMap<PlaneId, (M3, Interval)> = HashMap::new();
+    let mut planes: HashMap<PlaneId, (M3, Interval)> = HashMap::default();
     for (id, _) in &poly.faces {
         let pl = match *id {
             PlaneId::A(f) => ma.plane(f),
@@ -637,7 +671,7 @@ fn construct(
         point[c] = offset.add(&o[c]).round_f64()?;
     }
     // Shell curve: edges between a face of A and a face of B.
-    let mut owner: HashMap<(usize, usize), PlaneId> = HashMap::new();
+    let mut owner: HashMap<(usize, usize), PlaneId> = HashMap::default();
     for (id, l) in &poly.faces {
         for k in 0..l.len() {
             owner.insert((l[k], l[(k + 1) % l.len()]), *id);

@@ -51,6 +51,50 @@ impl PlainShape {
     }
 }
 
+impl PlainShape {
+    /// The shape moved by the rotation of the quaternion `q` (normalised in f64) and `t`.
+    pub fn posed(&self, q: [f64; 4], t: [f64; 3]) -> PlainShape {
+        let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let [w, x, y, z] = q.map(|c| c / n);
+        let r = [
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - w * z),
+                2.0 * (x * z + w * y),
+            ],
+            [
+                2.0 * (x * y + w * z),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - w * x),
+            ],
+            [
+                2.0 * (x * z - w * y),
+                2.0 * (y * z + w * x),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
+        ];
+        let rot = |v: &P| -> P { std::array::from_fn(|i| dot(&r[i], v)) };
+        PlainShape {
+            vertices: self
+                .vertices
+                .iter()
+                .map(|v| {
+                    let u = rot(v);
+                    std::array::from_fn(|k| u[k] + t[k])
+                })
+                .collect(),
+            faces: self
+                .faces
+                .iter()
+                .map(|(n, h, l)| {
+                    let m = rot(n);
+                    (m, h + dot(&m, &t), l.clone())
+                })
+                .collect(),
+        }
+    }
+}
+
 /// V_I, the centroid and the normal of A ∩ B in plain f64 (`None`: empty, or no shell curve).
 pub fn plain_contact(a: &PlainShape, b: &PlainShape) -> Option<(f64, P, P)> {
     // Faces tagged by origin: true for B.
