@@ -344,8 +344,7 @@ mod tests {
                     // Both enclose the exact range; the fused one is never wider at the ends'
                     // exact products, and both contain the midpoints' exact value.
                     let mid = |v: &Interval| {
-                        Rational::from(v.lo.to_rational().unwrap() + v.hi.to_rational().unwrap())
-                            / 2u32
+                        (v.lo.to_rational().unwrap() + v.hi.to_rational().unwrap()) / 2u32
                     };
                     let exact = mid(x) * mid(y) - mid(y) * mid(z) + mid(z) * mid(x);
                     for iv in [&fused, &separate] {

@@ -327,9 +327,9 @@ fn clip_all(a: &Posed, b: &Posed) -> Clip {
             let pl = planes.get(id);
             // max over the box of n . (y - c) <= n . (centre - c) + sum |n_k| extent_k.
             let mut support = dot(&pl.n, &sub(&centre, &pl.c));
-            for k in 0..3 {
-                let abs = pl.n[k].lo.abs().max(pl.n[k].hi.abs());
-                support = support.add(F64Interval::point(abs).mul(extent[k]));
+            for (n, e) in pl.n.iter().zip(&extent) {
+                let abs = n.lo.abs().max(n.hi.abs());
+                support = support.add(F64Interval::point(abs).mul(*e));
             }
             if support.is_negative() {
                 continue;
