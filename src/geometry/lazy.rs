@@ -215,6 +215,8 @@ enum PlaneId {
 enum Def {
     /// A's vertex (local index).
     A(usize),
+    /// B's vertex (local index): the meet of three of B's face planes through it.
+    B(usize),
     /// The meet of three planes.
     Meet([PlaneId; 3]),
 }
@@ -278,6 +280,9 @@ enum Clip {
 struct Planes<'a> {
     a: &'a [FPlane],
     b: &'a [FPlane],
+    /// B's face corners (local vertex indices) and world vertex enclosures.
+    b_corners: Vec<&'a [usize]>,
+    b_vertices: &'a [V],
 }
 
 impl Planes<'_> {
@@ -287,12 +292,34 @@ impl Planes<'_> {
             PlaneId::B(g) => &self.b[g],
         }
     }
+
+    /// The vertex of B that three distinct face planes of B share, if they are B's and do
+    /// (then it is their meet, exactly).
+    fn common_b_vertex(&self, ids: [PlaneId; 3]) -> Option<usize> {
+        let [PlaneId::B(f), PlaneId::B(g), PlaneId::B(h)] = ids else {
+            return None;
+        };
+        if f == g || g == h || f == h {
+            return None;
+        }
+        self.b_corners[f]
+            .iter()
+            .copied()
+            .find(|v| self.b_corners[g].contains(v) && self.b_corners[h].contains(v))
+    }
 }
 
 fn clip_all(a: &Posed, b: &Posed) -> Clip {
     let planes = Planes {
         a: a.world.planes(a.local),
         b: b.world.planes(b.local),
+        b_corners: b
+            .shape
+            .faces()
+            .iter()
+            .map(|f| f.corners.as_slice())
+            .collect(),
+        b_vertices: &b.world.vertices,
     };
     let mut poly = Clipped {
         verts: (0..a.world.vertices.len())
@@ -361,23 +388,42 @@ fn clip_one(poly: &Clipped, id: PlaneId, planes: &Planes) -> Step {
             used[v] = true;
         }
     }
-    let (mut any_in, mut any_out) = (false, false);
+    let (mut any_in, mut any_out, mut any_on) = (false, false, false);
     for (v, s) in sides.iter_mut().enumerate() {
         if !used[v] {
             continue;
         }
-        *s = side(pl, &poly.verts[v].1);
+        *s = match (poly.verts[v].0, id) {
+            // A vertex of B against a face plane of B: exactly on it when a corner of the face,
+            // else strictly inside (B is convex and its faces maximal).
+            (Def::B(bv), PlaneId::B(g)) => {
+                if planes.b_corners[g].contains(&bv) {
+                    0
+                } else {
+                    -1
+                }
+            }
+            _ => match side(pl, &poly.verts[v].1) {
+                0 => return Step::Uncertain,
+                x => x,
+            },
+        };
         match *s {
             1 => any_out = true,
             -1 => any_in = true,
-            _ => return Step::Uncertain,
+            _ => any_on = true,
         }
     }
     if !any_out {
         return Step::Inside;
     }
     if !any_in {
-        return Step::Outside;
+        // Strictly outside: empty; touching the plane: the exact path tells flat from empty.
+        return if any_on {
+            Step::Uncertain
+        } else {
+            Step::Outside
+        };
     }
     // Directed edge -> the face that has it.
     let mut owner: HashMap<(usize, usize), usize> = HashMap::default();
@@ -387,39 +433,27 @@ fn clip_one(poly: &Clipped, id: PlaneId, planes: &Planes) -> Step {
         }
     }
     let mut verts: Vec<(Def, V)> = Vec::new();
+    let mut on_plane: Vec<bool> = Vec::new();
     let mut renum: HashMap<usize, usize> = HashMap::default();
     let mut crossing: HashMap<(usize, usize), usize> = HashMap::default();
-    let mut next: HashMap<usize, usize> = HashMap::default();
     let mut faces = Vec::new();
-    for (fi, (fid, l)) in poly.faces.iter().enumerate() {
-        if l.iter().all(|&v| sides[v] > 0) {
-            continue;
-        }
-        if l.iter().all(|&v| sides[v] < 0) {
-            let nl = l
-                .iter()
-                .map(|&v| {
-                    *renum.entry(v).or_insert_with(|| {
-                        verts.push(poly.verts[v]);
-                        verts.len() - 1
-                    })
-                })
-                .collect();
-            faces.push((*fid, nl));
+    for (fid, l) in &poly.faces {
+        // A face without a vertex strictly inside keeps at most an edge on the plane: dropped.
+        if !l.iter().any(|&v| sides[v] < 0) {
             continue;
         }
         let mut nl = Vec::new();
-        let (mut entry, mut exit) = (None, None);
         for k in 0..l.len() {
             let (u, w) = (l[k], l[(k + 1) % l.len()]);
-            if sides[u] < 0 {
+            if sides[u] <= 0 {
                 let nu = *renum.entry(u).or_insert_with(|| {
                     verts.push(poly.verts[u]);
+                    on_plane.push(sides[u] == 0);
                     verts.len() - 1
                 });
                 nl.push(nu);
             }
-            if sides[u] != sides[w] {
+            if sides[u] * sides[w] < 0 {
                 let key = (u.min(w), u.max(w));
                 let x = match crossing.get(&key) {
                     Some(&x) => x,
@@ -428,31 +462,39 @@ fn clip_one(poly: &Clipped, id: PlaneId, planes: &Planes) -> Step {
                             return Step::Uncertain;
                         };
                         let ids = [*fid, poly.faces[other].0, id];
-                        let Some(y) = f_meet(ids.map(|i| planes.get(i))) else {
-                            return Step::Uncertain;
+                        let def = match planes.common_b_vertex(ids) {
+                            Some(bv) => Def::B(bv),
+                            None => Def::Meet(ids),
                         };
-                        verts.push((Def::Meet(ids), y));
+                        let y = match def {
+                            Def::B(bv) => planes.b_vertices[bv],
+                            _ => match f_meet(ids.map(|i| planes.get(i))) {
+                                Some(y) => y,
+                                None => return Step::Uncertain,
+                            },
+                        };
+                        verts.push((def, y));
+                        on_plane.push(true);
                         crossing.insert(key, verts.len() - 1);
                         verts.len() - 1
                     }
                 };
                 nl.push(x);
-                if sides[u] < 0 {
-                    exit = Some(x);
-                } else {
-                    entry = Some(x);
-                }
             }
         }
-        let (Some(en), Some(ex)) = (entry, exit) else {
-            return Step::Uncertain;
-        };
-        // The face runs exit -> entry along the cut; the cap runs entry -> exit.
-        next.insert(en, ex);
-        let _ = fi;
         faces.push((*fid, nl));
     }
-    // The cap: chain entry -> exit around the cut.
+    // The cap: every edge of a kept face with both ends on the plane bounds the cap, which runs
+    // it the other way (a chord of a cut face, or an edge whose other face was dropped).
+    let mut next: HashMap<usize, usize> = HashMap::default();
+    for (_, nl) in &faces {
+        for k in 0..nl.len() {
+            let (x, y) = (nl[k], nl[(k + 1) % nl.len()]);
+            if on_plane[x] && on_plane[y] && next.insert(y, x).is_some() {
+                return Step::Uncertain;
+            }
+        }
+    }
     let Some((&start, _)) = next.iter().min_by_key(|(k, _)| **k) else {
         return Step::Uncertain;
     };
@@ -634,6 +676,7 @@ fn construct(
     for (def, _) in &poly.verts {
         verts.push(match def {
             Def::A(i) => ma.vertex(*i),
+            Def::B(i) => mb.vertex(*i),
             Def::Meet(ids) => m_meet(ids.map(|i| &planes[&i]))?,
         });
     }
@@ -694,7 +737,7 @@ fn construct(
     }
     segments.sort_unstable();
     let cov = covariance(&rel, &segments, p)?;
-    let n = match curve_plane(a, poly, &segments) {
+    let n = match curve_plane(a, b, poly, &segments) {
         // A planar curve: the plane's normal is the eigenvector of the eigenvalue 0.
         Some(id) => {
             certify_simple(&cov, p, Approximation::Refined)?;
@@ -728,7 +771,12 @@ fn construct(
 }
 
 /// A face plane containing every vertex of the curve (from the vertices' definitions), if any.
-fn curve_plane(a: &Posed, poly: &Clipped, segments: &[(usize, usize)]) -> Option<PlaneId> {
+fn curve_plane(
+    a: &Posed,
+    b: &Posed,
+    poly: &Clipped,
+    segments: &[(usize, usize)],
+) -> Option<PlaneId> {
     let planes_of = |v: usize| -> Vec<PlaneId> {
         match poly.verts[v].0 {
             Def::Meet(ids) => ids.to_vec(),
@@ -739,6 +787,14 @@ fn curve_plane(a: &Posed, poly: &Clipped, segments: &[(usize, usize)]) -> Option
                 .enumerate()
                 .filter(|(_, f)| f.corners.contains(&i))
                 .map(|(f, _)| PlaneId::A(f))
+                .collect(),
+            Def::B(i) => b
+                .shape
+                .faces()
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| f.corners.contains(&i))
+                .map(|(f, _)| PlaneId::B(f))
                 .collect(),
         }
     };
