@@ -1,0 +1,260 @@
+//! The certified lazy contact of two posed grains: the exact contact's classification and its
+//! rounded outputs, obtained without forming exact world shapes.
+//!
+//! A grain is posed: its exact local shape moved by the exact rigid motion `x -> R(q) x + t` of an
+//! f64 quaternion and translation (the motion of [`ConvexPolyhedron::rigid_image_mapped`]). The
+//! exact contact ([`super::contact::contact`]) of the two exact world shapes is the reference;
+//! [`lazy_contact`] returns what it would give, or [`Lazy::Undecided`], never anything else.
+//!
+//! **Combinatorics (f64 filter).** A ∩ B is A clipped by B's face planes. Its vertices are kept
+//! implicit, by what defines them: a vertex of A, or the meet of three face planes (two faces
+//! along the clipped edge and the cutting plane). Every side test is the sign of an outward-rounded
+//! f64 interval ([`crate::exact::f64_interval`]) of the plane's value at an enclosure of the
+//! vertex (A's world vertices from [`WorldEnclosure`]; a meet by Cramer's rule on enclosures of the
+//! three world planes). When every sign is certain (no vertex on a plane: a degenerate contact
+//! always falls back), the combinatorics are those of the exact intersection: empty when every
+//! vertex is strictly outside one plane, otherwise a solid whose faces are exactly the cut faces of
+//! A and the caps of B's planes (a strict cut of a solid is solid; no two faces share a plane, as
+//! coplanar faces would put vertices exactly on a plane).
+//!
+//! **Constructions (MPFR intervals).** For a solid, the world planes of its faces and its vertices
+//! are enclosed in MPFR intervals at a precision level ([`LEVELS`]); from them, rigorous
+//! enclosures of V_I (fan of tetrahedra from one vertex: every term non-negative), k_n V_I, the
+//! centroid, and the shell curve's length-weighted covariance (the same formula as the exact
+//! path). An output is the f64 both ends of its enclosure round to ([`Interval::round_f64`]): the
+//! correctly rounded value of the exact quantity. The normal is certified as in
+//! [`super::normal`] and oriented by the sign of `n . (c_B - c_A)` on f64 enclosures of the
+//! exact world centroids. Any rounding not certified at a level is retried at the next; after
+//! the last, the caller runs the exact path. A solid without faces of both grains (one grain
+//! inside the other: no shell curve) is left to the exact path, whose fallback normal applies.
+//!
+//! The shell curve is the set of edges between a face of A and a face of B: with certified
+//! combinatorics, exactly the exact path's curve.
+
+use super::contact::Candidate;
+use super::enclosure::{LocalEnclosure, WorldEnclosure, WorldPlane};
+use super::normal::{
+    Approximation, certify_simple, orient_rounded, rounded_eigenvector, rounded_unit,
+};
+use super::polyhedron::ConvexPolyhedron;
+use crate::exact::Precision;
+use crate::exact::f64_interval::{F64Interval, cross, dot, sub};
+use crate::exact::interval::Interval;
+use rug::Float;
+use std::cmp::Ordering;
+use std::collections::HashMap as StdHashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+use std::ops::{Add, Mul, Sub};
+
+mod clip;
+mod construct;
+mod separation;
+
+use clip::{Clip, clip_all};
+use construct::construct;
+pub use separation::lazy_separation;
+
+/// A small multiplicative hasher for the index maps of one contact (keys are small integers; the
+/// maps are only looked up, never iterated into an output, so the order cannot matter).
+#[derive(Default)]
+struct IndexHasher(u64);
+
+impl Hasher for IndexHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+}
+
+type HashMap<K, V> = StdHashMap<K, V, BuildHasherDefault<IndexHasher>>;
+
+type V = [F64Interval; 3];
+type M3 = [Interval; 3];
+
+/// The MPFR precisions of the constructions, tried in order.
+pub const LEVELS: [u32; 2] = [128, 320];
+
+/// The environment variable that turns the certified path off (any value): every pair then goes
+/// to the exact path, which must give the same outputs.
+pub const EXACT_ONLY_VAR: &str = "POLYORACLE_EXACT_ONLY";
+
+/// The environment variable that replaces every contact by the uncertified plain-f64 baseline
+/// ([`super::plain`]): for benchmarks only (its outputs are not polyoracle's).
+pub const PLAIN_BASELINE_VAR: &str = "POLYORACLE_BENCH_PLAIN_F64";
+
+/// Whether the plain-f64 benchmark baseline is asked for ([`PLAIN_BASELINE_VAR`]).
+pub fn plain_baseline() -> bool {
+    std::env::var_os(PLAIN_BASELINE_VAR).is_some()
+}
+
+/// Whether the certified path runs (not turned off by [`EXACT_ONLY_VAR`]).
+pub fn certified_enabled() -> bool {
+    std::env::var_os(EXACT_ONLY_VAR).is_none()
+}
+
+/// A grain at a pose: its exact local shape, the enclosures of its local data and of its world
+/// vertices, and the pose.
+#[derive(Clone, Copy, Debug)]
+pub struct Posed<'a> {
+    /// Exact local shape.
+    pub shape: &'a ConvexPolyhedron,
+    /// Enclosures of the local shape.
+    pub local: &'a LocalEnclosure,
+    /// Enclosures of the world vertices at the pose.
+    pub world: &'a WorldEnclosure,
+    /// Orientation quaternion (its exact value).
+    pub q: [f64; 4],
+    /// Translation.
+    pub t: [f64; 3],
+}
+
+/// The certified outputs of an overlap, each the correctly rounded f64 of the exact contact's
+/// value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CertifiedOverlap {
+    /// V_I.
+    pub volume: f64,
+    /// k_n V_I.
+    pub f_n: f64,
+    /// The centroid of A ∩ B.
+    pub point: [f64; 3],
+    /// The unit normal from A towards B ([`super::normal`]).
+    pub normal: [f64; 3],
+}
+
+/// Where the certified path stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// A side test was uncertain (a vertex on or near a plane).
+    Combinatorics,
+    /// The intersection is solid but a rounding was not certified at the last level, or the
+    /// overlap has no shell curve.
+    Construction,
+}
+
+/// What [`lazy_contact`] proved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Lazy {
+    /// A ∩ B is empty (the exact contact is `Separated`; its separating plane is the exact
+    /// search's).
+    Empty,
+    /// A ∩ B is solid, with these outputs.
+    Overlap(CertifiedOverlap),
+    /// Not proved: run the exact contact.
+    Undecided(Stage),
+}
+
+/// How the certified path resolved the pairs of a run: health counters of the filters.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FilterCounts {
+    /// Pairs proved separated by last step's separating candidate (no contact computed).
+    pub hint: u64,
+    /// Pairs whose intersection was proved empty by the f64 filter.
+    pub empty: u64,
+    /// Of those, pairs whose separating candidate was proved ([`lazy_separation`]).
+    pub separation: u64,
+    /// Overlaps certified at each level of [`LEVELS`].
+    pub overlap: [u64; 2],
+    /// Pairs left to the exact path after an uncertain side test.
+    pub exact_combinatorics: u64,
+    /// Overlaps left to the exact path after the last construction level.
+    pub exact_construction: u64,
+    /// Pairs proved empty whose separating candidate was left to the exact search.
+    pub exact_separation: u64,
+}
+
+impl FilterCounts {
+    /// Counts `outcome`.
+    pub fn count(&mut self, outcome: &Lazy, level: usize) {
+        match outcome {
+            Lazy::Empty => self.empty += 1,
+            Lazy::Overlap(_) => self.overlap[level] += 1,
+            Lazy::Undecided(Stage::Combinatorics) => self.exact_combinatorics += 1,
+            Lazy::Undecided(Stage::Construction) => self.exact_construction += 1,
+        }
+    }
+
+    /// Adds `o`.
+    pub fn add(&mut self, o: &FilterCounts) {
+        self.hint += o.hint;
+        self.empty += o.empty;
+        self.separation += o.separation;
+        self.overlap[0] += o.overlap[0];
+        self.overlap[1] += o.overlap[1];
+        self.exact_combinatorics += o.exact_combinatorics;
+        self.exact_construction += o.exact_construction;
+        self.exact_separation += o.exact_separation;
+    }
+
+    /// The counters as named JSON fields.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "hint_separated": self.hint,
+            "filter_empty": self.empty,
+            "filter_separating_candidate": self.separation,
+            "overlap_128_bits": self.overlap[0],
+            "overlap_320_bits": self.overlap[1],
+            "exact_after_uncertain_sign": self.exact_combinatorics,
+            "exact_after_uncertain_rounding": self.exact_construction,
+            "exact_separating_search": self.exact_separation,
+        })
+    }
+}
+
+/// A face plane of A or of B (local face index).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum PlaneId {
+    A(usize),
+    B(usize),
+}
+
+/// How a vertex of the clipped polyhedron is defined.
+#[derive(Clone, Copy, Debug)]
+enum Def {
+    /// A's vertex (local index).
+    A(usize),
+    /// B's vertex (local index): the meet of three of B's face planes through it.
+    B(usize),
+    /// The meet of three planes.
+    Meet([PlaneId; 3]),
+}
+
+type FPlane = WorldPlane;
+
+/// Strict side of `y`: +1 outside, -1 inside, 0 uncertain.
+fn side(pl: &FPlane, y: &V) -> i8 {
+    let s = dot(&pl.n, &sub(y, &pl.c));
+    if s.is_positive() {
+        1
+    } else if s.is_negative() {
+        -1
+    } else {
+        0
+    }
+}
+
+/// The certified contact of the posed grains `a` and `b` (module documentation), with `k_n` the
+/// pair's normal stiffness (for the rounded `k_n V_I`), and the level that certified an overlap.
+pub fn lazy_contact(a: &Posed, b: &Posed, k_n: f64) -> (Lazy, usize) {
+    let poly = match clip_all(a, b) {
+        Clip::Empty => return (Lazy::Empty, 0),
+        Clip::Uncertain => return (Lazy::Undecided(Stage::Combinatorics), 0),
+        Clip::Solid(p) => p,
+    };
+    for (level, &bits) in LEVELS.iter().enumerate() {
+        if let Some(o) = construct(a, b, &poly, k_n, Precision(bits)) {
+            return (Lazy::Overlap(o), level);
+        }
+    }
+    (Lazy::Undecided(Stage::Construction), LEVELS.len() - 1)
+}
