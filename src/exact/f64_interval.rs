@@ -114,10 +114,43 @@ impl Sub for F64Interval {
     }
 }
 
-/// Product (the extremes of the four end products).
+/// Product (the extremes of the four end products; when the ends are finite and the signs known,
+/// only the two extreme products, which are the same ends: rounding is monotone).
 impl Mul for F64Interval {
     type Output = F64Interval;
     fn mul(self, o: F64Interval) -> F64Interval {
+        let (a, b) = (self, o);
+        if a.lo.is_finite() && a.hi.is_finite() && b.lo.is_finite() && b.hi.is_finite() {
+            let ends = if a.lo >= 0.0 {
+                if b.lo >= 0.0 {
+                    Some((a.lo * b.lo, a.hi * b.hi))
+                } else if b.hi <= 0.0 {
+                    Some((a.hi * b.lo, a.lo * b.hi))
+                } else {
+                    Some((a.hi * b.lo, a.hi * b.hi))
+                }
+            } else if a.hi <= 0.0 {
+                if b.lo >= 0.0 {
+                    Some((a.lo * b.hi, a.hi * b.lo))
+                } else if b.hi <= 0.0 {
+                    Some((a.hi * b.hi, a.lo * b.lo))
+                } else {
+                    Some((a.lo * b.hi, a.lo * b.lo))
+                }
+            } else if b.lo >= 0.0 {
+                Some((a.lo * b.hi, a.hi * b.hi))
+            } else if b.hi <= 0.0 {
+                Some((a.hi * b.lo, a.lo * b.lo))
+            } else {
+                None
+            };
+            if let Some((lo, hi)) = ends {
+                return F64Interval {
+                    lo: lo.next_down(),
+                    hi: hi.next_up(),
+                };
+            }
+        }
         F64Interval::extremes([
             self.lo * o.lo,
             self.lo * o.hi,
