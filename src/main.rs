@@ -157,7 +157,7 @@ enum Command {
         #[arg(short, long)]
         output_dir: PathBuf,
     },
-    /// Sequential random placement without overlap (the paper's oedometer, issue 7): grains of a
+    /// Sequential random placement without overlap (the paper's oedometer): grains of a
     /// library placed one by one at random in a steel cylinder, written as a scene
     /// (polyoracle-scene/1) ready for `polyoracle run`.
     ///

@@ -307,8 +307,15 @@ def split_cases(src, scratch):
     os._exit(0)
 
 
+# A case's child is stopped by SIGALRM after this long: YADE answers a case in milliseconds, but
+# on some heap layouts it loops for ever on a grain far from the origin (where the checked-in run
+# aborts), which would hang the whole run.
+CASE_SECONDS = 60
+
+
 def run_child(scratch, k):
     """(In a child process.) Run case k and write its progress and result as JSON lines."""
+    signal.alarm(CASE_SECONDS)
     out = open(out_path(scratch, k), "w")
 
     def stage(name):
@@ -393,7 +400,9 @@ def run_all(src, scratch):
         if "error" in last:
             raise RuntimeError("case %s: %s" % (cid, last["error"]))
         status = statuses[k]
-        if os.WIFSIGNALED(status):
+        if os.WIFSIGNALED(status) and os.WTERMSIG(status) == signal.SIGALRM:
+            how = "no answer within %d s" % CASE_SECONDS
+        elif os.WIFSIGNALED(status):
             sig = os.WTERMSIG(status)
             how = "signal %d (%s)" % (sig, signal.Signals(sig).name)
         else:

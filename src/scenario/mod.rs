@@ -1,4 +1,4 @@
-//! Scenarios built from the layers below: the oedometric test of the paper (issue 7), starting
+//! Scenarios built from the layers below: the oedometric test of the paper, starting
 //! with the sequential random placement of its grains ([`placement`]).
 
 pub mod config;
