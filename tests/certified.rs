@@ -2,6 +2,8 @@
 //! on a seeded stream of adversarial pairs (src/geometry/lazy_check.rs); and the filters decide
 //! most pairs (a filter that silently stopped working would pass equality by deciding nothing).
 
+mod common;
+
 use polyoracle::exact::Precision;
 use polyoracle::geometry::lazy_check::check_range;
 
@@ -151,23 +153,7 @@ fn scratch(name: &str) -> std::path::PathBuf {
 
 /// Every file under `dir` but the filter counts (which say how pairs were resolved), as bytes.
 fn outputs(dir: &std::path::Path) -> Vec<(std::path::PathBuf, Vec<u8>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.file_name().unwrap() != "filter_counts.json" {
-                out.push((
-                    p.strip_prefix(dir).unwrap().to_path_buf(),
-                    std::fs::read(&p).unwrap(),
-                ));
-            }
-        }
-    }
-    out.sort();
-    out
+    common::files_under(dir, "filter_counts.json")
 }
 
 fn run(scene: &std::path::Path, out: &std::path::Path, exact_only: bool, extra: &[&str]) {

@@ -13,6 +13,8 @@
 //!
 //! Bad configurations exit 2 with the field named.
 
+mod common;
+
 use polyoracle::dem::file::{parse_scene, restore_checkpoint};
 use polyoracle::dem::scene::Scene;
 use polyoracle::exact::num::parse_rational_string;
@@ -57,23 +59,7 @@ fn json(p: &Path) -> Value {
 
 /// Every file under `dir` except the wall times, as (relative path, bytes).
 fn tree(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.file_name().unwrap() != "timing.json" {
-                out.push((
-                    p.strip_prefix(dir).unwrap().to_path_buf(),
-                    std::fs::read(&p).unwrap(),
-                ));
-            }
-        }
-    }
-    out.sort();
-    out
+    common::files_under(dir, "timing.json")
 }
 
 fn crushable_volume(s: &Scene) -> Rational {

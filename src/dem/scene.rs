@@ -179,20 +179,23 @@ struct Accumulated {
     friction: f64,
 }
 
-/// The law on an overlap of bodies `(i, j)` (`old`: last step's shear states): forces and torques
-/// summed, the shear state and the record kept.
-#[allow(clippy::too_many_arguments)]
-fn law_step(
-    bodies: &[Body],
-    old: &BTreeMap<(usize, usize), ContactState>,
+/// What the law reads of the step: the bodies, last step's shear states, dt.
+struct LawInput<'a> {
+    bodies: &'a [Body],
+    old: &'a BTreeMap<(usize, usize), ContactState>,
     dt: f64,
+}
+
+/// The law on an overlap of bodies `(i, j)` with V_I and k_n V_I (`load`), the contact point and
+/// the normal: forces and torques summed, the shear state and the record kept.
+fn law_step(
+    input: &LawInput,
     acc: &mut Accumulated,
     (i, j): (usize, usize),
     props: &PairProps,
-    load: NormalLoad,
-    point: V3,
-    normal: V3,
+    (load, point, normal): (NormalLoad, V3, V3),
 ) {
+    let LawInput { bodies, old, dt } = *input;
     let kin = |k: usize| {
         let s = &bodies[k].state;
         Kinematics {
@@ -316,6 +319,11 @@ impl Scene {
         };
         let mut hints = BTreeMap::new();
         let dt = self.params.dt;
+        let law = LawInput {
+            bodies: &self.bodies,
+            old: &self.contacts,
+            dt,
+        };
         for (a, b) in candidate_pairs(&boxes) {
             let (i, j) = (active[a], active[b]);
             let (mi, mj) = (self.bodies[i].motion, self.bodies[j].motion);
@@ -338,10 +346,11 @@ impl Scene {
                     plain.push(PlainShape::of(&self.bodies[plain.len()].local));
                 }
                 let (bi, bj) = (&self.bodies[i].state, &self.bodies[j].state);
-                let (wa, wb) = (
-                    plain[i].posed(bi.ori, bi.pos),
-                    plain[j].posed(bj.ori, bj.pos),
-                );
+                let posed = |k: usize, s: &super::body::State| {
+                    let n = s.ori.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    plain[k].posed(&super::vec::quat_matrix(s.ori.map(|c| c / n)), s.pos)
+                };
+                let (wa, wb) = (posed(i, bi), posed(j, bj));
                 if let Some((v, point, n)) = plain_contact(&wa, &wb) {
                     let towards = sub(bj.pos, bi.pos);
                     let n = if super::vec::dot(n, towards) < 0.0 {
@@ -353,17 +362,7 @@ impl Scene {
                         volume: v,
                         f_n: props.k_n * v,
                     };
-                    law_step(
-                        &self.bodies,
-                        &self.contacts,
-                        dt,
-                        &mut acc,
-                        (i, j),
-                        &props,
-                        load,
-                        point,
-                        n,
-                    );
+                    law_step(&law, &mut acc, (i, j), &props, (load, point, n));
                 }
                 continue;
             }
@@ -401,17 +400,7 @@ impl Scene {
                         volume: o.volume,
                         f_n: o.f_n,
                     };
-                    law_step(
-                        &self.bodies,
-                        &self.contacts,
-                        dt,
-                        &mut acc,
-                        (i, j),
-                        &props,
-                        load,
-                        o.point,
-                        o.normal,
-                    );
+                    law_step(&law, &mut acc, (i, j), &props, (load, o.point, o.normal));
                     continue;
                 }
             }
@@ -462,17 +451,7 @@ impl Scene {
                 ContactOutcome::Overlap(o) => {
                     let point = o.contact_point.clone().map(|x| rational_to_f64(&x));
                     let load = NormalLoad::exact(&props, &o.volume);
-                    law_step(
-                        &self.bodies,
-                        &self.contacts,
-                        dt,
-                        &mut acc,
-                        (i, j),
-                        &props,
-                        load,
-                        point,
-                        o.normal_f64,
-                    );
+                    law_step(&law, &mut acc, (i, j), &props, (load, point, o.normal_f64));
                 }
             }
         }

@@ -52,27 +52,8 @@ impl PlainShape {
 }
 
 impl PlainShape {
-    /// The shape moved by the rotation of the quaternion `q` (normalised in f64) and `t`.
-    pub fn posed(&self, q: [f64; 4], t: [f64; 3]) -> PlainShape {
-        let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let [w, x, y, z] = q.map(|c| c / n);
-        let r = [
-            [
-                1.0 - 2.0 * (y * y + z * z),
-                2.0 * (x * y - w * z),
-                2.0 * (x * z + w * y),
-            ],
-            [
-                2.0 * (x * y + w * z),
-                1.0 - 2.0 * (x * x + z * z),
-                2.0 * (y * z - w * x),
-            ],
-            [
-                2.0 * (x * z - w * y),
-                2.0 * (y * z + w * x),
-                1.0 - 2.0 * (x * x + y * y),
-            ],
-        ];
+    /// The shape moved by the rotation matrix `r` and the translation `t`.
+    pub fn posed(&self, r: &[[f64; 3]; 3], t: [f64; 3]) -> PlainShape {
         let rot = |v: &P| -> P { std::array::from_fn(|i| dot(&r[i], v)) };
         PlainShape {
             vertices: self

@@ -1,5 +1,5 @@
-//! Helpers shared by the YADE comparison tests: reading the golden JSON files and their numbers,
-//! failing with a message that names the file or field.
+//! Helpers shared by the tests: reading the golden JSON files and their numbers, failing with a
+//! message that names the file or field; every file under a directory, as bytes.
 
 #![allow(dead_code)] // each test file uses a subset
 
@@ -46,4 +46,25 @@ pub fn vec3(v: &Value, what: &str) -> V3 {
 pub fn arr<'a>(v: &'a Value, what: &str) -> &'a Vec<Value> {
     v.as_array()
         .unwrap_or_else(|| panic!("{what}: expected an array"))
+}
+
+/// Every file under `dir` except those named `skip`, as (relative path, bytes), sorted.
+pub fn files_under(dir: &Path, skip: &str) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.file_name().unwrap() != skip {
+                out.push((
+                    p.strip_prefix(dir).unwrap().to_path_buf(),
+                    std::fs::read(&p).unwrap(),
+                ));
+            }
+        }
+    }
+    out.sort();
+    out
 }

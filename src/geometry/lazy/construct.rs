@@ -261,24 +261,18 @@ pub(super) fn curve_plane(
     segments: &[(usize, usize)],
 ) -> Option<PlaneId> {
     let planes_of = |v: usize| -> Vec<PlaneId> {
+        // The faces of a grain's vertex i, as plane ids.
+        let faces_of = |p: &Posed, i: usize, id: fn(usize) -> PlaneId| -> Vec<PlaneId> {
+            let faces = p.shape.faces().iter().enumerate();
+            faces
+                .filter(|(_, f)| f.corners.contains(&i))
+                .map(|(f, _)| id(f))
+                .collect()
+        };
         match poly.verts[v].0 {
             Def::Meet(ids) => ids.to_vec(),
-            Def::A(i) => a
-                .shape
-                .faces()
-                .iter()
-                .enumerate()
-                .filter(|(_, f)| f.corners.contains(&i))
-                .map(|(f, _)| PlaneId::A(f))
-                .collect(),
-            Def::B(i) => b
-                .shape
-                .faces()
-                .iter()
-                .enumerate()
-                .filter(|(_, f)| f.corners.contains(&i))
-                .map(|(f, _)| PlaneId::B(f))
-                .collect(),
+            Def::A(i) => faces_of(a, i, PlaneId::A),
+            Def::B(i) => faces_of(b, i, PlaneId::B),
         }
     };
     let mut common = planes_of(segments[0].0);
