@@ -209,9 +209,12 @@ enum Command {
         quiet: bool,
     },
     /// Run a DEM scene (polyoracle-scene/1, golden/README.md): writes series.csv, bodies.csv,
-    /// contacts.csv, VTK snapshots and checkpoints into OUTPUT_DIR.
+    /// contacts.csv, VTK snapshots, checkpoints and filter_counts.json into OUTPUT_DIR.
     ///
-    /// Exit status 2 on a bad scene (one line naming the scene and field).
+    /// Contacts go through the certified path first (the exact path's bits, proved); with the
+    /// environment variable POLYORACLE_EXACT_ONLY set, every contact goes through the exact path
+    /// (the same outputs, slower). Exit status 2 on a bad scene (one line naming the scene and
+    /// field).
     Run {
         /// Scene file.
         scene: PathBuf,
