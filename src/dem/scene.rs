@@ -8,10 +8,14 @@
 //! 2. per candidate pair (i < j, not both fixed or prescribed), in order: if the previous step's
 //!    separating candidate is *proved* by the enclosures to separate strictly, the pair is
 //!    separated with that candidate (exactly what the exact search, which tries the hint first,
-//!    returns); otherwise the exact world shapes of the two bodies (formed once per step, only for
-//!    bodies that need them) and the exact contact with that hint; an overlap goes through the law
-//!    ([`super::law`]), anything else forgets the pair's shear (the contact ended) and keeps the
-//!    separating plane as the next hint;
+//!    returns); otherwise the certified lazy contact ([`crate::geometry::lazy`]): a certified
+//!    overlap gives the law its correctly rounded V_I, k_n V_I, point and normal, a pair proved
+//!    empty its separating candidate (the exact search's, with the hint first); only what it
+//!    cannot prove gets the exact world shapes of the two bodies (formed once per step, only for
+//!    bodies that need them) and the exact contact with that hint. An overlap goes through the
+//!    law ([`super::law`]), anything else forgets the pair's shear (the contact ended) and keeps
+//!    the separating plane as the next hint. The outputs are the exact path's either way
+//!    (`POLYORACLE_EXACT_ONLY` turns the certified path off; `tests/certified.rs`);
 //! 3. forces and torques summed per body in pair order, the body's external force added
 //!    (gravity enters the integrator as an acceleration, as in YADE);
 //! 4. every `crushing.every` steps, the crushing check ([`super::crush`]);
@@ -366,7 +370,7 @@ impl Scene {
                 }
                 continue;
             }
-            // The certified lazy contact (src/geometry/lazy.rs): an overlap's outputs are the
+            // The certified lazy contact (src/geometry/lazy/): an overlap's outputs are the
             // exact path's bits; anything it cannot prove goes to the exact path.
             if self.certified {
                 let (bi, li, ei) = (&self.bodies[i], &self.filters[i].0, enc[a]);

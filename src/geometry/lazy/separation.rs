@@ -1,14 +1,15 @@
 //! The certified separating-candidate search (module documentation of [`super`]).
 
 use super::*;
+
 /// The certified separating-plane search: for grains whose intersection [`lazy_contact`] proved
-/// empty, the candidate the exact search ([`super::contact::find_separating_plane`] on the exact
+/// empty, the candidate the exact search ([`crate::geometry::contact::find_separating_plane`] on the exact
 /// world shapes, `hint` first) returns, in the grains' local indices; `None` when not proved.
 ///
 /// The exact search walks the candidates in the world shapes' canonical order (vertices sorted
 /// lexicographically, faces by their loops) and returns the first that separates strictly. The
 /// world order is proved from the vertex enclosures (every comparison decided); each candidate's
-/// verdict is proved from the enclosures as in [`super::enclosure::hint_separates`]: certainly
+/// verdict is proved from the enclosures as in [`crate::geometry::enclosure::hint_separates`]: certainly
 /// failing candidates are passed, the first certainly strict one is the answer, and any candidate
 /// whose verdict is uncertain (it might be weak or strict) stops the proof.
 pub fn lazy_separation(a: &Posed, b: &Posed, hint: Option<&Candidate>) -> Option<Candidate> {
