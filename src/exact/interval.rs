@@ -223,19 +223,23 @@ impl Interval {
         self.hi.cmp0() == Some(Ordering::Less)
     }
 
-    /// The f64 that every value of the interval rounds to (to nearest, ties to even), if there is
-    /// one: then it is the correctly rounded f64 of the enclosed exact value. A zero is written
-    /// `+0.0` (an enclosure of a tiny value of either sign proves only that the value rounds to
-    /// zero).
+    /// The f64 that every value of the interval rounds to (to nearest, ties to even, the sign of a
+    /// zero included), if there is one: then it is the correctly rounded f64 of the enclosed exact
+    /// value. An interval around 0 (whose values round to -0.0 and +0.0) gives `None`.
     pub fn round_f64(&self) -> Option<f64> {
         let (lo, hi) = (self.lo.to_f64(), self.hi.to_f64());
-        if !(lo.is_finite() && hi.is_finite()) {
-            return None;
-        }
+        (lo.is_finite() && hi.is_finite() && lo.to_bits() == hi.to_bits()).then_some(lo)
+    }
+
+    /// [`Interval::round_f64`], except that an interval whose values all round to zero gives
+    /// `+0.0` (the contact normal's rule for a zero component: an enclosure of a tiny value of
+    /// either sign proves only that it rounds to zero).
+    pub fn round_f64_zero_positive(&self) -> Option<f64> {
+        let (lo, hi) = (self.lo.to_f64(), self.hi.to_f64());
         if lo == 0.0 && hi == 0.0 {
             return Some(0.0);
         }
-        (lo.to_bits() == hi.to_bits()).then_some(lo)
+        self.round_f64()
     }
 
     /// Enclosure of `sum_k s_k x_k y_k` (s_k = -1 where `negate` is set, else +1) with one
@@ -357,6 +361,28 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn rounding_of_enclosures_keeps_the_sign_of_zero() {
+        let p = Precision(64);
+        let tiny = |a: i64| Interval::from_rational(&(Rational::from(a) >> 1400u32), p);
+        let around = Interval {
+            lo: tiny(-1).lo,
+            hi: tiny(1).hi,
+        };
+        assert_eq!(around.round_f64(), None);
+        assert_eq!(around.round_f64_zero_positive().map(f64::to_bits), Some(0));
+        let negative = Interval {
+            lo: tiny(-3).lo,
+            hi: tiny(-1).hi,
+        };
+        assert_eq!(
+            negative.round_f64().map(f64::to_bits),
+            Some((-0.0f64).to_bits())
+        );
+        let third = Interval::from_rational(&Rational::from((1, 3)), Precision(128));
+        assert_eq!(third.round_f64(), Some(1.0 / 3.0));
     }
 
     #[test]

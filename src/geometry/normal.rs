@@ -221,7 +221,7 @@ pub fn rounded_eigenvector(
             lo: Float::with_val_round(p, &unit.lo - &delta, Round::Down).0,
             hi: Float::with_val_round(p, &unit.hi + &delta, Round::Up).0,
         };
-        out[i] = widened.round_f64()?;
+        out[i] = widened.round_f64_zero_positive()?;
     }
     Some((out, v))
 }
@@ -233,7 +233,7 @@ pub fn rounded_unit(n: &[Interval; 3]) -> Option<[f64; 3]> {
     let norm = n[0].square().add(&n[1].square()).add(&n[2].square()).sqrt();
     let mut out = [0.0; 3];
     for k in 0..3 {
-        out[k] = n[k].div_positive(&norm)?.round_f64()?;
+        out[k] = n[k].div_positive(&norm)?.round_f64_zero_positive()?;
     }
     Some(out)
 }
