@@ -7,15 +7,19 @@
 //! [`lazy_contact`] returns what it would give, or [`Lazy::Undecided`], never anything else.
 //!
 //! **Combinatorics (f64 filter).** A ∩ B is A clipped by B's face planes. Its vertices are kept
-//! implicit, by what defines them: a vertex of A, or the meet of three face planes (two faces
-//! along the clipped edge and the cutting plane). Every side test is the sign of an outward-rounded
-//! f64 interval ([`crate::exact::f64_interval`]) of the plane's value at an enclosure of the
-//! vertex (A's world vertices from [`WorldEnclosure`]; a meet by Cramer's rule on enclosures of the
-//! three world planes). When every sign is certain (no vertex on a plane: a degenerate contact
-//! always falls back), the combinatorics are those of the exact intersection: empty when every
-//! vertex is strictly outside one plane, otherwise a solid whose faces are exactly the cut faces of
-//! A and the caps of B's planes (a strict cut of a solid is solid; no two faces share a plane, as
-//! coplanar faces would put vertices exactly on a plane).
+//! implicit, by what defines them: a vertex of A, a vertex of B (three of B's planes through a
+//! common corner), or the meet of three face planes (two faces along the clipped edge and the
+//! cutting plane). A side test is known exactly for a vertex of B against B's plane g (on it when
+//! a corner of g, else strictly inside: B is convex, its faces maximal); every other side test is
+//! the sign of an outward-rounded f64 interval ([`crate::exact::f64_interval`]) of the plane's
+//! value at an enclosure of the vertex (world vertices from [`WorldEnclosure`]; a meet by
+//! Cramer's rule on enclosures of the three world planes), taken only when it excludes 0: a vertex
+//! on or near a plane otherwise (touching grains, coplanar faces) falls back. With every sign
+//! decided, the combinatorics are those of the exact intersection: empty when every vertex is
+//! strictly outside one plane (touching it is left to the exact path), otherwise a solid whose
+//! faces are the kept parts of A's faces and the caps of B's planes, each cap bounded by the kept
+//! faces' edges on its plane (no two faces share a plane: coplanar faces would put a vertex of A
+//! on a plane of B, which no interval decides).
 //!
 //! **Constructions (MPFR intervals).** For a solid, the world planes of its faces and its vertices
 //! are enclosed in MPFR intervals at a precision level ([`LEVELS`]); from them, rigorous
