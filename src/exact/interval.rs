@@ -114,6 +114,19 @@ impl Interval {
         }
     }
 
+    /// 1 when every value is non-negative, -1 when every value is non-positive, 0 when the
+    /// interval has values of both signs (the sign cases of [`Interval::mul`] and
+    /// [`Interval::dot`]).
+    fn sign_class(&self) -> i8 {
+        if self.lo.cmp0() != Some(Ordering::Less) {
+            1
+        } else if self.hi.cmp0() != Some(Ordering::Greater) {
+            -1
+        } else {
+            0
+        }
+    }
+
     /// Product (the extremes of the four end products). When the signs of the ends are known,
     /// only the two extreme products are formed (the same ends: rounding is monotone).
     pub fn mul(&self, o: &Interval) -> Interval {
@@ -123,15 +136,7 @@ impl Interval {
             return self.extremes(o, |a, b, r| Float::with_val_round(p, a * b, r).0);
         }
         // Sign class: 1 non-negative, -1 non-positive, 0 both signs.
-        let class = |x: &Interval| {
-            if x.lo.cmp0() != Some(Ordering::Less) {
-                1
-            } else if x.hi.cmp0() != Some(Ordering::Greater) {
-                -1
-            } else {
-                0
-            }
-        };
+        let class = Interval::sign_class;
         let (a, b) = (self, o);
         let (lo, hi) = match (class(a), class(b)) {
             (1, 1) => ((&a.lo, &b.lo), (&a.hi, &b.hi)),
@@ -252,15 +257,7 @@ impl Interval {
         let mut lo = Float::with_val(p, 0);
         let mut hi = Float::with_val(p, 0);
         let mut tmp = Float::new(p);
-        let class = |x: &Interval| {
-            if x.lo.cmp0() != Some(Ordering::Less) {
-                1
-            } else if x.hi.cmp0() != Some(Ordering::Greater) {
-                -1
-            } else {
-                0
-            }
-        };
+        let class = Interval::sign_class;
         for &(x, y, negate) in terms {
             let finite =
                 x.lo.is_finite() && x.hi.is_finite() && y.lo.is_finite() && y.hi.is_finite();
