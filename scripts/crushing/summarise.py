@@ -10,9 +10,10 @@ DOCS_DIR/series/LABEL.csv (displacement_mm, force_kN: the
 driven plate's travel and the vertical load on it, every output step up to the end of the run)
 and DOCS_DIR/summary.json (per run: the first breakage's step, displacement, load, parent and
 piece volumes; the peak load). --verify checks a fresh YADE run against the checked-in one when
-their bytes differ (another heap layout): the same number of breakages, each within one check
-interval, the same piece volumes to 1e-9 relative (the splitting planes depend on the stress,
-which another layout changes only in the last digits). Standard library only.
+their bytes differ (another heap layout): what is stable across heap layouts, with the bounds and
+reasons given at verify() below (same breakage count, each within one check interval, the load
+curve before the first breakage and the peak to 1e-4, the pieces to 1e-2, an envelope after).
+Standard library only.
 """
 import csv
 import json
@@ -74,17 +75,66 @@ def write_series(path, curve):
     os.replace(tmp, path)
 
 
+# The fallback check of a fresh YADE crushing run whose bytes differ from the checked-in one
+# (another heap layout moves YADE's hull vertices, hence the last digits of every volume, and
+# through friction and the fragments' motion more than that). Each bound is about ten times the
+# largest difference measured over seven heap layouts (golden/yade/README.md, "Reproducibility"),
+# and each names why the quantity is stable:
+# - before the first breakage the plate load is the grain's elastic response, so it changes only
+#   by YADE's rounding: measured 1.7e-6 of the peak load;
+PRE_BREAKAGE_CURVE = 1e-4
+# - the peak load is reached before the breakage, so the same holds: measured 0 to 1e-9;
+PEAK_LOAD = 1e-4
+# - the breakages are threshold crossings of a stress that rises steadily while loading; checked
+#   every iterPeriod steps, a crossing moves by at most one interval; count and step: equal;
+# - the pieces follow planes along the grain's principal stress directions, which the
+#   history-dependent frictional forces turn a little: measured 1.5e-3 relative per piece;
+PIECE_VOLUME = 1e-2
+# - the pieces' sum over the parent volume is what the splitting gap removes: measured within 2e-8
+#   (absolute) of the checked-in ratio;
+GAP_LOSS = 1e-6
+# - after the breakage the four pieces move chaotically: the load stays within an envelope of the
+#   checked-in curve, measured 3.5e-2 of its peak.
+POST_BREAKAGE_ENVELOPE = 0.1
+
+
 def verify(checked, fresh):
-    _, a, ia = yade(checked)
-    _, b, _ = yade(fresh)
+    ca, a, ia = yade(checked)
+    cb, b, _ = yade(fresh)
     every = ia["mapping"]["iterPeriod"]
-    ok = len(a) == len(b)
-    for x, y in zip(a, b):
-        ok &= abs(x["step"] - y["step"]) <= every
-        ok &= len(x["piece_volumes_cm3"]) == len(y["piece_volumes_cm3"])
-        ok &= all(abs(p - q) <= 1e-9 * abs(p) for p, q in zip(x["piece_volumes_cm3"], y["piece_volumes_cm3"]))
-    print("summarise.py --verify: %d vs %d breakages, %s" % (len(a), len(b), "agree" if ok else "DISAGREE"))
-    return 0 if ok else 1
+    bad = []
+    if [s for s, _, _ in ca] != [s for s, _, _ in cb]:
+        bad.append("the output steps differ")
+    if len(a) != len(b):
+        bad.append("%d breakages, the checked-in run has %d" % (len(b), len(a)))
+    for i, (x, y) in enumerate(zip(a, b)):
+        if abs(x["step"] - y["step"]) > every:
+            bad.append("breakage %d at step %d, checked-in %d (more than one check interval, %d)" % (i, y["step"], x["step"], every))
+        p, q = x["piece_volumes_cm3"], y["piece_volumes_cm3"]
+        if len(p) != len(q):
+            bad.append("breakage %d: %d pieces, checked-in %d" % (i, len(q), len(p)))
+            continue
+        for u, v in zip(p, q):
+            if abs(u - v) > PIECE_VOLUME * u:
+                bad.append("breakage %d: piece %.6g cm^3, checked-in %.6g (more than %g relative)" % (i, v, u, PIECE_VOLUME))
+        ra, rb = sum(p) / x["parent_volume_cm3"], sum(q) / y["parent_volume_cm3"]
+        if abs(ra - rb) > GAP_LOSS:
+            bad.append("breakage %d: pieces / parent %.9f, checked-in %.9f" % (i, rb, ra))
+    if not bad:
+        peak = max(f for _, _, f in ca)
+        first = a[0]["step"] if a else None
+        for (s, _, f), (_, _, g) in zip(ca, cb):
+            bound = POST_BREAKAGE_ENVELOPE if first is not None and s >= first else PRE_BREAKAGE_CURVE
+            if abs(f - g) > bound * peak:
+                bad.append("step %d: load %.6g kN, checked-in %.6g (bound %g of the peak)" % (s, g, f, bound))
+                break
+        fresh_peak = max(g for _, _, g in cb)
+        if abs(fresh_peak - peak) > PEAK_LOAD * peak:
+            bad.append("peak load %.6g kN, checked-in %.6g" % (fresh_peak, peak))
+    for m in bad:
+        print("summarise.py --verify: FAIL %s" % m)
+    print("summarise.py --verify: %d vs %d breakages, %s" % (len(a), len(b), "DISAGREE" if bad else "agree"))
+    return 1 if bad else 0
 
 
 def main(argv):
