@@ -2,6 +2,7 @@
 //! "DEM simulation of ballast oedometric test" (2014).
 //!
 //! Layers, imports flowing downward only (see `ARCHITECTURE.md`):
+//! - [`fs`]: files written atomically, never over a non-regular file, no temporary file left;
 //! - [`exact`]: rationals, exact points and planes, sign predicates, rounding to f64, MPFR precision;
 //! - [`geometry`]: convex polyhedra: hull, half-space intersection, clipping, mass properties;
 //! - [`io`]: case and result files (`golden/README.md`), evaluation of cases, grain libraries;
@@ -19,6 +20,7 @@
 pub mod audit;
 pub mod dem;
 pub mod exact;
+pub mod fs;
 pub mod geometry;
 pub mod io;
 pub mod report;

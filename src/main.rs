@@ -9,21 +9,23 @@ use polyoracle::audit::{
     Options as AuditOptions, Thresholds, audit, exceeded_text, parse_thresholds,
 };
 use polyoracle::dem::file::{parse_scene, restore_checkpoint, scene_at};
-use polyoracle::dem::run::{RunError, run as run_scene};
+use polyoracle::dem::run::{RunError, Start, run as run_scene};
 use polyoracle::exact::num::parse_decimal_exact;
 use polyoracle::exact::{Point, Precision};
+use polyoracle::fs::{TempFile, parse_json};
 use polyoracle::geometry::enclosure::{LocalEnclosure, WorldEnclosure};
 use polyoracle::geometry::grain::{GrainParams, nuclei};
 use polyoracle::geometry::lazy::{Lazy, Posed, lazy_contact};
 use polyoracle::geometry::plain::{PlainShape, plain_contact};
 use polyoracle::io::library::{LibraryError, LibrarySpec, grain_seed, write_library};
-use polyoracle::io::results::temporary_beside;
 use polyoracle::io::{
     Case, Op, evaluate, evaluate_all, parse_cases, results_text, write_atomically,
 };
 use polyoracle::report::grain_stats::{GrainSet, GrainStat, markdown, read_grains, stats_json};
 use polyoracle::report::plot::{csv_series, grain_histograms, line_chart, png_atomically};
-use polyoracle::scenario::placement::{Cylinder, PlacementSpec, SceneParams, place, scene_text};
+use polyoracle::scenario::placement::{
+    Cylinder, MAX_STAVES, PlacementSpec, SceneParams, place, scene_text,
+};
 use polyoracle::{ContactOutcome, ConvexPolyhedron, Intersection, contact};
 use rug::Rational;
 use std::path::{Path, PathBuf};
@@ -63,6 +65,7 @@ enum Command {
     ///
     /// Exit status 2 on bad input (one line naming the case and field); no output file is
     /// written then. Geometrically degenerate but valid cases get their status in the results.
+    #[command(allow_negative_numbers = true)]
     Eval {
         /// Case file (see golden/README.md).
         cases: PathBuf,
@@ -77,6 +80,7 @@ enum Command {
         time_repeats: Option<u32>,
     },
     /// Regenerate golden/exact/*.json from golden/cases/*.json and say which files changed.
+    #[command(allow_negative_numbers = true)]
     Golden {
         /// The golden directory (holding cases/ and exact/).
         #[arg(long, default_value = "golden")]
@@ -91,6 +95,7 @@ enum Command {
     /// for the engine's certified path (world enclosures, certified contact, the exact contact
     /// when undecided)<TAB>seconds for the plain-f64 baseline<TAB>certified|exact` (see
     /// scripts/bench_contact).
+    #[command(allow_negative_numbers = true)]
     TimeContacts {
         /// Case file with `contact` cases (other ops are skipped).
         cases: PathBuf,
@@ -103,6 +108,7 @@ enum Command {
     ///
     /// Grain i is the `grain` op with the seed SplitMix64(SEED) output i and the parameters in
     /// the file's header. Exit status 2 on bad arguments; the file is written atomically.
+    #[command(allow_negative_numbers = true)]
     Grains {
         /// Number of grains.
         #[arg(long)]
@@ -146,6 +152,7 @@ enum Command {
     },
     /// Statistics of grain sets (libraries or vertex files), side by side: prints a table and
     /// writes stats.md, stats.json and histograms.png to the output directory.
+    #[command(allow_negative_numbers = true)]
     GrainStats {
         /// Grain libraries (polyoracle-grains/1) or vertex files (polyoracle-grain-vertices/1).
         #[arg(required = true)]
@@ -169,6 +176,7 @@ enum Command {
     /// from the seed. The cylinder is make_scene.py's: a floor and STAVES planar steel staves.
     /// Scene: gravity 5 g, dt {"auto": 0.2}, materials as scripts/crushing/make_scene.py
     /// (src/scenario/placement.rs). Exit status 2 on bad arguments; written atomically.
+    #[command(allow_negative_numbers = true)]
     Place {
         /// Grain library (polyoracle-grains/1, from `polyoracle grains`).
         #[arg(long)]
@@ -214,7 +222,11 @@ enum Command {
     /// Contacts go through the certified path first (the exact path's bits, proved); with the
     /// environment variable POLYORACLE_EXACT_ONLY set, every contact goes through the exact path
     /// (the same outputs, slower). Exit status 2 on a bad scene (one line naming the scene and
-    /// field).
+    /// field); 4 when a step makes the state non-finite (one line naming the step, the body and
+    /// the quantity; nothing of that step is written, the last checkpoint is kept); 3 after
+    /// --stop-after; 130 when interrupted (temporary files removed; resume with --resume); 1 on
+    /// any other failure.
+    #[command(allow_negative_numbers = true)]
     Run {
         /// Scene file.
         scene: PathBuf,
@@ -223,8 +235,13 @@ enum Command {
         output_dir: PathBuf,
         /// Continue from OUTPUT_DIR/checkpoint.json (of the same scene) instead of starting over;
         /// the result is bit-identical to an uninterrupted run.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "overwrite")]
         resume: bool,
+        /// Start over in an OUTPUT_DIR that holds a run: remove that run's outputs first (its CSV
+        /// files, checkpoints, filter_counts.json and vtk/*.vtk). Without it such a directory is
+        /// refused.
+        #[arg(long)]
+        overwrite: bool,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -234,6 +251,7 @@ enum Command {
     },
     /// Turn a checkpoint into a new scene file whose bodies are the exact world shapes at that
     /// state (with their velocities): the same packing for another run or another engine.
+    #[command(allow_negative_numbers = true)]
     SceneAt {
         /// A checkpoint (checkpoint.json or final.json of a run).
         checkpoint: PathBuf,
@@ -248,6 +266,7 @@ enum Command {
     ///
     /// Example: `polyoracle plot out/bodies.csv golden/yade/scenes/drop.csv --x time --y z
     /// --where body=1 --labels polyoracle,YADE -o drop-z.png`.
+    #[command(allow_negative_numbers = true)]
     Plot {
         /// CSV files with a header row, one series each.
         #[arg(required = true)]
@@ -276,6 +295,7 @@ enum Command {
     ///
     /// Free bodies are coloured by index, fixed and prescribed ones pale. Example:
     /// `polyoracle picture scene.json out/final.json --titles before,after -o crush.png`.
+    #[command(allow_negative_numbers = true)]
     Picture {
         /// Scene files or checkpoints.
         #[arg(required = true)]
@@ -311,8 +331,11 @@ enum Command {
     /// the interrupted one continues from its checkpoint, the result is the same. The variants
     /// are independent: after `--prepare-only`, run one process per `--f0 X` into the same
     /// OUTDIR side by side (or as cluster jobs), then once more without --f0 overrides for the
-    /// combined report. Exit status 2 on bad input (naming the field), 1 on a failure, 3 when
-    /// stopped by --stop-after.
+    /// combined report. Exit status 2 on bad input (naming the field; checked before anything
+    /// is written), 1 on a failure, 3 when stopped by --stop-after, 4 when a step makes the
+    /// state non-finite (the stage's last checkpoint is kept), 130 when interrupted (temporary
+    /// files removed; run the same command again to resume).
+    #[command(allow_negative_numbers = true)]
     Oedometer {
         /// The preset the configuration starts from: smoke (minutes) or paper (the full test).
         #[arg(long, default_value = "smoke")]
@@ -347,6 +370,7 @@ enum Command {
     /// Exit status 0: within the thresholds; 1: a threshold exceeded (the report is written and
     /// the exceeded checks are printed); 2: bad input (one line naming the body or contact and
     /// the field; nothing written).
+    #[command(allow_negative_numbers = true)]
     Audit {
         /// State file (golden/README.md, "Engine states").
         state: PathBuf,
@@ -368,6 +392,7 @@ enum Command {
     },
     /// Write the state of our own engine at a checkpoint as polyoracle-state/1: the bodies at
     /// that step and the contacts our engine computes from them (for `polyoracle audit`).
+    #[command(allow_negative_numbers = true)]
     StateAt {
         /// A checkpoint (checkpoint.json or final.json of a run).
         checkpoint: PathBuf,
@@ -379,6 +404,7 @@ enum Command {
     /// (random, bisected to 1 ulp from a change of contact, touching and coplanar cubes, scaled
     /// by 2^+-990): every classification and every f64 bit must agree. Exit status 1 on any
     /// disagreement.
+    #[command(allow_negative_numbers = true)]
     CertifyCheck {
         /// Number of pairs.
         #[arg(long, default_value_t = 100_000)]
@@ -391,6 +417,7 @@ enum Command {
         quiet: bool,
     },
     /// Evaluate the embedded example cases and print a summary (the README's first command).
+    #[command(allow_negative_numbers = true)]
     Demo {
         /// Also write the full results here.
         #[arg(short, long)]
@@ -419,8 +446,8 @@ fn read_scene_file(
 ) -> Result<polyoracle::dem::file::SceneFile, (u8, String)> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| (2, format!("{}: cannot read: {e}", path.display())))?;
-    let doc: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| (2, format!("{}: not JSON: {e}", path.display())))?;
+    let doc: serde_json::Value =
+        parse_json(&text).map_err(|e| (2, format!("{}: not JSON: {e}", path.display())))?;
     if checkpoint_only || doc["format"] == "polyoracle-checkpoint/1" {
         restore_checkpoint(&doc)
     } else {
@@ -446,8 +473,8 @@ fn oedometer(
         Some(p) => {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| (2, format!("{}: cannot read: {e}", p.display())))?;
-            let v: serde_json::Value = serde_json::from_str(&text)
-                .map_err(|e| (2, format!("{}: not JSON: {e}", p.display())))?;
+            let v: serde_json::Value =
+                parse_json(&text).map_err(|e| (2, format!("{}: not JSON: {e}", p.display())))?;
             Some((p.display().to_string(), v))
         }
         None => None,
@@ -480,6 +507,10 @@ fn oedometer(
         say!("configuration written to {}", p.display());
         return Ok(ExitCode::SUCCESS);
     }
+    polyoracle::fs::set_interrupt_note(format!(
+        "finished stages and the running stage's last checkpoint are kept in {}; run the same command again to continue",
+        output.display()
+    ));
     let bar = progress_bar(
         1,
         quiet,
@@ -509,6 +540,7 @@ fn oedometer(
             return Ok(ExitCode::from(3));
         }
         Err(e @ OedometerError::Input(_)) => return Err((2, e.to_string())),
+        Err(e @ OedometerError::NonFinite(_)) => return Err((4, e.to_string())),
         Err(e) => return Err((1, e.to_string())),
     };
     if prepare_only {
@@ -865,8 +897,11 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             if count == 0 {
                 return Err((2, "--count: must be positive".into()));
             }
-            if staves < 3 {
-                return Err((2, format!("--staves: must be at least 3, got {staves}")));
+            if !(3..=MAX_STAVES).contains(&staves) {
+                return Err((
+                    2,
+                    format!("--staves: must be in [3, {MAX_STAVES}], got {staves}"),
+                ));
             }
             if max_tries == 0 {
                 return Err((2, "--max-tries: must be positive".into()));
@@ -954,30 +989,42 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             scene,
             output_dir,
             resume,
+            overwrite,
             quiet,
             stop_after,
         } => {
             let text = std::fs::read_to_string(&scene)
                 .map_err(|e| (2, format!("{}: cannot read: {e}", scene.display())))?;
-            let doc: serde_json::Value = serde_json::from_str(&text)
+            let doc: serde_json::Value = parse_json(&text)
                 .map_err(|e| (2, format!("{}: not JSON: {e}", scene.display())))?;
             let file = parse_scene(&doc).map_err(|e| (2, format!("{}: {e}", scene.display())))?;
             if resume {
                 let ck = output_dir.join("checkpoint.json");
-                let same = std::fs::read_to_string(&ck)
-                    .ok()
-                    .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-                    .is_some_and(|c| c["scene"] == doc);
-                if !same {
+                let text = std::fs::read_to_string(&ck).map_err(|e| {
+                    (
+                        2,
+                        format!("{}: no checkpoint to resume from: {e}", ck.display()),
+                    )
+                })?;
+                let c = parse_json(&text)
+                    .map_err(|e| (2, format!("{}: truncated or not JSON: {e}", ck.display())))?;
+                if c["scene"] != doc {
                     return Err((
                         2,
                         format!(
-                            "{}: no checkpoint of this scene to resume from",
-                            ck.display()
+                            "{}: a checkpoint of another scene than {} (field scene)",
+                            ck.display(),
+                            scene.display()
                         ),
                     ));
                 }
             }
+            polyoracle::fs::set_interrupt_note(format!(
+                "the outputs up to the last checkpoint are kept in {}; continue with: polyoracle run {} -o {} --resume",
+                output_dir.display(),
+                scene.display(),
+                output_dir.display()
+            ));
             let steps = file.steps;
             let bar = progress_bar(
                 steps,
@@ -986,12 +1033,18 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             )?;
             let started = Instant::now();
             let name = file.name.clone();
-            let end = run_scene(file, &output_dir, resume, stop_after, |step, _, t| {
+            let start = match (resume, overwrite) {
+                (true, _) => Start::Resume,
+                (false, true) => Start::Overwrite,
+                (false, false) => Start::New,
+            };
+            let end = run_scene(file, &output_dir, start, stop_after, |step, _, t| {
                 bar.set_position(step);
                 bar.set_message(format!("{t:.6}"));
             })
             .map_err(|e| match e {
                 RunError::Input(m) => (2, m),
+                RunError::NonFinite(m) => (4, m),
                 other => (1, other.to_string()),
             })?;
             bar.finish_and_clear();
@@ -1269,8 +1322,8 @@ fn audit_command(
     let read_secs = started.elapsed().as_secs_f64();
     std::fs::create_dir_all(dir).map_err(|e| (1, format!("{}: {e}", dir.display())))?;
     let csv_path = dir.join("contacts.csv");
-    let tmp = temporary_beside(&csv_path);
-    let file = std::fs::File::create(&tmp).map_err(|e| (1, format!("{}: {e}", tmp.display())))?;
+    let (tmp, file) = TempFile::create(&csv_path, None)
+        .map_err(|e| (1, format!("{}: {e}", csv_path.display())))?;
     let mut csv = std::io::BufWriter::new(file);
     let bar = progress_bar(
         0,
@@ -1296,24 +1349,15 @@ fn audit_command(
         },
     );
     bar.finish_and_clear();
-    let finish = result.map_err(|e| e.to_string()).and_then(|s| {
-        use std::io::Write;
-        csv.flush().map_err(|e| format!("{}: {e}", tmp.display()))?;
-        let f = csv
-            .into_inner()
-            .map_err(|e| format!("{}: {e}", tmp.display()))?;
-        f.sync_all()
-            .map_err(|e| format!("{}: {e}", tmp.display()))?;
-        std::fs::rename(&tmp, &csv_path).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+    let at = |e: std::io::Error| format!("{}: {e}", csv_path.display());
+    let summary = result.map_err(|e| e.to_string()).and_then(|s| {
+        let f = csv.into_inner().map_err(|e| at(e.into_error()))?;
+        f.sync_all().map_err(at)?;
+        drop(f);
+        tmp.commit().map_err(at)?;
         Ok(s)
     });
-    let summary = match finish {
-        Ok(s) => s,
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            return Err((1, e));
-        }
-    };
+    let summary = summary.map_err(|e| (1, e))?;
     let audit_secs = audit_started.elapsed().as_secs_f64();
     let name = state_path.display().to_string();
     write_report(dir, &name, &state, &t, &summary, by.as_deref(), precision).map_err(|e| (1, e))?;
@@ -1425,6 +1469,18 @@ fn grain_params(
         }
         p.grading = Some([lo, hi]);
     }
+    if let Some((k, why)) = p.out_of_range() {
+        let option = [
+            ("l_min", "--l-min"),
+            ("scale", "--aspect"),
+            ("grading", "--grading"),
+            ("max_rejections", "--max-rejections"),
+        ]
+        .iter()
+        .find(|(key, _)| k.starts_with(key))
+        .map_or("(parameters)", |(_, o)| *o);
+        return Err(format!("{option}: {k} {why}"));
+    }
     Ok(p)
 }
 
@@ -1467,12 +1523,37 @@ fn write_stats(dir: &Path, sets: &[GrainSet]) -> Result<(), (u8, String)> {
     Ok(())
 }
 
+/// The longest error line printed, in characters (a message quoting hostile input is cut).
+const MAX_ERROR_CHARS: usize = 2000;
+
+/// `msg` as one printable line: control characters escaped (`\n`, `\u{1b}`), cut to
+/// [`MAX_ERROR_CHARS`] with a note of how much was left out.
+fn one_line(msg: &str) -> String {
+    let mut out = String::new();
+    for (n, (i, c)) in msg.char_indices().enumerate() {
+        if n >= MAX_ERROR_CHARS {
+            out.push_str(&format!("... ({} more bytes)", msg.len() - i));
+            break;
+        }
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = polyoracle::fs::install_interrupt_handler() {
+        eprintln!("polyoracle: {e}");
+        return ExitCode::from(1);
+    }
     match run(cli) {
         Ok(code) => code,
         Err((code, msg)) => {
-            eprintln!("polyoracle: {msg}");
+            eprintln!("polyoracle: {}", one_line(&msg));
             ExitCode::from(code)
         }
     }

@@ -4,6 +4,8 @@
 //! given by local vertices and a pose (any non-zero quaternion scale) audit exactly as the same
 //! bodies in world coordinates; bad input exits 2 naming the field and writes nothing.
 
+mod common;
+
 use polyoracle::audit::state::engine_state_text;
 use polyoracle::dem::file::parse_scene;
 use serde_json::{Value, json};
@@ -410,4 +412,30 @@ fn bad_input_exits_2_naming_the_field_and_writes_nothing() {
             .contains("field volume: unknown key")
     );
     assert!(!d.join("r").exists());
+}
+
+/// Engine values at the ends of the f64 range (a volume of 1.7e308, a force of -1.7e308, a
+/// point at 1e308, a denormal normal): the audit reports them, and no output holds inf or NaN.
+#[test]
+fn extreme_engine_values_give_finite_reports() {
+    let mut s = clean_state().clone();
+    s["contacts"][0]["volume"] = json!(1.7e308);
+    s["contacts"][1]["normal_force"] = json!(-1.7e308);
+    s["contacts"][1]["point"] = json!([1e308, -1e308, 1e308]);
+    s["contacts"][2]["normal"] = json!([5e-324, 0, 0]);
+    s["contacts"][2]["volume"] = json!(5e-324);
+    let dir = scratch("extreme");
+    let o = audit(&write_state(&dir, &s), &dir.join("r"), &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for (rel, bytes) in common::files_under(&dir.join("r"), "") {
+        let text = String::from_utf8_lossy(&bytes);
+        for (i, line) in text.lines().enumerate() {
+            let bad = line
+                .split([',', ' ', '[', ']', ':', '|'])
+                .any(|w| matches!(w.trim_matches('"'), "inf" | "-inf" | "NaN" | "nan"));
+            assert!(!bad, "{}:{}: {line}", rel.display(), i + 1);
+        }
+    }
 }

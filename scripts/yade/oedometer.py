@@ -16,7 +16,7 @@
 # (0, 0, -F(t_n)), F(t) = P (1 - cos(pi t / Tl)) / 2 for t <= Tl, P (1 + cos(pi (t - Tl) / Tu)) / 2
 # for Tl < t <= Tl + Tu, 0 afterwards; the scene's `steps` must be round((Tl + Tu) / dt).
 # A top-level "placement" record (written by `polyoracle place`) is ignored; any other unknown key
-# is refused. `polyoracle run` ignores unknown top-level keys, so it reads the same file.
+# is refused. `polyoracle run` knows both records and does not read them, so it reads the same file.
 #
 # Output:
 #   - OUT_PREFIX.csv, at step 0, every K steps and at the last step:

@@ -105,7 +105,7 @@ pub fn parse_thresholds(text: &str, at: &str) -> Result<Thresholds, StateError> 
         message: m.to_string(),
     };
     let v: Value =
-        serde_json::from_str(text).map_err(|x| e("(file)", &format!("malformed JSON: {x}")))?;
+        crate::fs::parse_json(text).map_err(|x| e("(file)", &format!("malformed JSON: {x}")))?;
     let o = v
         .as_object()
         .ok_or_else(|| e("(file)", "expected an object"))?;
@@ -197,8 +197,13 @@ pub struct Measured {
     pub normal_status: Option<&'static str>,
     /// V / V_s: the exact V for overlaps, the engine's V for ghosts; correctly rounded.
     pub relative_volume: f64,
-    /// The errors of [`QUANTITIES`] (matched contacts; `None` where not measurable).
+    /// The errors of [`QUANTITIES`] (matched contacts; `None` where not measurable); an error
+    /// beyond the f64 range is infinite here and written from [`Measured::beyond_f64`].
     pub errors: [Option<f64>; 4],
+    /// The values beyond the f64 range, as decimals with their true exponent (53-bit MPFR,
+    /// rounded to nearest): (k, text), k indexing [`Measured::errors`], 4 for
+    /// [`Measured::relative_volume`].
+    pub beyond_f64: Vec<(usize, String)>,
     /// The engine's normal points from B to A (angle above 90 degrees).
     pub flipped: bool,
     /// Checked against the limits (its V / V_s above the threshold's floor).
@@ -237,6 +242,8 @@ pub struct Distribution {
     pub below: u64,
     /// Values >= 10^HIGHEST.
     pub above: u64,
+    /// Values beyond the f64 range (among `above`; not in `min`, `max`, `sum`).
+    pub beyond_f64: u64,
     /// Log bins.
     pub bins: Vec<u64>,
 }
@@ -251,6 +258,7 @@ impl Default for Distribution {
             sum: 0.0,
             below: 0,
             above: 0,
+            beyond_f64: 0,
             bins: vec![0; NBINS],
         }
     }
@@ -264,6 +272,14 @@ impl Distribution {
 
     /// Adds a value (>= 0).
     pub fn add(&mut self, x: f64) {
+        if x.is_infinite() {
+            // Beyond the f64 range (the text is in the contact's row): counted, and above the
+            // histogram, but kept out of the minimum, maximum and mean.
+            self.count += 1;
+            self.beyond_f64 += 1;
+            self.above += 1;
+            return;
+        }
         self.count += 1;
         self.min = self.min.min(x);
         self.max = self.max.max(x);
@@ -481,18 +497,18 @@ fn opt(x: Option<f64>) -> String {
 fn csv_row(state: &State, m: &Measured) -> String {
     let id = |i: usize| csv_cell(&id_text(&state.bodies[i].id));
     format!(
-        "{},{},{},{},{},{},{:e},{},{},{},{},{},{},{}\n",
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
         m.kind.label(),
         id(m.pair.0),
         id(m.pair.1),
         m.outcome,
         opt(m.volume),
         opt(m.engine.as_ref().map(|c| c.volume)),
-        m.relative_volume,
-        opt(m.errors[0]),
-        opt(m.errors[1]),
-        opt(m.errors[2]),
-        opt(m.errors[3]),
+        value_text(m, 4, Some(m.relative_volume)),
+        value_text(m, 0, m.errors[0]),
+        value_text(m, 1, m.errors[1]),
+        value_text(m, 2, m.errors[2]),
+        value_text(m, 3, m.errors[3]),
         m.normal_status.unwrap_or(""),
         m.checked,
         csv_cell(
@@ -533,12 +549,17 @@ fn measure(
     vs: &Rational,
     k_n: Option<&Rational>,
     prec: Precision,
-) -> ([Option<f64>; 4], bool) {
+) -> ([Option<f64>; 4], Vec<(usize, String)>, bool) {
     let p = prec.bits().max(64);
+    let mut beyond = Vec::new();
     let exact = |x: f64| Rational::from_f64(x).expect("finite engine value");
     // Volume.
     let ve = exact(c.volume);
-    let volume_rel = rational_to_f64(&(Rational::from(&ve - &o.volume).abs() / &o.volume));
+    let volume_rel = rounded(
+        &(Rational::from(&ve - &o.volume).abs() / &o.volume),
+        0,
+        &mut beyond,
+    );
     // Point.
     let mut d2 = Rational::new();
     for k in 0..3 {
@@ -547,7 +568,7 @@ fn measure(
     }
     let pi = Float::with_val(p, Constant::Pi);
     let diameter = (rat(vs, p) * 6u32 / &pi).cbrt();
-    let point_rel = (rat(&d2, p).sqrt() / &diameter).to_f64();
+    let point_rel = rounded_float(&(rat(&d2, p).sqrt() / &diameter), 1, &mut beyond);
     // Normal.
     let (ne, force) = oriented(state, c);
     let ne: [Float; 3] = ne.map(|x| fl(x, p));
@@ -576,9 +597,11 @@ fn measure(
         (Some(f), Some(k)) => {
             let reference = Rational::from(k * &o.volume);
             Some(match f {
-                EngineForce::Scalar(x) => {
-                    rational_to_f64(&(Rational::from(&exact(x) - &reference).abs() / &reference))
-                }
+                EngineForce::Scalar(x) => rounded(
+                    &(Rational::from(&exact(x) - &reference).abs() / &reference),
+                    3,
+                    &mut beyond,
+                ),
                 EngineForce::Vector(v) => {
                     let norm_e = ne
                         .iter()
@@ -588,7 +611,7 @@ fn measure(
                         s + Float::with_val(p, &ne[k] * v[k])
                     }) / norm_e;
                     let r = rat(&reference, p);
-                    ((along - &r).abs() / r).to_f64()
+                    rounded_float(&((along - &r).abs() / r), 3, &mut beyond)
                 }
             })
         }
@@ -596,8 +619,37 @@ fn measure(
     };
     (
         [Some(volume_rel), Some(point_rel), angle, force_rel],
+        beyond,
         flipped,
     )
+}
+
+/// `q` correctly rounded to f64; when that overflows, infinity, and the value's decimal with its
+/// true exponent recorded as `beyond[k]`.
+fn rounded(q: &Rational, k: usize, beyond: &mut Vec<(usize, String)>) -> f64 {
+    let x = rational_to_f64(q);
+    if x.is_infinite() {
+        beyond.push((k, format!("{:.16e}", Float::with_val(53, q))));
+    }
+    x
+}
+
+/// As [`rounded`], for an MPFR value.
+fn rounded_float(f: &Float, k: usize, beyond: &mut Vec<(usize, String)>) -> f64 {
+    let x = f.to_f64();
+    if x.is_infinite() {
+        beyond.push((k, format!("{:.16e}", Float::with_val(53, f))));
+    }
+    x
+}
+
+/// Row text of value `k` of `m` ([`Measured::beyond_f64`]): its f64, or its decimal beyond
+/// the f64 range.
+pub fn value_text(m: &Measured, k: usize, x: Option<f64>) -> String {
+    match m.beyond_f64.iter().find(|(i, _)| *i == k) {
+        Some((_, t)) => t.clone(),
+        None => opt(x),
+    }
 }
 
 fn exceeds(x: f64, limit: Option<f64>) -> bool {
@@ -861,6 +913,7 @@ pub fn audit(
             normal_status: None,
             relative_volume: 0.0,
             errors: [None; 4],
+            beyond_f64: Vec::new(),
             flipped: false,
             checked: true,
             k_n: k_n.clone(),
@@ -876,12 +929,14 @@ pub fn audit(
                 m.point = Some(o.contact_point.clone().map(|q| rational_to_f64(&q)));
                 m.normal = Some(o.normal_f64);
                 m.normal_status = Some(o.normal_status.label());
-                m.relative_volume = rational_to_f64(&Rational::from(&o.volume / &vs));
+                m.relative_volume = rounded(&Rational::from(&o.volume / &vs), 4, &mut m.beyond_f64);
                 m.checked = m.relative_volume > floor;
                 match engine {
                     Some(c) => {
-                        let (errors, flipped) = measure(state, c, o, &vs, k_n.as_ref(), prec);
+                        let (errors, beyond, flipped) =
+                            measure(state, c, o, &vs, k_n.as_ref(), prec);
                         m.errors = errors;
+                        m.beyond_f64.extend(beyond);
                         m.flipped = flipped;
                     }
                     None => m.kind = Kind::Missed,
@@ -896,7 +951,7 @@ pub fn audit(
                     Some(c) => {
                         m.kind = Kind::Ghost;
                         let ve = Rational::from_f64(c.volume).expect("finite engine value");
-                        m.relative_volume = rational_to_f64(&(ve / &vs));
+                        m.relative_volume = rounded(&(ve / &vs), 4, &mut m.beyond_f64);
                     }
                     None => {
                         s.counts.pairs_evaluated += 1;

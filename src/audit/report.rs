@@ -7,7 +7,7 @@ use super::{
     BINS_PER_DECADE, Distribution, Group, LOWEST_EXPONENT, Measured, QUANTITIES, Summary,
     Thresholds, Top,
 };
-use crate::io::write_atomically;
+use crate::fs::write_atomically;
 use crate::report::plot::{HistogramPanel, log_histograms};
 use serde_json::{Map, Number, Value, json};
 use std::fmt::Write as _;
@@ -62,6 +62,7 @@ fn dist_json(d: &Distribution) -> Value {
         "max": if d.count > 0 { num(d.max) } else { Value::Null },
         "histogram": {"lowest_exponent": LOWEST_EXPONENT, "bins_per_decade": BINS_PER_DECADE,
                       "below_lowest": d.below, "above_highest": d.above,
+                      "beyond_f64": d.beyond_f64,
                       "bins_lower_edge_count": bins},
     })
 }
@@ -113,10 +114,13 @@ pub fn measured_json(state: &State, m: &Measured) -> Value {
                    "k_n": opt(c.k_n), "flags": flags}),
         );
     }
-    o.insert("relative_volume".into(), num(m.relative_volume));
+    o.insert(
+        "relative_volume".into(),
+        err_json(m, 4, Some(m.relative_volume)),
+    );
     let mut e = Map::new();
     for (k, q) in QUANTITIES.iter().enumerate() {
-        e.insert(q.0.into(), opt(m.errors[k]));
+        e.insert(q.0.into(), err_json(m, k, m.errors[k]));
     }
     o.insert("errors".into(), Value::Object(e));
     o.insert("flipped_normal".into(), json!(m.flipped));
@@ -211,6 +215,23 @@ pub fn report_json(
         "flipped_normals": listed(state, &s.flipped, c.flipped_normals),
         "worst": worst,
     })
+}
+
+/// Value `k` of `m` ([`Measured::beyond_f64`]) as JSON: beyond the f64 range, the number with
+/// its true exponent.
+fn err_json(m: &Measured, k: usize, x: Option<f64>) -> Value {
+    match m.beyond_f64.iter().find(|(i, _)| *i == k) {
+        Some((_, t)) => t.parse::<Number>().map_or(Value::Null, Value::Number),
+        None => opt(x),
+    }
+}
+
+/// Value `k` of `m` for a table: [`e3`], or its decimal beyond the f64 range.
+fn err_md(m: &Measured, k: usize, x: Option<f64>) -> String {
+    match m.beyond_f64.iter().find(|(i, _)| *i == k) {
+        Some((_, t)) => t.clone(),
+        None => e3(x),
+    }
 }
 
 fn e3(x: Option<f64>) -> String {
@@ -451,14 +472,14 @@ pub fn markdown(
                 if m.severity.is_finite() {
                     format!("{:.3e}", m.severity)
                 } else {
-                    "inf".into()
+                    "unbounded".into()
                 },
                 e3(m.engine.as_ref().map(|c| c.volume)),
                 e3(m.volume),
-                e3(m.errors[0]),
-                e3(m.errors[1]),
-                e3(m.errors[2]),
-                e3(m.errors[3]),
+                err_md(m, 0, m.errors[0]),
+                err_md(m, 1, m.errors[1]),
+                err_md(m, 2, m.errors[2]),
+                err_md(m, 3, m.errors[3]),
                 flags_text(m)
             );
         }

@@ -20,6 +20,7 @@ use crate::dem::law::pair_props;
 use crate::dem::scene::{Scene, StepError};
 use crate::exact::num::{over_common_denominator, parse_json_number, parse_rational_string};
 use crate::exact::{Point, Rotation, rational_string, rational_to_f64};
+use crate::fs::StrictValue;
 use crate::geometry::ConvexPolyhedron;
 use crate::geometry::broad_phase::Aabb;
 use rug::Rational;
@@ -522,7 +523,7 @@ impl<'de> Visitor<'de> for Root<'_, '_> {
                     map.next_value_seed(Contacts(&mut *sink))?;
                 }
                 _ => {
-                    let v: Value = map.next_value()?;
+                    let v: Value = map.next_value_seed(StrictValue::root())?;
                     if sink.header.insert(key.clone(), v).is_some() {
                         return Err(sink.fail(err("header", &key, "given twice")));
                     }
@@ -549,7 +550,7 @@ impl<'de> Visitor<'de> for Bodies<'_, '_> {
     }
     fn visit_seq<S: SeqAccess<'de>>(self, mut seq: S) -> Result<(), S::Error> {
         let sink = self.0;
-        while let Some(v) = seq.next_element::<Value>()? {
+        while let Some(v) = seq.next_element_seed(StrictValue::root())? {
             let position = sink.bodies.as_ref().map_or(0, Vec::len);
             let body = match parse_body(&v, position) {
                 Ok(b) => b,
@@ -586,7 +587,7 @@ impl<'de> Visitor<'de> for Contacts<'_, '_> {
     }
     fn visit_seq<S: SeqAccess<'de>>(self, mut seq: S) -> Result<(), S::Error> {
         let sink = self.0;
-        while let Some(v) = seq.next_element::<Value>()? {
+        while let Some(v) = seq.next_element_seed(StrictValue::root())? {
             let ordinal = sink.contacts.as_ref().map_or(0, Vec::len);
             match parse_contact(&v, ordinal, &sink.ids) {
                 Ok(c) => sink.contacts.as_mut().expect("started").push(c),

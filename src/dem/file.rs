@@ -65,6 +65,26 @@ struct Ctx {
 }
 
 impl Ctx {
+    /// An error for the first key of the object `v` (at `field`, "" for the top) not in `keys`.
+    fn known(&self, v: &Value, field: &str, keys: &[&str]) -> Result<(), SceneError> {
+        let Some(o) = v.as_object() else {
+            return Err(self.err(
+                if field.is_empty() { "(top)" } else { field },
+                "expected an object",
+            ));
+        };
+        match o.keys().find(|k| !keys.contains(&k.as_str())) {
+            None => Ok(()),
+            Some(k) => {
+                let at = if field.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{field}.{k}")
+                };
+                Err(self.err(&at, format!("unknown key (known: {})", keys.join(", "))))
+            }
+        }
+    }
     fn err(&self, field: &str, m: impl Into<String>) -> SceneError {
         SceneError {
             scene: self.scene.clone(),
@@ -127,6 +147,15 @@ impl Ctx {
 
 fn shape(ctx: &Ctx, v: Option<&Value>, field: &str) -> Result<ConvexPolyhedron, SceneError> {
     let v = v.ok_or_else(|| ctx.err(field, "missing"))?;
+    ctx.known(v, field, &["vertices", "box", "grain", "offset"])?;
+    if ["vertices", "box", "grain"]
+        .iter()
+        .filter(|k| v.get(**k).is_some())
+        .count()
+        > 1
+    {
+        return Err(ctx.err(field, "give one of \"vertices\", \"box\" and \"grain\""));
+    }
     let points: Vec<Point> = if let Some(vs) = v.get("vertices") {
         let vs = vs
             .as_array()
@@ -157,6 +186,7 @@ fn shape(ctx: &Ctx, v: Option<&Value>, field: &str) -> Result<ConvexPolyhedron, 
         pts
     } else if let Some(g) = v.get("grain") {
         let f = format!("{field}.grain");
+        ctx.known(g, &f, &["seed", "params"])?;
         let seed = match g.get("seed") {
             Some(Value::Number(n)) => n.as_u64(),
             Some(Value::String(s)) => s.parse().ok(),
@@ -165,6 +195,11 @@ fn shape(ctx: &Ctx, v: Option<&Value>, field: &str) -> Result<ConvexPolyhedron, 
         .ok_or_else(|| ctx.err(&format!("{f}.seed"), "expected an integer in [0, 2^64)"))?;
         let mut p = GrainParams::default();
         if let Some(params) = g.get("params") {
+            ctx.known(
+                params,
+                &format!("{f}.params"),
+                &["l_min", "scale", "grading", "max_rejections", "max_nuclei"],
+            )?;
             if let Some(x) = params.get("l_min") {
                 p.l_min = ctx.exact(x, &format!("{f}.params.l_min"))?;
             }
@@ -181,6 +216,17 @@ fn shape(ctx: &Ctx, v: Option<&Value>, field: &str) -> Result<ConvexPolyhedron, 
                     ctx.exact(&a[1], &format!("{f}.params.grading[1]"))?,
                 ]);
             }
+            if let Some(x) = params.get("max_nuclei") {
+                p.max_nuclei = x
+                    .as_u64()
+                    .and_then(|x| u32::try_from(x).ok())
+                    .ok_or_else(|| {
+                        ctx.err(
+                            &format!("{f}.params.max_nuclei"),
+                            "expected an integer below 2^32",
+                        )
+                    })?;
+            }
             if let Some(x) = params.get("max_rejections") {
                 p.max_rejections =
                     x.as_u64()
@@ -192,6 +238,9 @@ fn shape(ctx: &Ctx, v: Option<&Value>, field: &str) -> Result<ConvexPolyhedron, 
                             )
                         })?;
             }
+        }
+        if let Some((k, why)) = p.out_of_range() {
+            return Err(ctx.err(&format!("{f}.params.{k}"), why));
         }
         let g = grain(seed, &p).map_err(|e| ctx.err(&format!("{f}.params"), e.to_string()))?;
         g.polyhedron.vertices().to_vec()
@@ -216,6 +265,16 @@ fn shape(ctx: &Ctx, v: Option<&Value>, field: &str) -> Result<ConvexPolyhedron, 
     })
 }
 
+/// Whether `name` is safe as (part of) a file name: 1 to 100 ASCII letters, digits, `-`, `_`
+/// and `.`, not starting with `.` (so never `..`, a path or a hidden file).
+pub fn is_file_name(name: &str) -> bool {
+    (1..=100).contains(&name.len())
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+}
+
 /// Reads a scene file's JSON.
 pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
     let mut ctx = Ctx {
@@ -229,7 +288,38 @@ pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
         .and_then(Value::as_str)
         .ok_or_else(|| ctx.err("name", "expected a string"))?
         .to_string();
+    if !is_file_name(&name) {
+        return Err(ctx.err(
+            "name",
+            format!("{name:?}: expected 1 to 100 letters, digits, -, _ and . (not first), as it names output files"),
+        ));
+    }
     ctx.scene = name.clone();
+    ctx.known(
+        doc,
+        "",
+        &[
+            "format",
+            "name",
+            "dt",
+            "steps",
+            "gravity",
+            "damping",
+            "precision_bits",
+            "output",
+            "materials",
+            "bodies",
+            "crushing",
+            "placement",
+            "oedometer",
+        ],
+    )?;
+    if let Some(o) = doc.get("output") {
+        ctx.known(o, "output", &["every", "checkpoint_every"])?;
+    }
+    if let Some(o @ Value::Object(_)) = doc.get("dt") {
+        ctx.known(o, "dt", &["auto"])?;
+    }
     let precision = match doc.get("precision_bits") {
         None => Precision::default(),
         Some(v) => Precision(
@@ -247,6 +337,11 @@ pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
     let mut materials = Vec::new();
     for (i, m) in mats.iter().enumerate() {
         let f = |k: &str| format!("materials[{i}].{k}");
+        ctx.known(
+            m,
+            &format!("materials[{i}]"),
+            &["name", "density", "k_n", "k_s", "friction", "crushable"],
+        )?;
         let name = m
             .get("name")
             .and_then(Value::as_str)
@@ -264,8 +359,19 @@ pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
                     .ok_or_else(|| ctx.err(&f("crushable"), "expected true or false"))?,
             },
         };
-        if mat.density <= 0.0 || mat.k_n <= 0.0 || mat.k_s < 0.0 {
-            return Err(ctx.err(&f("density"), "density and k_n must be positive, k_s >= 0"));
+        for (x, key, ok, want) in [
+            (
+                mat.density,
+                "density",
+                mat.density > 0.0,
+                "must be positive",
+            ),
+            (mat.k_n, "k_n", mat.k_n > 0.0, "must be positive"),
+            (mat.k_s, "k_s", mat.k_s >= 0.0, "must be >= 0"),
+        ] {
+            if !ok {
+                return Err(ctx.err(&f(key), format!("{want}, got {x:e}")));
+            }
         }
         if !(0.0..std::f64::consts::FRAC_PI_2).contains(&mat.friction) {
             return Err(ctx.err(&f("friction"), "expected an angle in [0, pi/2) radians"));
@@ -283,6 +389,20 @@ pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
     let mut bodies = Vec::new();
     for (i, b) in bs.iter().enumerate() {
         let f = |k: &str| format!("bodies[{i}].{k}");
+        ctx.known(
+            b,
+            &format!("bodies[{i}]"),
+            &[
+                "name",
+                "material",
+                "shape",
+                "motion",
+                "blocked",
+                "velocity",
+                "angular_velocity",
+                "force",
+            ],
+        )?;
         let bname = b
             .get("name")
             .and_then(Value::as_str)
@@ -469,8 +589,8 @@ fn crushing(ctx: &Ctx, c: &Value, dt: f64) -> Result<Crushing, SceneError> {
     if let Some(v) = c.get("alpha") {
         strength.alpha = ctx.exact(v, "crushing.alpha")?;
     }
-    if strength.f0 <= 0 || strength.r0 <= 0 {
-        return Err(ctx.err("crushing.f0", "f0 and r0 must be positive"));
+    if let Some((k, why)) = strength.out_of_range() {
+        return Err(ctx.err(&format!("crushing.{k}"), why));
     }
     let shear_strength = if c.get("shear_f0").is_some() {
         if criterion != Criterion::TauMax {
@@ -486,11 +606,8 @@ fn crushing(ctx: &Ctx, c: &Value, dt: f64) -> Result<Crushing, SceneError> {
         if let Some(v) = c.get("shear_alpha") {
             s.alpha = ctx.exact(v, "crushing.shear_alpha")?;
         }
-        if s.f0 <= 0 || s.r0 <= 0 {
-            return Err(ctx.err(
-                "crushing.shear_f0",
-                "shear_f0 and shear_r0 must be positive",
-            ));
+        if let Some((k, why)) = s.out_of_range() {
+            return Err(ctx.err(&format!("crushing.shear_{k}"), why));
         }
         Some(s)
     } else {
@@ -650,6 +767,25 @@ pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
     if doc.get("format").and_then(Value::as_str) != Some(CHECKPOINT_FORMAT) {
         return Err(ctx.err("format", format!("expected \"{CHECKPOINT_FORMAT}\"")));
     }
+    ctx.known(
+        doc,
+        "",
+        &[
+            "format",
+            "pieces",
+            "active",
+            "breakages",
+            "removed_mass",
+            "undecided",
+            "scene",
+            "step",
+            "time",
+            "bodies",
+            "contacts",
+            "hints",
+            "energy",
+        ],
+    )?;
     let mut file = parse_scene(
         doc.get("scene")
             .ok_or_else(|| ctx.err("scene", "missing"))?,
@@ -726,7 +862,7 @@ pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
         let u = |x: &str| {
             b.get(x)
                 .and_then(Value::as_u64)
-                .ok_or_else(|| ctx.err(&f(x), "expected an integer"))
+                .ok_or_else(|| ctx.err(&f(x), "expected a non-negative integer"))
         };
         s.breakages.push(Breakage {
             step: u("step")?,
@@ -749,12 +885,35 @@ pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
             removed_kinetic: ctx.f64_at(b.get("removed_kinetic"), &f("removed_kinetic"))?,
         });
     }
+    let n = s.bodies.len();
+    if let Some((k, _)) = s
+        .breakages
+        .iter()
+        .enumerate()
+        .find(|(_, b)| b.body >= n || b.pieces.iter().any(|&p| p >= n))
+    {
+        return Err(ctx.err(
+            &format!("breakages[{k}]"),
+            format!("names a body beyond the checkpoint's {n}"),
+        ));
+    }
     s.removed_mass = ctx.f64_or(doc.get("removed_mass"), "removed_mass", 0.0)?;
-    s.undecided = doc.get("undecided").and_then(Value::as_u64).unwrap_or(0);
+    s.undecided = match doc.get("undecided") {
+        None => 0,
+        Some(v) => v
+            .as_u64()
+            .ok_or_else(|| ctx.err("undecided", "expected a non-negative integer"))?,
+    };
     s.step = doc
         .get("step")
         .and_then(Value::as_u64)
-        .ok_or_else(|| ctx.err("step", "expected an integer"))?;
+        .ok_or_else(|| ctx.err("step", "expected a non-negative integer"))?;
+    if s.step > file.steps {
+        return Err(ctx.err(
+            "step",
+            format!("{} is beyond the scene's {} steps", s.step, file.steps),
+        ));
+    }
     s.time = ctx.f64_at(doc.get("time"), "time")?;
     let bodies = doc
         .get("bodies")
@@ -774,6 +933,9 @@ pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
             .ok_or_else(|| ctx.err(&f("ori"), "expected [w, x, y, z]"))?;
         for k in 0..4 {
             b.state.ori[k] = ctx.f64_at(q.get(k), &format!("{}[{k}]", f("ori")))?;
+        }
+        if b.state.ori.iter().all(|x| *x == 0.0) {
+            return Err(ctx.err(&f("ori"), "the zero quaternion is no orientation"));
         }
     }
     let n = s.bodies.len();
@@ -819,6 +981,21 @@ pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
                 "expected a separating-plane candidate",
             )
         })?;
+        let (a, b) = (&s.bodies[p.0].local, &s.bodies[p.1].local);
+        let edge = |e: (usize, usize), n: usize| e.0 < e.1 && e.1 < n;
+        let fits = match &c {
+            Candidate::FaceA(k) => *k < a.faces().len(),
+            Candidate::FaceB(k) => *k < b.faces().len(),
+            Candidate::Edges { a: ea, b: eb } => {
+                edge(*ea, a.vertices().len()) && edge(*eb, b.vertices().len())
+            }
+        };
+        if !fits {
+            return Err(ctx.err(
+                &format!("{f}.hint"),
+                "names a face or vertex its bodies do not have",
+            ));
+        }
         s.hints.insert(p, c);
     }
     let e = doc.get("energy");

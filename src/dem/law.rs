@@ -54,12 +54,23 @@ pub struct PairProps {
     pub mu: f64,
 }
 
-/// Springs in series.
+/// Springs in series: a b / (a + b) in f64 (YADE's formula, its roundings); where a b or a + b
+/// overflows (stiffnesses near sqrt(f64::MAX)), the exact value correctly rounded, which is at
+/// most min(a, b) and so finite.
 fn series(a: f64, b: f64) -> f64 {
     if a == 0.0 || b == 0.0 {
-        0.0
-    } else {
-        a * b / (a + b)
+        return 0.0;
+    }
+    let s = a * b / (a + b);
+    if s.is_finite() {
+        return s;
+    }
+    match (Rational::from_f64(a), Rational::from_f64(b)) {
+        (Some(x), Some(y)) => {
+            let sum = Rational::from(&x + &y);
+            rational_to_f64(&(x * y / sum))
+        }
+        _ => s,
     }
 }
 

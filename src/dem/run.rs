@@ -23,10 +23,10 @@
 //!   they change with the filters, never the other outputs).
 
 use super::file::{SceneFile, checkpoint_json, restore_checkpoint};
-use super::scene::Scene;
+use super::scene::{Scene, StepError};
 use super::vec::sub;
 use crate::exact::rational_to_f64;
-use crate::io::write_atomically;
+use crate::fs::write_atomically;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -37,6 +37,9 @@ pub enum RunError {
     Input(String),
     /// A step failed.
     Step(String),
+    /// A step made the state non-finite ([`StepError::NonFinite`]); the last checkpoint is
+    /// the last good state.
+    NonFinite(String),
     /// Writing failed.
     Io(PathBuf, std::io::Error),
 }
@@ -44,7 +47,7 @@ pub enum RunError {
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            RunError::Input(m) | RunError::Step(m) => f.write_str(m),
+            RunError::Input(m) | RunError::Step(m) | RunError::NonFinite(m) => f.write_str(m),
             RunError::Io(p, e) => write!(f, "{}: {e}", p.display()),
         }
     }
@@ -248,21 +251,63 @@ pub fn vtk_text(scene: &Scene, title: &str) -> String {
 }
 
 fn append(path: &Path, text: &str) -> Result<(), RunError> {
-    crate::io::append_to(path, text).map_err(|e| RunError::Io(path.into(), e))
+    crate::fs::append_to(path, text).map_err(|e| RunError::Io(path.into(), e))
 }
 
 /// Keeps the header and the complete rows whose first column (step) is <= `step`.
 fn truncate_csv(path: &Path, head: &str, step: u64) -> Result<(), RunError> {
-    crate::io::truncate_rows(path, head, step).map_err(|e| RunError::Io(path.into(), e))
+    crate::fs::truncate_rows(path, head, step).map_err(|e| RunError::Io(path.into(), e))
 }
 
-/// Runs `file` into `out` (or resumes from `out/checkpoint.json`), calling `progress(step,
-/// steps, time)` after every step. `stop_after`: stop at that step as if interrupted (after
-/// writing a checkpoint there; no `final.json`), for testing resumption.
+/// How a run treats its output directory.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Start {
+    /// A new run: the directory must not hold a run (its outputs are never mixed with another's).
+    New,
+    /// Continue the run in the directory from its `checkpoint.json`.
+    Resume,
+    /// A new run that first removes the outputs of the run the directory holds (only the files
+    /// a run writes: the CSV files, checkpoints, `filter_counts.json` and `vtk/*.vtk`).
+    Overwrite,
+}
+
+/// The files a run writes directly in its output directory.
+const RUN_FILES: [&str; 7] = [
+    "series.csv",
+    "bodies.csv",
+    "contacts.csv",
+    "breakages.csv",
+    "checkpoint.json",
+    "final.json",
+    "filter_counts.json",
+];
+
+/// Removes a previous run's outputs from `out` (the files of [`RUN_FILES`] and `vtk/*.vtk`).
+fn remove_run_outputs(out: &Path) -> std::io::Result<()> {
+    for f in RUN_FILES {
+        match std::fs::remove_file(out.join(f)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+            _ => {}
+        }
+    }
+    if let Ok(entries) = std::fs::read_dir(out.join("vtk")) {
+        for e in entries {
+            let p = e?.path();
+            if p.extension().is_some_and(|x| x == "vtk") && p.is_file() {
+                std::fs::remove_file(&p)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Runs `file` into `out` (or resumes from `out/checkpoint.json`, [`Start`]), calling
+/// `progress(step, steps, time)` after every step. `stop_after`: stop at that step as if
+/// interrupted (after writing a checkpoint there; no `final.json`), for testing resumption.
 pub fn run(
     file: SceneFile,
     out: &Path,
-    resume: bool,
+    start: Start,
     stop_after: Option<u64>,
     mut progress: impl FnMut(u64, u64, f64),
 ) -> Result<Scene, RunError> {
@@ -270,6 +315,22 @@ pub fn run(
         let p = p.to_path_buf();
         move |e| RunError::Io(p.clone(), e)
     };
+    let resume = start == Start::Resume;
+    if !resume {
+        let held = ["series.csv", "checkpoint.json", "final.json"]
+            .into_iter()
+            .find(|f| out.join(f).exists());
+        match (held, start) {
+            (Some(f), Start::New) => {
+                return Err(RunError::Input(format!(
+                    "{}: holds a run already ({f}): continue it with --resume, start over with --overwrite, or use another directory",
+                    out.display()
+                )));
+            }
+            (Some(_), _) => remove_run_outputs(out).map_err(io(out))?,
+            (None, _) => {}
+        }
+    }
     std::fs::create_dir_all(out.join("vtk")).map_err(io(out))?;
     let (series, bodies, contacts, breakages) = (
         out.join("series.csv"),
@@ -281,7 +342,7 @@ pub fn run(
     let mut file = file;
     if resume {
         let text = std::fs::read_to_string(&ckpt).map_err(io(&ckpt))?;
-        let doc: serde_json::Value = serde_json::from_str(&text)
+        let doc: serde_json::Value = crate::fs::parse_json(&text)
             .map_err(|e| RunError::Input(format!("{}: {e}", ckpt.display())))?;
         file = restore_checkpoint(&doc)
             .map_err(|e| RunError::Input(format!("{}: {e}", ckpt.display())))?;
@@ -311,9 +372,10 @@ pub fn run(
     };
     while scene.step < steps {
         let before = scene.breakages.len();
-        scene
-            .advance()
-            .map_err(|e| RunError::Step(format!("scene {}: {e}", file.name)))?;
+        scene.advance().map_err(|e| match e {
+            StepError::NonFinite(_) => RunError::NonFinite(format!("scene {}: {e}", file.name)),
+            StepError::Contact(_) => RunError::Step(format!("scene {}: {e}", file.name)),
+        })?;
         if scene.breakages.len() > before {
             append(&breakages, &breakage_rows(&scene, before))?;
         }

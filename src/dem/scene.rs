@@ -135,15 +135,29 @@ impl WorldShape {
     }
 }
 
-/// The certified enclosure of a body's world vertices at its state.
-fn world_enclosure(b: &Body, local: &LocalEnclosure) -> WorldEnclosure {
-    WorldEnclosure::new(local, b.state.ori, b.state.pos)
-        .expect("the integrator keeps the state finite and the orientation non-zero")
+/// The certified enclosure of a body's world vertices at its state; an error when the state
+/// is not finite or the orientation is zero (which [`Scene::advance`] never leaves behind, and
+/// the file readers refuse).
+fn world_enclosure(
+    b: &Body,
+    local: &LocalEnclosure,
+    step: u64,
+) -> Result<WorldEnclosure, StepError> {
+    WorldEnclosure::new(local, b.state.ori, b.state.pos).ok_or_else(|| {
+        StepError::NonFinite(format!(
+            "step {step}: body {}: position or orientation",
+            b.name
+        ))
+    })
 }
 
+/// A body's local enclosure, and for a fixed body its world enclosure (none when its state
+/// cannot be enclosed: the first step then reports it).
 fn filter_of(b: &Body) -> (LocalEnclosure, Option<WorldEnclosure>) {
     let local = LocalEnclosure::of(&b.local);
-    let world = (b.motion == Motion::Fixed).then(|| world_enclosure(b, &local));
+    let world = (b.motion == Motion::Fixed)
+        .then(|| world_enclosure(b, &local, 0).ok())
+        .flatten();
     (local, world)
 }
 
@@ -232,14 +246,26 @@ fn law_step(
     });
 }
 
-/// Why a step failed (an internal inconsistency of the exact contact: a bug, reported, not a
-/// panic).
+/// Why a step failed.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct StepError(pub String);
+pub enum StepError {
+    /// An internal inconsistency of the exact contact: a bug, reported, not a panic.
+    Contact(String),
+    /// A quantity of the state became non-finite (or an orientation zero): the step, the body
+    /// and the quantity. The inputs' numbers are beyond what f64 dynamics carries (a time step
+    /// or a force near f64::MAX, a stiffness whose forces overflow); the state is not written.
+    NonFinite(String),
+}
 
 impl std::fmt::Display for StepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        match self {
+            StepError::Contact(m) => f.write_str(m),
+            StepError::NonFinite(m) => write!(
+                f,
+                "{m} is not finite (the inputs' numbers are beyond f64 dynamics)"
+            ),
+        }
     }
 }
 
@@ -296,9 +322,10 @@ impl Scene {
         let moving_enc: Vec<Option<WorldEnclosure>> = (0..n)
             .map(|i| {
                 (self.bodies[i].active && self.filters[i].1.is_none())
-                    .then(|| world_enclosure(&self.bodies[i], &self.filters[i].0))
+                    .then(|| world_enclosure(&self.bodies[i], &self.filters[i].0, self.step))
+                    .transpose()
             })
-            .collect();
+            .collect::<Result<_, _>>()?;
         let enc: Vec<&WorldEnclosure> = active
             .iter()
             .map(|&i| {
@@ -440,7 +467,7 @@ impl Scene {
                 let what = match e {
                     ContactError::InvalidHint(m) | ContactError::Internal(m) => m,
                 };
-                StepError(format!(
+                StepError::Contact(format!(
                     "step {}: contact of {} and {}: {what}",
                     self.step, self.bodies[i].name, self.bodies[j].name
                 ))
@@ -493,7 +520,66 @@ impl Scene {
         self.last_forces = forces;
         self.step += 1;
         self.time += dt;
-        Ok(())
+        match self.non_finite() {
+            Some(what) => Err(StepError::NonFinite(format!("step {}: {what}", self.step))),
+            None => Ok(()),
+        }
+    }
+
+    /// The first quantity of the state that is not finite (or an orientation that is zero),
+    /// named: what a step must never write. Checks the time, every active body's position,
+    /// velocity, angular velocity, orientation and net contact force, the energies, and every
+    /// contact's record.
+    pub fn non_finite(&self) -> Option<String> {
+        let bad3 = |v: &V3| v.iter().any(|x| !x.is_finite());
+        if !self.time.is_finite() {
+            return Some("the time".into());
+        }
+        for (i, b) in self.bodies.iter().enumerate().filter(|(_, b)| b.active) {
+            let s = &b.state;
+            let zero = s.ori.iter().all(|x| *x == 0.0);
+            let what = if bad3(&s.pos) {
+                "position"
+            } else if bad3(&s.vel) {
+                "velocity"
+            } else if bad3(&s.angvel) {
+                "angular velocity"
+            } else if s.ori.iter().any(|x| !x.is_finite()) || zero {
+                "orientation"
+            } else if self.last_forces.get(i).is_some_and(bad3) {
+                "net contact force"
+            } else {
+                continue;
+            };
+            return Some(format!("body {}: {what}", b.name));
+        }
+        let e = &self.energy;
+        for (x, what) in [
+            (e.contact_work, "the contact work"),
+            (e.gravity_work, "the gravity work"),
+            (e.external_work, "the external work"),
+            (e.damping_work, "the damping work"),
+            (e.friction, "the friction dissipation"),
+            (e.removed_kinetic, "the removed kinetic energy"),
+            (self.removed_mass, "the removed mass"),
+            (self.kinetic_energy(), "the kinetic energy"),
+            (self.gravity_potential(), "the gravity potential"),
+        ] {
+            if !x.is_finite() {
+                return Some(what.into());
+            }
+        }
+        self.last_contacts.iter().find_map(|c| {
+            let f = &c.forces;
+            let bad = !(f.volume.is_finite() && f.f_n.is_finite())
+                || [f.point, f.normal, f.shear, f.force].iter().any(bad3);
+            bad.then(|| {
+                format!(
+                    "contact of {} and {}: force",
+                    self.bodies[c.pair.0].name, self.bodies[c.pair.1].name
+                )
+            })
+        })
     }
 
     /// Appends a body (a piece made by crushing); its index.

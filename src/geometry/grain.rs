@@ -110,8 +110,15 @@ pub fn nuclei(seed: u64, p: &GrainParams) -> Vec<[Rational; 3]> {
     // squared distances exactly in integers: 25 |dk|^2 / 2^48 > l_min^2.
     let mut rng = Xoshiro256StarStar::seed_from_u64(seed);
     let l2 = Rational::from(&p.l_min * &p.l_min);
-    let bound_num = Integer::from(l2.numer() << (2 * GRID_BITS));
-    let bound_den = Integer::from(l2.denom() * 25u32);
+    let (mut bound_num, mut bound_den) = (
+        Integer::from(l2.numer() << (2 * GRID_BITS)),
+        Integer::from(l2.denom() * 25u32),
+    );
+    if bound_num < bound_den {
+        // l_min below the grid spacing: any two distinct grid points are farther apart, so the
+        // test is d2 > 0 (the same answer, with small numbers however small l_min is).
+        (bound_num, bound_den) = (Integer::new(), Integer::from(1));
+    }
     let mut accepted: Vec<[i64; 3]> = vec![[1 << (GRID_BITS - 1); 3]];
     // The same comparison in i128 when l_min's numbers are small enough (|dk|^2 < 2^50), which
     // is every practical case: a faster path to the same answer.
@@ -161,23 +168,63 @@ pub fn rotation_matrix(q: [i64; 4]) -> [[Rational; 3]; 3] {
         .matrix()
 }
 
-/// Generates the grain of `seed` (steps 1-6 of the module documentation).
-pub fn grain(seed: u64, p: &GrainParams) -> Result<Grain, GrainError> {
-    if p.l_min <= 0 {
-        return Err(GrainError::BadParams("l_min must be positive".into()));
-    }
-    if let Some(k) = (0..3).find(|&k| p.scale[k] <= 0) {
-        return Err(GrainError::BadParams(format!(
-            "scale[{k}] must be positive"
-        )));
-    }
-    if let Some([lo, hi]) = &p.grading {
-        if !(*lo > 0 && lo <= hi) {
-            return Err(GrainError::BadParams(
-                "grading must be [lo, hi] with 0 < lo <= hi".into(),
+/// The limits of [`GrainParams`], which bound a grain's cost and keep its f64 outputs finite:
+/// lengths (scale factors, grading ends) within [1e-100, 1e100]; l_min at most 5 (the volume's
+/// side); at most [`MAX_NUCLEI`] nuclei and [`MAX_REJECTIONS`] consecutive rejections (the
+/// nucleus loop costs nuclei x (nuclei + rejections) integer comparisons).
+pub const LENGTH_RANGE: (f64, f64) = (1e-100, 1e100);
+/// The largest `max_nuclei` ([`GrainParams`]; the default).
+pub const MAX_NUCLEI: u32 = 10_000;
+/// The largest `max_rejections` ([`GrainParams`]).
+pub const MAX_REJECTIONS: u32 = 1_000_000;
+
+impl GrainParams {
+    /// The first parameter outside its range ([`LENGTH_RANGE`]), as (key, why); the key is the
+    /// `grain` op's (`l_min`, `scale[k]`, `grading`, `max_nuclei`, `max_rejections`).
+    pub fn out_of_range(&self) -> Option<(String, String)> {
+        let length_ok = |x: &Rational| {
+            let (lo, hi) = LENGTH_RANGE;
+            *x >= Rational::from_f64(lo).expect("finite")
+                && *x <= Rational::from_f64(hi).expect("finite")
+        };
+        if !(self.l_min > 0 && self.l_min <= 5) {
+            return Some(("l_min".into(), "must be in (0, 5]".into()));
+        }
+        if let Some(k) = (0..3).find(|&k| !length_ok(&self.scale[k])) {
+            return Some((format!("scale[{k}]"), "must be in [1e-100, 1e100]".into()));
+        }
+        if let Some([lo, hi]) = &self.grading {
+            if !(length_ok(lo) && length_ok(hi) && lo <= hi) {
+                return Some((
+                    "grading".into(),
+                    "must be [lo, hi] with 1e-100 <= lo <= hi <= 1e100".into(),
+                ));
+            }
+        }
+        if self.max_nuclei == 0 || self.max_nuclei > MAX_NUCLEI {
+            return Some(("max_nuclei".into(), format!("must be in [1, {MAX_NUCLEI}]")));
+        }
+        if self.max_rejections > MAX_REJECTIONS {
+            return Some((
+                "max_rejections".into(),
+                format!("must be at most {MAX_REJECTIONS}"),
             ));
         }
+        None
     }
+
+    /// [`GrainParams::out_of_range`] as an error.
+    pub fn check(&self) -> Result<(), GrainError> {
+        match self.out_of_range() {
+            None => Ok(()),
+            Some((k, why)) => Err(GrainError::BadParams(format!("{k} {why}"))),
+        }
+    }
+}
+
+/// Generates the grain of `seed` (steps 1-6 of the module documentation).
+pub fn grain(seed: u64, p: &GrainParams) -> Result<Grain, GrainError> {
+    p.check()?;
     let nuclei = nuclei(seed, p);
     let points: Vec<Point> = nuclei.iter().map(Point::from_rationals).collect();
     let (lo, hi) = ([0, 0, 0].map(Rational::from), [5, 5, 5].map(Rational::from));

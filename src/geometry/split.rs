@@ -190,6 +190,34 @@ pub struct Strength {
     pub alpha: Rational,
 }
 
+/// The largest |alpha| of a [`Strength`]. With f0 and r0 in the f64 range, (r0 / r_eq)^alpha
+/// then stays far inside MPFR's exponent range and its exact enclosure small (an |alpha| near
+/// 1e8 costs hundreds of megabytes, and 1e300 overflows); measured size exponents are of order 1.
+pub const MAX_ABS_ALPHA: u32 = 100;
+
+impl Strength {
+    /// The first of f0, r0, alpha out of range, as (key, why): f0 and r0 must be positive
+    /// numbers of the f64 range, |alpha| at most [`MAX_ABS_ALPHA`].
+    pub fn out_of_range(&self) -> Option<(&'static str, String)> {
+        let in_f64 = |x: &Rational| {
+            *x > 0 && {
+                let f = rational_to_f64(x);
+                f.is_finite() && f > 0.0
+            }
+        };
+        if !in_f64(&self.f0) {
+            return Some(("f0", "must be positive, within the f64 range".into()));
+        }
+        if !in_f64(&self.r0) {
+            return Some(("r0", "must be positive, within the f64 range".into()));
+        }
+        if Rational::from(self.alpha.abs_ref()) > MAX_ABS_ALPHA {
+            return Some(("alpha", format!("|alpha| must be at most {MAX_ABS_ALPHA}")));
+        }
+        None
+    }
+}
+
 impl Default for Strength {
     fn default() -> Self {
         Strength {
@@ -797,10 +825,19 @@ impl Enclosure {
             exact: true,
         }
     }
+    /// `i` as rationals. Its ends are finite: every enclosure here is of a finite value of
+    /// inputs whose ranges the readers bound ([`Strength::out_of_range`]: f0, r0 in the f64
+    /// range and |alpha| <= [`MAX_ABS_ALPHA`] keep f_t inside MPFR's exponent range).
     fn of_interval(i: &Interval) -> Enclosure {
         Enclosure {
-            lo: i.lo.to_rational().expect("finite enclosure"),
-            hi: i.hi.to_rational().expect("finite enclosure"),
+            lo: i
+                .lo
+                .to_rational()
+                .expect("finite enclosure (bounded inputs)"),
+            hi: i
+                .hi
+                .to_rational()
+                .expect("finite enclosure (bounded inputs)"),
             exact: false,
         }
     }

@@ -261,6 +261,9 @@ impl Ctx<'_> {
         if let Some(k) = (0..3).find(|&k| p.scale[k] <= 0) {
             return Err(self.err(&format!("params.scale[{k}]"), "must be positive"));
         }
+        if let Some((k, why)) = p.out_of_range() {
+            return Err(self.err(&format!("params.{k}"), why));
+        }
         Ok(p)
     }
 
@@ -377,11 +380,8 @@ impl Ctx<'_> {
         if let Some(x) = o.get("alpha") {
             s.alpha = self.number(x, &format!("{key}.alpha"))?;
         }
-        if s.f0 <= 0 {
-            return Err(self.err(&format!("{key}.f0"), "must be positive"));
-        }
-        if s.r0 <= 0 {
-            return Err(self.err(&format!("{key}.r0"), "must be positive"));
+        if let Some((k, why)) = s.out_of_range() {
+            return Err(self.err(&format!("{key}.{k}"), &why));
         }
         Ok(s)
     }
@@ -434,7 +434,7 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
         field: field.into(),
         message,
     };
-    let root: Value = serde_json::from_str(text)
+    let root: Value = crate::fs::parse_json(text)
         .map_err(|e| file_err("(file)", format!("malformed JSON: {e}")))?;
     match root.get("format").and_then(Value::as_str) {
         Some(CASES_FORMAT) => {}
@@ -664,7 +664,7 @@ mod tests {
             err(&format!(
                 r#"{head}{{"id":"s","op":"split",{cube},"contacts":[],"strength":{{"r0":0}}}}]}}"#
             )),
-            "case s: field strength.r0: must be positive"
+            "case s: field strength.r0: must be positive, within the f64 range"
         );
         assert_eq!(
             err(&format!(

@@ -7,7 +7,7 @@
 //! temporary file beside the target, then renamed: an interrupted run leaves no partial library
 //! and an existing file is replaced only by a complete one.
 
-use super::results::{Overflow, block, grain_generator_json, temporary_beside};
+use super::results::{Overflow, block, grain_generator_json};
 use crate::exact::Precision;
 use crate::exact::num::rational_string;
 use crate::exact::rng::splitmix64_output;
@@ -90,37 +90,31 @@ pub fn write_library(
     prec: Precision,
     mut each: impl FnMut(u64, &Grain),
 ) -> Result<(), LibraryError> {
-    let tmp = temporary_beside(path);
     let io = |e: std::io::Error| LibraryError::Io(path.to_path_buf(), e);
-    let result = (|| {
-        let file = std::fs::File::create(&tmp).map_err(io)?;
-        let mut out = std::io::BufWriter::new(file);
-        let header = json!({
-            "seed": spec.seed.to_string(),
-            "count": spec.count,
-            "units": "m",
-            "params": params_json(&spec.params),
-        });
-        write!(
-            out,
-            "{{\"format\": \"{LIBRARY_FORMAT}\", \"library\": {header},\n \"grains\": [\n"
-        )
-        .map_err(io)?;
-        for i in 0..spec.count {
-            let s = grain_seed(spec.seed, i);
-            let g = grain(s, &spec.params).map_err(LibraryError::Params)?;
-            let line = grain_json(i, s, &g, prec).map_err(|Overflow| LibraryError::Overflow(i))?;
-            let sep = if i + 1 < spec.count { ",\n" } else { "\n" };
-            write!(out, "{line}{sep}").map_err(io)?;
-            each(i, &g);
-        }
-        out.write_all(b"]}\n").map_err(io)?;
-        let file = out.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
-        std::fs::rename(&tmp, path).map_err(io)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    let (tmp, file) = crate::fs::TempFile::create(path, None).map_err(io)?;
+    let mut out = std::io::BufWriter::new(file);
+    let header = json!({
+        "seed": spec.seed.to_string(),
+        "count": spec.count,
+        "units": "m",
+        "params": params_json(&spec.params),
+    });
+    write!(
+        out,
+        "{{\"format\": \"{LIBRARY_FORMAT}\", \"library\": {header},\n \"grains\": [\n"
+    )
+    .map_err(io)?;
+    for i in 0..spec.count {
+        let s = grain_seed(spec.seed, i);
+        let g = grain(s, &spec.params).map_err(LibraryError::Params)?;
+        let line = grain_json(i, s, &g, prec).map_err(|Overflow| LibraryError::Overflow(i))?;
+        let sep = if i + 1 < spec.count { ",\n" } else { "\n" };
+        write!(out, "{line}{sep}").map_err(io)?;
+        each(i, &g);
     }
-    result
+    out.write_all(b"]}\n").map_err(io)?;
+    let file = out.into_inner().map_err(|e| io(e.into_error()))?;
+    file.sync_all().map_err(io)?;
+    drop(file);
+    tmp.commit().map_err(io)
 }

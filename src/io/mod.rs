@@ -4,8 +4,6 @@ pub mod cases;
 pub mod library;
 pub mod results;
 
+pub use crate::fs::{append_to, truncate_rows, write_atomically};
 pub use cases::{CASES_FORMAT, Case, InputError, Op, parse_cases};
-pub use results::{
-    RESULTS_FORMAT, append_to, compute, evaluate, evaluate_all, results_text, truncate_rows,
-    write_atomically,
-};
+pub use results::{RESULTS_FORMAT, compute, evaluate, evaluate_all, results_text};

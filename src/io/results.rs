@@ -14,8 +14,6 @@ use crate::geometry::{ConvexPolyhedron, HalfspaceError, HullError};
 use rug::Float;
 use rug::Rational;
 use serde_json::{Map, Number, Value, json};
-use std::io::Write;
-use std::path::Path;
 
 /// The format tag of a result file.
 pub const RESULTS_FORMAT: &str = "polyoracle-results/1";
@@ -558,82 +556,4 @@ pub fn results_text(results: &[Value]) -> String {
     }
     s.push_str("]}\n");
     s
-}
-
-/// The temporary file used to write `path` atomically: `.NAME.tmpPID` in the same directory (so
-/// that the final rename stays on one file system).
-pub fn temporary_beside(path: &Path) -> std::path::PathBuf {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    dir.join(format!(".{name}.tmp{}", std::process::id()))
-}
-
-/// Writes `text` to `path` atomically: a temporary file in the same directory, then a rename, so
-/// a reader never sees a half-written file and an old file is replaced only by a complete one.
-pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let tmp = temporary_beside(path);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
-
-/// Appends `text` to the file at `path` (created if missing): the CSV rows of a running job.
-pub fn append_to(path: &Path, text: &str) -> std::io::Result<()> {
-    let mut f = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(path)?;
-    f.write_all(text.as_bytes())
-}
-
-/// Rewrites a CSV file for a resumption (atomically): `head`, then the complete rows (ending in a
-/// newline: a row cut short by a kill is dropped) whose first column, a step, is <= `step`.
-pub fn truncate_rows(path: &Path, head: &str, step: u64) -> std::io::Result<()> {
-    let old = std::fs::read_to_string(path).unwrap_or_default();
-    let mut out = String::from(head);
-    for line in old.split_inclusive('\n').skip(1) {
-        let Some(row) = line.strip_suffix('\n') else {
-            continue;
-        };
-        let s: Option<u64> = row.split(',').next().and_then(|x| x.parse().ok());
-        if s.is_some_and(|s| s <= step) {
-            out.push_str(line);
-        }
-    }
-    write_atomically(path, &out)
-}
-
-#[cfg(test)]
-mod truncate_tests {
-    use super::*;
-
-    #[test]
-    fn a_row_cut_short_is_dropped_and_later_rows_too() {
-        let d = std::env::temp_dir().join(format!("polyoracle-trunc-{}", std::process::id()));
-        std::fs::create_dir_all(&d).unwrap();
-        let p = d.join("s.csv");
-        // A kill while appending step 1230 left "12" (no newline): it must not pass as step 12.
-        std::fs::write(&p, "step,x\n10,a\n20,b\n30,c\n12").unwrap();
-        truncate_rows(&p, "step,x\n", 20).unwrap();
-        assert_eq!(std::fs::read_to_string(&p).unwrap(), "step,x\n10,a\n20,b\n");
-        append_to(&p, "30,d\n").unwrap();
-        assert_eq!(
-            std::fs::read_to_string(&p).unwrap(),
-            "step,x\n10,a\n20,b\n30,d\n"
-        );
-        let _ = std::fs::remove_dir_all(&d);
-    }
 }

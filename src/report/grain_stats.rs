@@ -12,7 +12,10 @@
 //!   / (2 V), c^2 = 5 (I1 + I2 - I3) / (2 V), in f64 (Zingg's ratios of the equivalent ellipsoid).
 //!
 //! Summaries: count, mean, standard deviation (n - 1), minimum, 10 %, 50 %, 90 % quantiles
-//! (nearest rank: the value at index ceil(p n) - 1 of the sorted values), maximum.
+//! (nearest rank: the value at index ceil(p n) - 1 of the sorted values), maximum. A grain with a
+//! quantity beyond the f64 range is left out of every summary and counted (`beyond_f64`); no
+//! report holds an `inf` or `NaN` (a statistic beyond f64 is written "beyond f64", or null in
+//! JSON).
 
 use crate::exact::num::{parse_json_number, parse_rational_string};
 use crate::exact::{Point, rational_to_f64};
@@ -42,23 +45,59 @@ pub struct GrainStat {
     pub flatness: f64,
 }
 
+/// (b / a, c / b) of the equivalent ellipsoid of `p` with exact volume `volume`, from its
+/// rounded principal moments.
+fn axis_ratios(p: &ConvexPolyhedron) -> (f64, f64) {
+    let m = p.mass_properties();
+    let v = rational_to_f64(&m.volume);
+    let [i1, i2, i3] = eigenvalues_rounded(&m.inertia);
+    let axis = |x: f64| (5.0 * x.max(0.0) / (2.0 * v)).sqrt();
+    let (a, b, c) = (axis(i2 + i3 - i1), axis(i1 + i3 - i2), axis(i1 + i2 - i3));
+    (b / a, c / b)
+}
+
+/// Grains whose volume is outside this range (m^3) get their axis ratios from an exact copy
+/// scaled by a power of two to about unit volume: the ratios do not change with scale, but the
+/// f64 moments (volume^(5/3)) would underflow or overflow.
+const RATIO_VOLUME_RANGE: (f64, f64) = (1e-100, 1e100);
+
 impl GrainStat {
     /// The statistics of `p`.
     pub fn of(p: &ConvexPolyhedron) -> GrainStat {
-        let m = p.mass_properties();
-        let v = rational_to_f64(&m.volume);
-        let [i1, i2, i3] = eigenvalues_rounded(&m.inertia);
-        let axis = |x: f64| (5.0 * x.max(0.0) / (2.0 * v)).sqrt();
-        let (a, b, c) = (axis(i2 + i3 - i1), axis(i1 + i3 - i2), axis(i1 + i2 - i3));
+        let volume = p.mass_properties().volume;
+        let v = rational_to_f64(&volume);
+        let (elongation, flatness) = if (RATIO_VOLUME_RANGE.0..=RATIO_VOLUME_RANGE.1).contains(&v) {
+            axis_ratios(p)
+        } else {
+            // 2^k with 2^(3k) V about 1 (exact, so the hull is the same up to the scale).
+            let log2 =
+                volume.numer().significant_bits() as i64 - volume.denom().significant_bits() as i64;
+            let k = -(log2 / 3) as i32;
+            let scale = Rational::from(1) << k;
+            let pts: Vec<Point> = p
+                .vertices()
+                .iter()
+                .map(|x| Point::from_rationals(&x.coords().clone().map(|c| c * &scale)))
+                .collect();
+            let scaled = ConvexPolyhedron::from_points(&pts).expect("a scaled hull is a hull");
+            axis_ratios(&scaled)
+        };
         GrainStat {
             volume: v,
             d_eq: (6.0 * v / std::f64::consts::PI).cbrt(),
             sieve: rational_to_f64(&sieve_size(p).size),
             faces: p.faces().len(),
             vertices: p.vertices().len(),
-            elongation: b / a,
-            flatness: c / b,
+            elongation,
+            flatness,
         }
+    }
+
+    /// Whether every quantity is a finite f64 in its report unit ([`QUANTITIES`]); a grain
+    /// beyond the f64 range (a volume above 1e302 m^3, say) is left out of the summaries and
+    /// counted instead.
+    pub fn in_f64_range(&self) -> bool {
+        QUANTITIES.iter().all(|q| (q.get)(self).is_finite())
     }
 }
 
@@ -134,14 +173,20 @@ pub struct Summary {
     pub quantiles: [f64; 5],
 }
 
-/// The summary of `values` (non-empty).
+/// The summary of `values` (non-empty, finite). Mean and deviation are taken on the values
+/// divided by the largest magnitude and scaled back, so no sum overflows; a deviation beyond
+/// the f64 range (values near +-f64::MAX of both signs) is infinite and reported as such.
 pub fn summary(values: &[f64]) -> Summary {
     let n = values.len();
     let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
-    let mean = v.iter().sum::<f64>() / n as f64;
+    let big = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let scale = if big > 1e300 { big } else { 1.0 };
+    let mean_s = v.iter().map(|x| x / scale).sum::<f64>() / n as f64;
+    let mean = mean_s * scale;
     let sd = if n > 1 {
-        (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64).sqrt()
+        let var = v.iter().map(|x| (x / scale - mean_s).powi(2)).sum::<f64>() / (n - 1) as f64;
+        var.sqrt() * scale
     } else {
         0.0
     };
@@ -166,7 +211,16 @@ pub struct GrainSet {
 pub fn markdown(sets: &[GrainSet]) -> String {
     let mut s = String::from("| quantity |");
     for set in sets {
-        s.push_str(&format!(" {} (n = {}) |", set.label, set.stats.len()));
+        let out = set.stats.iter().filter(|g| !g.in_f64_range()).count();
+        if out == 0 {
+            s.push_str(&format!(" {} (n = {}) |", set.label, set.stats.len()));
+        } else {
+            s.push_str(&format!(
+                " {} (n = {}; {out} beyond f64, left out) |",
+                set.label,
+                set.stats.len()
+            ));
+        }
     }
     s.push_str("\n|---|");
     s.push_str(&"---|".repeat(sets.len()));
@@ -174,7 +228,7 @@ pub fn markdown(sets: &[GrainSet]) -> String {
     for q in &QUANTITIES {
         s.push_str(&format!("| {} |", q.label));
         for set in sets {
-            let v: Vec<f64> = set.stats.iter().map(q.get).collect();
+            let v = in_range(set, q);
             if v.is_empty() {
                 s.push_str(" - |");
                 continue;
@@ -195,9 +249,21 @@ pub fn markdown(sets: &[GrainSet]) -> String {
     s
 }
 
-/// Four significant digits.
+/// The values of `q` over the grains of `set` within the f64 range.
+fn in_range(set: &GrainSet, q: &Quantity) -> Vec<f64> {
+    set.stats
+        .iter()
+        .filter(|g| g.in_f64_range())
+        .map(q.get)
+        .collect()
+}
+
+/// Four significant digits ("beyond f64" for an infinite statistic).
 fn g4(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
+    if !x.is_finite() {
+        return "beyond f64".into();
+    }
+    if x == 0.0 {
         return format!("{x}");
     }
     let digits = 3 - x.abs().log10().floor() as i32;
@@ -215,7 +281,7 @@ pub fn stats_json(sets: &[GrainSet]) -> Value {
         .map(|set| {
             let mut q = serde_json::Map::new();
             for quantity in &QUANTITIES {
-                let v: Vec<f64> = set.stats.iter().map(quantity.get).collect();
+                let v = in_range(set, quantity);
                 if v.is_empty() {
                     continue;
                 }
@@ -227,7 +293,8 @@ pub fn stats_json(sets: &[GrainSet]) -> Value {
                            "p90": m.quantiles[3], "max": m.quantiles[4]}),
                 );
             }
-            json!({"label": set.label, "count": set.stats.len(), "quantities": q})
+            let out = set.stats.iter().filter(|g| !g.in_f64_range()).count();
+            json!({"label": set.label, "count": set.stats.len(), "beyond_f64": out, "quantities": q})
         })
         .collect();
     json!({"format": "polyoracle-grain-stats/1", "sets": sets})
@@ -240,7 +307,7 @@ pub fn stats_json(sets: &[GrainSet]) -> Value {
 pub fn read_grains(path: &Path) -> Result<Vec<ConvexPolyhedron>, String> {
     let at = |m: String| format!("{}: {m}", path.display());
     let text = std::fs::read_to_string(path).map_err(|e| at(format!("cannot read: {e}")))?;
-    let doc: Value = serde_json::from_str(&text).map_err(|e| at(format!("not JSON: {e}")))?;
+    let doc: Value = crate::fs::parse_json(&text).map_err(|e| at(format!("not JSON: {e}")))?;
     let format = doc["format"].as_str().unwrap_or("");
     let exact = match format {
         "polyoracle-grains/1" => true,

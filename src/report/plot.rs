@@ -13,16 +13,12 @@ pub fn png_atomically(
     path: &Path,
     draw: impl FnOnce(&Path) -> Result<(), String>,
 ) -> Result<(), String> {
-    let mut tmp = crate::io::results::temporary_beside(path).into_os_string();
-    tmp.push(".");
-    tmp.push(path.extension().unwrap_or(std::ffi::OsStr::new("png")));
-    let tmp = std::path::PathBuf::from(tmp);
-    let result = draw(&tmp)
-        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display())));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("png");
+    let at = |e: std::io::Error| format!("{}: {e}", path.display());
+    let (tmp, file) = crate::fs::TempFile::create(path, Some(ext)).map_err(at)?;
+    drop(file);
+    draw(tmp.path())?;
+    tmp.commit().map_err(at)
 }
 
 /// Colours of the sets, in order.

@@ -315,7 +315,16 @@ impl Reader<'_> {
             density: self.positive(&f("density"))?,
             k_n: self.positive(&f("k_n"))?,
             k_s: self.non_negative(&f("k_s"))?,
-            friction: self.non_negative(&f("friction"))?,
+            friction: {
+                let x = self.non_negative(&f("friction"))?;
+                if x >= std::f64::consts::FRAC_PI_2 {
+                    return Err(self.err(
+                        &f("friction"),
+                        format!("expected an angle in [0, pi/2) radians, got {x}"),
+                    ));
+                }
+                x
+            },
         })
     }
     fn settle(&self, p: &str) -> Result<SettleConfig, ConfigError> {
@@ -329,6 +338,19 @@ impl Reader<'_> {
             return Err(self.err(&format!("{p}.max_time"), "must be >= min_time"));
         }
         Ok(s)
+    }
+}
+
+impl Config {
+    /// The grain generator's parameters of the library: `l_min`, and the grading in metres.
+    pub fn grain_params(&self) -> crate::geometry::grain::GrainParams {
+        use rug::Rational;
+        let m = |x: f64| Rational::from_f64(x).expect("finite") / 1000u32;
+        crate::geometry::grain::GrainParams {
+            l_min: Rational::from_f64(self.l_min).expect("finite"),
+            grading: Some([m(self.grading_mm[0]), m(self.grading_mm[1])]),
+            ..Default::default()
+        }
     }
 }
 
@@ -423,12 +445,42 @@ pub fn parse_config(doc: &Value) -> Result<Config, ConfigError> {
         criterion,
         f0,
         r0: r.positive("crushing.r0")?,
-        alpha: r.num("crushing.alpha")?,
+        alpha: {
+            let x = r.num("crushing.alpha")?;
+            let max = f64::from(crate::geometry::split::MAX_ABS_ALPHA);
+            if x.abs() > max {
+                return Err(r.err("crushing.alpha", format!("|alpha| must be at most {max}")));
+            }
+            x
+        },
         crush_interval: r.positive("crushing.interval")?,
         min_volume: r.non_negative("crushing.min_volume")?,
         output_every: r.count("output.every", 1)?,
         checkpoint_every: r.count("output.checkpoint_every", 1)?,
     };
+    // Limits that bound the cost of a configuration of a few bytes (each far above the paper's
+    // 450 grains, 24 staves, 3 x 4 vibration cycles): beyond them a run would take days or the
+    // placement gigabytes.
+    for (x, key, max) in [
+        (c.grains, "grains.count", 100_000),
+        (
+            u64::from(c.staves),
+            "placement.staves",
+            u64::from(super::placement::MAX_STAVES),
+        ),
+        (u64::from(c.max_tries), "placement.max_tries", 1_000_000),
+        (u64::from(c.cycles), "vibration.cycles", 1_000),
+    ] {
+        if x > max {
+            return Err(r.err(key, format!("{x} is above the limit {max}")));
+        }
+    }
+    if !(1e-6..=5.0).contains(&c.l_min) {
+        return Err(r.err("grains.l_min", "expected a value in [1e-6, 5]"));
+    }
+    if let Err(e) = c.grain_params().check() {
+        return Err(r.err("grains.grading_mm", e.to_string()));
+    }
     if c.dt_safety > 1.0 {
         return Err(r.err("dt_safety", "expected a safety factor in (0, 1]"));
     }

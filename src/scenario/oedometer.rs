@@ -36,14 +36,14 @@ use super::placement::{Cylinder, Placement, PlacementSpec, SceneParams, place, s
 use crate::dem::body::Motion;
 use crate::dem::file::{SceneFile, checkpoint_json, parse_scene, restore_checkpoint, scene_at};
 use crate::dem::run::vtk_text;
-use crate::dem::scene::Scene;
+use crate::dem::scene::{Scene, StepError};
 use crate::dem::vec::{add, norm, scale};
 use crate::exact::{rational_string, rational_to_f64};
+use crate::fs::write_atomically;
 use crate::geometry::ConvexPolyhedron;
-use crate::geometry::grain::{GrainParams, grain};
+use crate::geometry::grain::grain;
 use crate::geometry::lazy::FilterCounts;
 use crate::io::library::grain_seed;
-use crate::io::write_atomically;
 use rug::{Float, Rational};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
@@ -59,12 +59,16 @@ pub enum OedometerError {
     Io(PathBuf, std::io::Error),
     /// Stopped on request (`--stop-after`) after writing a checkpoint.
     Interrupted(u64),
+    /// A step made the state non-finite; the stage's last checkpoint is its last good state.
+    NonFinite(String),
 }
 
 impl std::fmt::Display for OedometerError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            OedometerError::Input(m) | OedometerError::Failed(m) => f.write_str(m),
+            OedometerError::Input(m) | OedometerError::Failed(m) | OedometerError::NonFinite(m) => {
+                f.write_str(m)
+            }
             OedometerError::Io(p, e) => write!(f, "{}: {e}", p.display()),
             OedometerError::Interrupted(n) => {
                 write!(f, "stopped as asked after {n} steps (checkpoint written)")
@@ -389,16 +393,16 @@ impl Driver for Load {
 }
 
 fn append(path: &Path, text: &str) -> Res<()> {
-    crate::io::append_to(path, text).map_err(io(path))
+    crate::fs::append_to(path, text).map_err(io(path))
 }
 
 fn truncate_csv(path: &Path, head: &str, step: u64) -> Res<()> {
-    crate::io::truncate_rows(path, head, step).map_err(io(path))
+    crate::fs::truncate_rows(path, head, step).map_err(io(path))
 }
 
 fn read_json(path: &Path) -> Res<Value> {
     let text = std::fs::read_to_string(path).map_err(io(path))?;
-    serde_json::from_str(&text)
+    crate::fs::parse_json(&text)
         .map_err(|e| OedometerError::Failed(format!("{}: not JSON: {e}", path.display())))
 }
 
@@ -477,9 +481,10 @@ fn run_stage(
             return Err(OedometerError::Interrupted(budget.1));
         }
         driver.before(&mut scene);
-        scene
-            .advance()
-            .map_err(|e| OedometerError::Failed(format!("stage {name}: {e}")))?;
+        scene.advance().map_err(|e| match e {
+            StepError::NonFinite(_) => OedometerError::NonFinite(format!("stage {name}: {e}")),
+            StepError::Contact(_) => OedometerError::Failed(format!("stage {name}: {e}")),
+        })?;
         budget.1 += 1;
         let done = driver.done(&scene);
         if scene.step % every == 0 || done || driver.snapshot(scene.step).is_some() {
@@ -515,12 +520,7 @@ fn run_stage(
 
 /// The grains of the library, generated in-process (the `grains` op with the library seed).
 fn library(cfg: &Config) -> Res<Vec<ConvexPolyhedron>> {
-    let m = |x: f64| Rational::from_f64(x).expect("finite") / 1000u32;
-    let params = GrainParams {
-        l_min: Rational::from_f64(cfg.l_min).expect("finite"),
-        grading: Some([m(cfg.grading_mm[0]), m(cfg.grading_mm[1])]),
-        ..GrainParams::default()
-    };
+    let params = cfg.grain_params();
     (0..cfg.grains)
         .map(|i| {
             grain(grain_seed(cfg.grain_seed, i), &params)

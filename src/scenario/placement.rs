@@ -36,12 +36,16 @@ use crate::geometry::{ConvexPolyhedron, Intersection};
 use rug::Rational;
 use serde_json::json;
 
+/// The most staves a cylinder may have (each is a body of every scene: far above the paper's
+/// 24, and a bound on the cost of a few bytes of input).
+pub const MAX_STAVES: u32 = 1000;
+
 /// The steel cylinder: a floor and a ring of planar staves (module documentation).
 #[derive(Clone, Debug)]
 pub struct Cylinder {
     /// Inner diameter D (m); the inner radius is the f64 D / 2.
     pub diameter: f64,
-    /// Number of staves K (at least 3).
+    /// Number of staves K (3 to [`MAX_STAVES`]).
     pub staves: u32,
     /// Wall and floor thickness (m).
     pub wall: f64,

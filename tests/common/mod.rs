@@ -1,5 +1,6 @@
 //! Helpers shared by the tests: reading the golden JSON files and their numbers, failing with a
-//! message that names the file or field; every file under a directory, as bytes.
+//! message that names the file or field; every file under a directory, as bytes; the binary and
+//! a scratch directory.
 
 #![allow(dead_code)] // each test file uses a subset
 
@@ -67,4 +68,17 @@ pub fn files_under(dir: &Path, skip: &str) -> Vec<(PathBuf, Vec<u8>)> {
     }
     out.sort();
     out
+}
+
+/// The polyoracle binary of this build.
+pub fn bin() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_polyoracle"))
+}
+
+/// A fresh scratch directory for test `name` of this process (emptied if it exists).
+pub fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("polyoracle-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
 }
