@@ -315,6 +315,7 @@ fn campaign(target: &str, seeds: &[Value], mut run: impl FnMut(&str) -> bool) {
             std::fs::create_dir_all(&dir).unwrap();
             let p = dir.join(format!("{target}-{}.json", seed()));
             std::fs::write(&p, text).unwrap();
+            drop(std::panic::take_hook()); // (the default hook again: this panic is printed)
             panic!("{target}: {what} panicked ({msg}); input saved to {}", p.display());
         }
         spent

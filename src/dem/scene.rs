@@ -497,6 +497,10 @@ impl Scene {
         self.contacts = contacts;
         self.hints = hints;
         self.last_contacts = records;
+        // (before crushing, which takes the contact forces exactly)
+        if let Some(what) = self.non_finite_contact() {
+            return Err(StepError::NonFinite(format!("step {}: {what}", self.step + 1)));
+        }
         if let Some(c) = self.crushing.clone() {
             if (self.step + 1) % c.every == 0 {
                 self.undecided += self.crush(&c);
@@ -569,6 +573,12 @@ impl Scene {
                 return Some(what.into());
             }
         }
+        self.non_finite_contact()
+    }
+
+    /// The first contact record of the last step with a quantity that is not finite, named.
+    fn non_finite_contact(&self) -> Option<String> {
+        let bad3 = |v: &V3| v.iter().any(|x| !x.is_finite());
         self.last_contacts.iter().find_map(|c| {
             let f = &c.forces;
             let bad = !(f.volume.is_finite() && f.f_n.is_finite())

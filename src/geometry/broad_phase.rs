@@ -20,7 +20,14 @@ pub struct Aabb {
 /// The f64 nearest to `q` on the side `dir` (`Less`: <= q, `Greater`: >= q).
 fn rounded_outward(q: &Rational, dir: Ordering) -> f64 {
     let f = rational_to_f64(q);
-    let fr = Rational::from_f64(f).expect("finite");
+    let Some(fr) = Rational::from_f64(f) else {
+        // |q| beyond f64::MAX: the nearest f64 on that side is +-f64::MAX or +-infinity.
+        return match (dir, f > 0.0) {
+            (Ordering::Less, true) => f64::MAX,
+            (Ordering::Greater, false) => -f64::MAX,
+            _ => f,
+        };
+    };
     match (dir, fr.cmp(q)) {
         (Ordering::Less, Ordering::Greater) => f.next_down(),
         (Ordering::Greater, Ordering::Less) => f.next_up(),
