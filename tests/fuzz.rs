@@ -195,7 +195,9 @@ fn mutate(doc: &mut Value, r: &mut Rng) {
         },
         3 => match node {
             Value::Object(o) => {
-                let keys = ["extra", "name", "op", "params", "steps", "k_n", "hint", "ori"];
+                let keys = [
+                    "extra", "name", "op", "params", "steps", "k_n", "hint", "ori",
+                ];
                 o.insert(keys[r.below(keys.len())].into(), random_value(r));
             }
             Value::Array(a) if !a.is_empty() => {
@@ -316,7 +318,10 @@ fn campaign(target: &str, seeds: &[Value], mut run: impl FnMut(&str) -> bool) {
             let p = dir.join(format!("{target}-{}.json", seed()));
             std::fs::write(&p, text).unwrap();
             drop(std::panic::take_hook()); // (the default hook again: this panic is printed)
-            panic!("{target}: {what} panicked ({msg}); input saved to {}", p.display());
+            panic!(
+                "{target}: {what} panicked ({msg}); input saved to {}",
+                p.display()
+            );
         }
         spent
     };
@@ -325,7 +330,10 @@ fn campaign(target: &str, seeds: &[Value], mut run: impl FnMut(&str) -> bool) {
         one(text, &p.display().to_string());
     }
     let mut r = Rng(Xoshiro256StarStar::seed_from_u64(
-        seed() ^ target.bytes().fold(0u64, |h, b| h.wrapping_mul(31).wrapping_add(u64::from(b))),
+        seed()
+            ^ target
+                .bytes()
+                .fold(0u64, |h, b| h.wrapping_mul(31).wrapping_add(u64::from(b))),
     ));
     let n = execs();
     let started = Instant::now();
@@ -351,7 +359,14 @@ fn campaign(target: &str, seeds: &[Value], mut run: impl FnMut(&str) -> bool) {
 fn golden_cases() -> Vec<Value> {
     let mut seeds = Vec::new();
     for f in [
-        "hull", "clip", "halfspaces", "mass", "voronoi", "contact", "split", "grain",
+        "hull",
+        "clip",
+        "halfspaces",
+        "mass",
+        "voronoi",
+        "contact",
+        "split",
+        "grain",
     ] {
         let doc = common::read_json(
             &common::golden(&format!("cases/{f}.json")),
@@ -368,10 +383,14 @@ fn golden_cases() -> Vec<Value> {
 
 fn scene_seeds() -> Vec<Value> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    ["scripts/scenes/head_on.json", "scripts/scenes/drop_spin.json", "scripts/crushing/crush_vm.json"]
-        .iter()
-        .map(|p| common::read_json(&root.join(p), "the repository"))
-        .collect()
+    [
+        "scripts/scenes/head_on.json",
+        "scripts/scenes/drop_spin.json",
+        "scripts/crushing/crush_vm.json",
+    ]
+    .iter()
+    .map(|p| common::read_json(&root.join(p), "the repository"))
+    .collect()
 }
 
 #[test]
@@ -460,9 +479,11 @@ fn fuzz_configurations_and_thresholds() {
         };
         cfg.grain_params().check().is_ok()
     });
-    let seeds = vec![json!({"format": "polyoracle-audit-thresholds/1", "volume_rel": 0.01,
+    let seeds = vec![
+        json!({"format": "polyoracle-audit-thresholds/1", "volume_rel": 0.01,
         "point_rel": 1e-3, "normal_angle_deg": 1.0, "normal_force_rel": 0.01, "missed": 0,
-        "ghost": null, "flipped_normals": 0, "check_above_relative_volume": 1e-6})];
+        "ghost": null, "flipped_normals": 0, "check_above_relative_volume": 1e-6}),
+    ];
     campaign("thresholds", &seeds, |text| {
         polyoracle::audit::parse_thresholds(text, "fuzz").is_ok()
     });

@@ -519,9 +519,22 @@ fn an_interrupted_run_removes_its_temporary_files_and_says_how_to_resume() {
 fn grain_statistics_beyond_f64_are_left_out_and_counted() {
     let d = scratch("hostile-stats");
     let scaled = |k: f64| {
-        json!(cube().as_array().unwrap().iter().map(|v| {
-            json!(v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap() * k).collect::<Vec<_>>())
-        }).collect::<Vec<_>>())
+        json!(
+            cube()
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| {
+                    json!(
+                        v.as_array()
+                            .unwrap()
+                            .iter()
+                            .map(|x| x.as_f64().unwrap() * k)
+                            .collect::<Vec<_>>()
+                    )
+                })
+                .collect::<Vec<_>>()
+        )
     };
     let doc = json!({"format": "polyoracle-grain-vertices/1", "grains": [
         {"index": 0, "vertices": scaled(1e300)},
@@ -529,7 +542,10 @@ fn grain_statistics_beyond_f64_are_left_out_and_counted() {
         {"index": 2, "vertices": scaled(0.04)}]});
     let f = write(&d, "v.json", &doc);
     let out = d.join("stats");
-    let r = bin().args(["grain-stats", s(&f), "-o", s(&out)]).output().unwrap();
+    let r = bin()
+        .args(["grain-stats", s(&f), "-o", s(&out)])
+        .output()
+        .unwrap();
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let stats: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap()).unwrap();
@@ -537,7 +553,11 @@ fn grain_statistics_beyond_f64_are_left_out_and_counted() {
     assert_eq!(stats["sets"][0]["count"], 3);
     // The tiny cube's axis ratios come from an exact rescaled copy: a cube's are 1.
     assert_eq!(stats["sets"][0]["quantities"]["elongation"]["min"], 1.0);
-    assert!(std::fs::read_to_string(out.join("stats.md")).unwrap().contains("1 beyond f64, left out"));
+    assert!(
+        std::fs::read_to_string(out.join("stats.md"))
+            .unwrap()
+            .contains("1 beyond f64, left out")
+    );
     let md = String::from_utf8_lossy(&r.stdout);
     assert!(!md.contains("inf") && !md.contains("NaN"), "{md}");
     std::fs::remove_file(out.join("histograms.png")).unwrap(); // (binary)

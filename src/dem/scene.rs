@@ -499,7 +499,10 @@ impl Scene {
         self.last_contacts = records;
         // (before crushing, which takes the contact forces exactly)
         if let Some(what) = self.non_finite_contact() {
-            return Err(StepError::NonFinite(format!("step {}: {what}", self.step + 1)));
+            return Err(StepError::NonFinite(format!(
+                "step {}: {what}",
+                self.step + 1
+            )));
         }
         if let Some(c) = self.crushing.clone() {
             if (self.step + 1) % c.every == 0 {
