@@ -246,6 +246,14 @@ fn mutate(doc: &mut Value, r: &mut Rng) {
     }
 }
 
+/// The largest char boundary of `s` at or below `i`.
+fn char_boundary(s: &str, mut i: usize) -> usize {
+    while !s.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
 /// The text of one execution: 1 to 4 mutations of a seed, then perhaps a textual one.
 fn input(seeds: &[Value], r: &mut Rng) -> String {
     let mut doc = seeds[r.below(seeds.len())].clone();
@@ -259,7 +267,7 @@ fn input(seeds: &[Value], r: &mut Rng) -> String {
     match r.below(12) {
         0 if !text.is_empty() => {
             let cut = r.below(text.len());
-            text.truncate(text.floor_char_boundary(cut));
+            text.truncate(char_boundary(&text, cut));
         }
         1 => {
             // A repeated key at the top.
@@ -268,7 +276,7 @@ fn input(seeds: &[Value], r: &mut Rng) -> String {
             }
         }
         2 if !text.is_empty() => {
-            let i = text.floor_char_boundary(r.below(text.len()));
+            let i = char_boundary(&text, r.below(text.len()));
             let c = ['{', '}', '[', ']', ',', ':', '"', '0', '-', 'e'][r.below(10)];
             text.insert(i, c);
         }
@@ -346,7 +354,6 @@ fn campaign(target: &str, seeds: &[Value], mut run: impl FnMut(&str) -> bool) {
         }
     }
     let secs = started.elapsed().as_secs_f64();
-    drop(one);
     println!(
         "fuzz {target}: {n} executions in {secs:.1} s ({:.0}/s), {accepted} accepted by the reader, {} regressions replayed, 0 panics; slowest {:.3} s: {}",
         n as f64 / secs.max(1e-9),
