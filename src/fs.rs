@@ -86,7 +86,7 @@ pub fn check_replaceable(path: &Path) -> std::io::Result<()> {
 
 /// The temporary file used to write `path`: `.NAME.tmpPID` in the same directory (so the rename
 /// stays on one file system).
-pub fn temporary_beside(path: &Path) -> PathBuf {
+fn temporary_beside(path: &Path) -> PathBuf {
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
