@@ -1,4 +1,4 @@
-//! The simulated crushing test (issue 6, item 7) against YADE: one ballast grain compressed
+//! The simulated crushing test against YADE: one ballast grain compressed
 //! between two steel plates until it breaks (`scripts/crushing/crush_vm.json`, YADE's von Mises
 //! criterion), run by our engine here and by YADE 2023.02a's PolyhedraSplitter in
 //! `golden/yade/crush/` (`scripts/yade/crush.py`, written and checked by `scripts/yade/run`).

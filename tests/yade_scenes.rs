@@ -1,4 +1,4 @@
-//! Our DEM engine and YADE's Polyhedra module on the same scenes (issue 5, item 9).
+//! Our DEM engine and YADE's Polyhedra module on the same scenes.
 //!
 //! Each test runs one scene file of `scripts/scenes/` through our engine (the library: parse,
 //! then step) and compares it with YADE 2023.02a's run of the same file, checked in under

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the single-grain crushing scene (issue 6, item 7): one ballast-A grain between two steel
+"""Writes the single-grain crushing scene: one ballast-A grain between two steel
 plates; the bottom plate fixed, the top plate driven down at constant speed until the grain breaks.
 
     python3 scripts/crushing/make_scene.py --out OUT.json [--seed S] [--criterion paper|yade_von_mises]

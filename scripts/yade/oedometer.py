@@ -1,4 +1,4 @@
-# The loading stage of the oedometric test (issue 7, item 5) in YADE 2023.02a's Polyhedra module,
+# The loading stage of the oedometric test in YADE 2023.02a's Polyhedra module,
 # from OUR settled packing: the YADE half of the oedometer comparison.
 #
 #     scripts/yade/oedometer LOAD.json OUT_PREFIX      # the normal way (pinned, logged)
