@@ -429,13 +429,5 @@ fn extreme_engine_values_give_finite_reports() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(matches!(o.status.code(), Some(0 | 1)), "{err}");
     assert!(!err.contains("panicked"), "{err}");
-    for (rel, bytes) in common::files_under(&dir.join("r"), "") {
-        let text = String::from_utf8_lossy(&bytes);
-        for (i, line) in text.lines().enumerate() {
-            let bad = line
-                .split([',', ' ', '[', ']', ':', '|'])
-                .any(|w| matches!(w.trim_matches('"'), "inf" | "-inf" | "NaN" | "nan"));
-            assert!(!bad, "{}:{}: {line}", rel.display(), i + 1);
-        }
-    }
+    common::assert_no_non_finite(&dir.join("r"));
 }

@@ -41,20 +41,6 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-/// Every file under `dir`, recursively, holds no non-finite number (`{:e}` and JSON of
-/// inf/NaN are "inf"/"NaN"; CSV and VTK carry no words of their own that contain them).
-fn no_non_finite(dir: &Path) {
-    for (rel, bytes) in common::files_under(dir, "") {
-        let text = String::from_utf8_lossy(&bytes);
-        for (i, line) in text.lines().enumerate() {
-            let numeric = line
-                .split([',', ' ', '[', ']', ':'])
-                .any(|w| matches!(w.trim_matches('"'), "inf" | "-inf" | "NaN" | "nan"));
-            assert!(!numeric, "{}:{}: {line}", rel.display(), i + 1);
-        }
-    }
-}
-
 /// No `.NAME.tmpPID` file left under `dir`.
 fn no_temporary(dir: &Path) {
     for (rel, _) in common::files_under(dir, "") {
@@ -221,7 +207,7 @@ fn a_state_that_would_become_non_finite_stops_with_exit_4_and_writes_none() {
         let f = write(&d, &format!("{name}.json"), &scene);
         let out = d.join(name);
         fails(&["run", s(&f), "--quiet", "-o", s(&out)], 4, names);
-        no_non_finite(&out);
+        common::assert_no_non_finite(&out);
         no_temporary(&out);
     }
     // A stiffness whose series product overflows f64 (2e154^2): the exact series value, finite
@@ -238,7 +224,7 @@ fn a_state_that_would_become_non_finite_stops_with_exit_4_and_writes_none() {
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(matches!(r.status.code(), Some(0 | 4)), "{err}");
     assert!(!err.contains("panicked"), "{err}");
-    no_non_finite(&out);
+    common::assert_no_non_finite(&out);
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -561,6 +547,6 @@ fn grain_statistics_beyond_f64_are_left_out_and_counted() {
     let md = String::from_utf8_lossy(&r.stdout);
     assert!(!md.contains("inf") && !md.contains("NaN"), "{md}");
     std::fs::remove_file(out.join("histograms.png")).unwrap(); // (binary)
-    no_non_finite(&out);
+    common::assert_no_non_finite(&out);
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -527,7 +527,8 @@ impl Scene {
         self.last_forces = forces;
         self.step += 1;
         self.time += dt;
-        match self.non_finite() {
+        // (the contact records were checked before crushing)
+        match self.non_finite_state() {
             Some(what) => Err(StepError::NonFinite(format!("step {}: {what}", self.step))),
             None => Ok(()),
         }
@@ -538,6 +539,12 @@ impl Scene {
     /// velocity, angular velocity, orientation and net contact force, the energies, and every
     /// contact's record.
     pub fn non_finite(&self) -> Option<String> {
+        self.non_finite_state()
+            .or_else(|| self.non_finite_contact())
+    }
+
+    /// [`Scene::non_finite`] without the contact records.
+    fn non_finite_state(&self) -> Option<String> {
         let bad3 = |v: &V3| v.iter().any(|x| !x.is_finite());
         if !self.time.is_finite() {
             return Some("the time".into());
@@ -576,7 +583,7 @@ impl Scene {
                 return Some(what.into());
             }
         }
-        self.non_finite_contact()
+        None
     }
 
     /// The first contact record of the last step with a quantity that is not finite, named.

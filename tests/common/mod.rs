@@ -82,3 +82,18 @@ pub fn scratch(name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// Every file under `dir`, recursively, holds no non-finite number: no word "inf", "-inf", "NaN"
+/// or "nan" between the separators of CSV, VTK, JSON and Markdown tables (none of these formats
+/// has words of its own that are those).
+pub fn assert_no_non_finite(dir: &Path) {
+    for (rel, bytes) in files_under(dir, "") {
+        let text = String::from_utf8_lossy(&bytes);
+        for (i, line) in text.lines().enumerate() {
+            let bad = line
+                .split([',', ' ', '[', ']', ':', '|'])
+                .any(|w| matches!(w.trim_matches('"'), "inf" | "-inf" | "NaN" | "nan"));
+            assert!(!bad, "{}:{}: {line}", rel.display(), i + 1);
+        }
+    }
+}
