@@ -11,6 +11,10 @@
 //!   q_half = q + dt/2 dq/dt(w_b, q); L <- L + dt T; w_b' = A^T L / I;
 //!   q(t + dt) = normalise(q + dt dq/dt(w_b', q_half)); w(t + dt/2) = A(q(t + dt)) w_b' (world).
 //!   dq/dt(w, q) = q (0, w) / 2 (YADE's `DotQ`).
+//!   As in YADE, the half-step body angular velocity w_b' is taken in the frame of q(t), not of
+//!   q_half: the orientation update is first order, and the kinetic energy of a free asymmetric
+//!   body is kept to O(|w| dt) (halving dt halves its deviation; `tests/analytic.rs`), while the
+//!   world angular momentum is kept to rounding.
 //!
 //! **Energy bookkeeping** (J), per step with v̄ = (v(t - dt/2) + v(t + dt/2)) / 2 and w̄ likewise:
 //! the work of each force part over the step is part . v̄ dt (torques: . w̄ dt). For translation
