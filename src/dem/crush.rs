@@ -5,7 +5,7 @@
 //! paper's interval), during the step, after the contacts are computed and before the bodies
 //! move: for every active free body of a crushable material with contacts, the loads are its
 //! contact points and the total contact forces on it in this step (the f64 values, taken
-//! exactly), and [`check`] decides with certainty (an `undecided` outcome counts as intact and is
+//! exactly), and [`check_with`] decides with certainty (an `undecided` outcome counts as intact and is
 //! counted). The stress is taken about the body's f64 position (YADE's `PolyhedraSplitter` does
 //! the same): a body's exact world shape has its exact centroid at pos + R(q) c_l, with c_l the
 //! local centroid, fixed when the body was made (within half an ulp of the origin: the position

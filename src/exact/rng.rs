@@ -1,6 +1,9 @@
 //! The portable pseudo-random generator behind everything that follows from a seed:
 //! xoshiro256** (Blackman and Vigna, 2018) seeded through SplitMix64, as published.
 //!
+//! `seed_from_u64(s)`: the state words `s[0]`, `s[1]`, `s[2]`, `s[3]` are SplitMix64's outputs 0, 1, 2, 3
+//! from state s, in that order. "The top b bits" of an output x means `x >> (64 - b)`.
+//!
 //! Only integer operations on u64 (wrapping), so every machine gives the same stream; the
 //! reference-vector test pins it. Values are turned into exact rationals by the callers (never
 //! through floating-point arithmetic).

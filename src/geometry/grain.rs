@@ -1,21 +1,29 @@
 //! Random Voronoi grains (paper section 2), exact and reproducible from a seed.
 //!
 //! 1. Nuclei in the volume [0, 5]^3: the first at its centre (5/2, 5/2, 5/2); then candidates drawn
-//!    uniformly, each coordinate 5 k / 2^24 with k the top 24 bits of the next generator output
+//!    uniformly, each coordinate 5 k / 2^24 with k the top 24 bits (`x >> 40`) of the next output
+//!    of the first generator (seeded with `seed`; three consecutive outputs for x, y, z in order)
 //!    (exact dyadic rationals on a grid fine enough for any l_min used in practice, coarse enough
 //!    to keep the cell's numbers short), accepted when their squared distance to every accepted
 //!    nucleus exceeds l_min^2 (exact). **Stopping rule:** stop after `max_rejections` consecutive
 //!    rejections, or once `max_nuclei` are accepted.
 //! 2. The grain is the exact Voronoi cell of the central nucleus within the volume.
-//! 3. Scaled per axis by `scale` (exact rationals: size and aspect ratio).
+//! 3. Scaled per axis by `scale` (exact rationals: size and aspect ratio), about the origin of
+//!    the [0, 5]^3 coordinates (the cell is not re-centred first; steps 4 and 5 likewise act about
+//!    that origin, and step 6 moves the grain).
 //! 4. Rotated by the rational rotation matrix of the quaternion q / |q|, where q has integer
 //!    components `top 17 bits - 2^16` drawn from a second generator seeded with
 //!    `seed XOR 0x5EED0F0A7A7105` (so the nuclei do not depend on the rotation), redrawn until
-//!    2^28 <= |q|^2 <= 2^32 (a uniform direction on the 3-sphere, up to the integer grid). The
-//!    matrix R(q) / |q|^2 is exactly orthogonal, so faces stay planar and volumes are kept.
+//!    2^28 <= |q|^2 <= 2^32 (a uniform direction on the 3-sphere, up to the integer grid). q =
+//!    (a, b, c, d), a the scalar part, takes the next four outputs in that order (`(x >> 47) -
+//!    2^16` each); outside the range all four are drawn again. R(q) = [[a^2+b^2-c^2-d^2,
+//!    2(bc-ad), 2(bd+ac)], [2(bc+ad), a^2-b^2+c^2-d^2, 2(cd-ab)], [2(bd-ac), 2(cd+ab),
+//!    a^2-b^2-c^2+d^2]] (v -> q v q*), applied as x -> R(q) x / |q|^2. The matrix R(q) / |q|^2 is
+//!    exactly orthogonal, so faces stay planar and volumes are kept.
 //! 5. Graded (when `grading` = [lo, hi] is given): the sieve size s0 of the rotated grain
 //!    ([`super::sieve`]) is computed exactly; a target d = lo + (hi - lo) (2 k + 1) / 2^21 is drawn
-//!    with k the top 20 bits of the second generator's next output (sieve sizes uniform in the
+//!    with k the top 20 bits (`x >> 44`) of the second generator's output after the accepted
+//!    quaternion (sieve sizes uniform in the
 //!    interval, up to a grid of 2^20 steps); the grain is scaled uniformly by t = d / s0 rounded to
 //!    a dyadic rational with 32 significant bits (nearest, ties up), so that its sieve size is
 //!    exactly s0 t, within 2^-31 relative of d and always inside [lo, hi] (checked exactly; if it
@@ -37,16 +45,16 @@ use crate::exact::rng::Xoshiro256StarStar;
 use crate::exact::{Point, Rotation};
 use rug::{Integer, Rational};
 
-/// Parameters of the grain generator (defaults in brackets).
+/// Parameters of the grain generator.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct GrainParams {
-    /// Minimal distance between nuclei, in the units of the 5 x 5 x 5 volume [1].
+    /// Minimal distance between nuclei, in the units of the 5 x 5 x 5 volume (default 1).
     pub l_min: Rational,
-    /// Scale factors along x, y, z applied to the cell (size and aspect ratio) [1, 1, 1].
+    /// Scale factors along x, y, z applied to the cell (size and aspect ratio) (default 1, 1, 1).
     pub scale: [Rational; 3],
-    /// Stop after this many consecutive rejected candidates [1000].
+    /// Stop after this many consecutive rejected candidates (default 1000).
     pub max_rejections: u32,
-    /// Stop once this many nuclei are accepted [10000].
+    /// Stop once this many nuclei are accepted (default 10000).
     pub max_nuclei: u32,
     /// Sieve-size interval [lo, hi] of step 5, in the units of the scaled grain [none: no
     /// grading, the grain keeps the size given by `scale`].

@@ -10,7 +10,11 @@
 //!
 //! over the frames `F = rows of R(q) / |q|^2` for every integer quaternion q with components in
 //! `[-3, 3]`, primitive (gcd 1) and first non-zero component positive (one q per rotation): 1 120
-//! frames, listed by [`frames`] in a fixed order. R(q)/|q|^2 is exactly orthogonal, so each width
+//! frames, listed by [`frames`] in lexicographic order of (a, b, c, d), each component ascending
+//! from -3 to 3 (the first is (0, 0, 0, 1), the last (3, 3, 3, 2)). R(q) is the matrix of
+//! v -> q v q* of the grain generator ([`super::grain`], step 4). Frames related by the cube's
+//! symmetries give equal widths, so ties at the minimum are the rule: the reported frame is the
+//! first attaining it in this order. R(q)/|q|^2 is exactly orthogonal, so each width
 //! is an exact rational: `s(P)` is exact, P passes the aperture `s(P)` in the reported frame, and
 //! `s(P) >= s*(P)`, the minimum over all orientations, which this finite set bounds from above.
 //! The sieve size scales exactly with a uniform scaling and does not change under translation.
