@@ -20,14 +20,38 @@ mod common;
 use common::{V3, arr, golden, num, read_json, vec3};
 
 /// Relative volume error allowed, in units of the model eps L A / V (L: largest coordinate of
-/// P_I, A: its surface area; YADE constructs in world coordinates). Measured maximum of
-/// error / model: 9.6 (pairs within 100 grain sizes of the origin).
-const VOLUME_K: f64 = 100.0;
+/// P_I, A: its surface area; YADE constructs in world coordinates): each vertex YADE constructs
+/// (three planes, a 3x3 solve in double) is off by a few eps L, which moves every face by that
+/// much, a volume error of (a few) eps L A. The constant: measured maximum of error / model 9.6
+/// (pairs within 100 grain sizes of the origin); allowed twice that.
+const VOLUME_K: f64 = 20.0;
 /// Normal angle allowed (rad), in units of the model eps (sum of shell-curve segment lengths)
 /// L^2 / (lambda_2 - lambda_1): YADE's segment covariance, accumulated in world coordinates,
-/// cancels |x|^2 terms against the curve's spread. Measured maximum of angle / model: 1.1 (pairs
-/// within 100 grain sizes of the origin).
-const ANGLE_K: f64 = 100.0;
+/// cancels |x|^2 terms against the curve's spread, an absolute error eps (sum of lengths) L^2
+/// in the matrix, which turns the eigenvector by that over the eigenvalue gap (first-order
+/// perturbation). Measured maximum of angle / model: 1.1 (pairs within 100 grain sizes of the
+/// origin); allowed ten times that.
+const ANGLE_K: f64 = 10.0;
+/// An angle tolerance above this (rad) does not test a normal: the model says YADE's double
+/// precision does not determine it (an eigenvalue gap near the covariance's rounding). Such
+/// normals are not compared, and they must be exactly [`UNDETERMINED_NORMALS`].
+const MAX_ANGLE_TOL: f64 = 1e-2;
+/// The overlaps whose normal YADE's double precision does not determine, by the model (its
+/// allowed angle in the checked-in data): contact-large-rand-007 (1.5e4 rad),
+/// contact-large-rand-012 (4.7e3 rad), contact-large-tetra-apex-1e-6 (3.0e4 rad). All three are
+/// far from the origin, where L^2 dwarfs the curve's spread.
+const UNDETERMINED_NORMALS: [&str; 3] = [
+    "contact-large-rand-007",
+    "contact-large-rand-012",
+    "contact-large-tetra-apex-1e-6",
+];
+/// At least this many overlaps agree in volume, contact point and (where determined) normal and
+/// force; at least this many normals and normal forces are compared. Measured: 176 agree of 221
+/// overlaps (28 are YADE's cutoffs and the named cases account for the rest), 139 normals and
+/// 71 normal forces compared (the checked-in file: these are its counts, not margins).
+const MIN_AGREEING: usize = 176;
+const MIN_NORMALS_COMPARED: usize = 139;
+const MIN_FORCES_COMPARED: usize = 71;
 /// Smallest angle tolerance (rad), for models that come out below the rounding of the angle.
 const ANGLE_FLOOR: f64 = 1e-14;
 /// Contact point distance / min(V_A, V_B)^(1/3) allowed. Measured maximum: 7.5e-14 (pairs
@@ -36,24 +60,36 @@ const POINT_TOL: f64 = 1e-10;
 /// A pair is "far from the origin" when L exceeds this many grain sizes.
 const FAR: f64 = 100.0;
 
-/// Step-2 disagreements allowed (beyond the models, or a contact missed or reported without a
-/// named reason). Measured: 0.
-const MAX_DISAGREEMENTS: usize = 0;
-/// Pairs far from the origin that disagree beyond the models. YADE is not translation invariant
-/// there: contact-large-rand-005 and -010 (coordinates ~1e3, grain size ~1) are off by 4.8e-3
-/// and 1.9e-5 in V at every step, and agree to 7e-14 and 7e-15 when both grains are moved
-/// exactly to the origin. Measured: 2.
-const MAX_FAR_DISAGREEMENTS: usize = 2;
-/// Overlaps YADE never established: no contact on step 1 either, so step 2 was again a first
-/// evaluation with the step-1 defect. Moving such a pair so that the origin, YADE's first choice
-/// of interior point, is at the exact contact point makes YADE find it (checked on 8 of the 10
-/// with V > 1e-20: errors 0 to 9e-10); the other 2 are slabs thinner than YADE's DISTANCE_LIMIT
-/// (2e-11), which has no interior point at all. Measured: 15 of 221 overlaps in the checked-in
-/// run, 16 in each of 4 runs under other heap layouts (the count depends on step 1).
-const MAX_NEVER_ESTABLISHED: usize = 20;
-/// Overlaps YADE could not evaluate at all (`yade_error`: it crashed, or a grain far from the
-/// origin lost its faces to YADE's plane merge). Measured: 0.
-const MAX_NOT_EVALUATED: usize = 0;
+/// Pairs far from the origin that disagree beyond the models, exactly these. YADE is not
+/// translation invariant there: contact-large-rand-005 and -010 (coordinates ~1e3, grain size
+/// ~1) are off by 4.8e-3 and 1.9e-5 in V at every step, and agree to 7e-14 and 7e-15 when both
+/// grains are moved exactly to the origin.
+const FAR_DISAGREEMENTS: [&str; 2] = ["contact-large-rand-005", "contact-large-rand-010"];
+/// Overlaps YADE never established in the checked-in run, exactly these: no contact on step 1
+/// either, so step 2 was again a first evaluation with the step-1 defect. Moving such a pair so
+/// that the origin, YADE's first choice of interior point, is at the exact contact point makes
+/// YADE find it (checked on 8 of the 10 with V > 1e-20: errors 0 to 9e-10); the other 2 are
+/// slabs thinner than YADE's DISTANCE_LIMIT (2e-11), which has no interior point at all. (Under
+/// other heap layouts the set changes with step 1: 16 in each of 4 runs; that is the fallback
+/// check's business, `scripts/yade/run --check-other-layout`. This test reads the checked-in
+/// file.)
+const NEVER_ESTABLISHED: [&str; 15] = [
+    "contact-edge-cross-f64-overlap-1e-5",
+    "contact-edge-cross-rot45-f64-overlap",
+    "contact-ulp-overlap-x",
+    "contact-ulp-overlap-1e3",
+    "contact-tiny-slab-1e-15",
+    "contact-tiny-slab-f64",
+    "contact-tiny-edge-cross-1e-5",
+    "contact-tiny-slab-1e3",
+    "contact-rand-032",
+    "contact-rand-082",
+    "contact-rand-093",
+    "contact-rand-174",
+    "contact-rand-185",
+    "contact-rand-195",
+    "contact-large-rand-002",
+];
 
 /// YADE gives no geometry to an intersection with V <= 1e-25 (Polyhedra_Ig2.cpp).
 const YADE_V_MIN: f64 = 1e-25;
@@ -216,9 +252,10 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
         .collect();
 
     let mut disagreements: Vec<String> = Vec::new();
-    let mut far: Vec<String> = Vec::new();
+    let mut far: Vec<(String, String)> = Vec::new();
     let mut never_established: Vec<String> = Vec::new();
-    let mut not_evaluated: Vec<String> = Vec::new();
+    let mut undetermined: Vec<String> = Vec::new();
+    let (mut normals_compared, mut forces_compared) = (0usize, 0usize);
     let mut cutoffs = 0usize;
     let mut agree = 0usize;
     let mut near_max = Maxima::default();
@@ -253,7 +290,10 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
         overlaps += 1;
         let ex = exact_overlap(r, id);
         if let Some(e) = y.get("yade_error") {
-            not_evaluated.push(format!("{id}: {}", e.as_str().unwrap_or("?")));
+            disagreements.push(format!(
+                "{id}: YADE could not evaluate it: {}",
+                e.as_str().unwrap_or("?")
+            ));
             continue;
         }
         let va = num(&y["grains"]["a"]["volume"], "V_A");
@@ -263,7 +303,7 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
             if v <= YADE_V_MIN || v >= (1.0 - CONTAINMENT_REL) * va.min(vb) {
                 cutoffs += 1;
             } else if !flag(s1, "active") {
-                never_established.push(format!("{id} (V = {v:e})"));
+                never_established.push(id.to_string());
             } else {
                 disagreements.push(format!(
                     "{id}: overlap V = {v:e}, YADE had a contact on step 1 and none on step 2"
@@ -287,7 +327,11 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
             bad.push(format!("contact point error {point:.3e} x size"));
         }
         let mut angle_ratio = 0.0;
-        if ex.normal_ok && !ex.coplanar {
+        let tol = ANGLE_K * ex.angle_model.max(ANGLE_FLOOR);
+        if ex.normal_ok && !ex.coplanar && tol > MAX_ANGLE_TOL {
+            undetermined.push(id.to_string());
+        } else if ex.normal_ok && !ex.coplanar {
+            normals_compared += 1;
             let ny = vec3(&s2["normal"], "YADE normal");
             let mut n = ex.normal;
             let mut f = ex.force;
@@ -305,7 +349,6 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
                     ));
                 }
             }
-            let tol = ANGLE_K * ex.angle_model.max(ANGLE_FLOOR);
             let ang = angle(ny, n);
             angle_ratio = ang / ex.angle_model.max(ANGLE_FLOOR);
             if ang > tol {
@@ -314,6 +357,7 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
                 ));
             }
             if let Some(f) = f {
+                forces_compared += 1;
                 let fy = vec3(&s2["normal_force"], "YADE normal force");
                 let e_f = norm(sub(fy, f)) / norm(f);
                 let tol_f = VOLUME_K * ex.volume_model + tol + 4.0 * f64::EPSILON;
@@ -332,45 +376,57 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
         if bad.is_empty() {
             agree += 1;
         } else if is_far {
-            far.push(format!("{id}: {}", bad.join("; ")));
+            far.push((id.to_string(), bad.join("; ")));
         } else {
             disagreements.push(format!("{id}: {}", bad.join("; ")));
         }
     }
     eprintln!(
         "yade_contact: {overlaps} overlaps: {agree} agree, {cutoffs} YADE cutoffs, {} never \
-         established, {} not evaluated, {} far from the origin, {} disagreements; near the origin \
-         the maxima are volume {:.3} x model, normal {:.3} x model, contact point {:.3e} x size",
+         established, {} normals undetermined, {} far from the origin, {} disagreements; \
+         {normals_compared} normals and {forces_compared} forces compared; near the origin the \
+         maxima are volume {:.3} x model, normal {:.3} x model, contact point {:.3e} x size",
         never_established.len(),
-        not_evaluated.len(),
+        undetermined.len(),
         far.len(),
         disagreements.len(),
         near_max.volume_ratio,
         near_max.angle_ratio,
         near_max.point
     );
-    assert!(overlaps > 0, "no overlap case to compare");
-    let lists = [
-        (
-            "could not be evaluated by YADE",
-            &not_evaluated,
-            MAX_NOT_EVALUATED,
-        ),
-        (
-            "were never established by YADE",
-            &never_established,
-            MAX_NEVER_ESTABLISHED,
-        ),
-        ("disagree far from the origin", &far, MAX_FAR_DISAGREEMENTS),
-        ("disagree on step 2", &disagreements, MAX_DISAGREEMENTS),
-    ];
-    for (what, list, max) in lists {
-        if list.len() > max {
-            panic!(
-                "{} cases {what} (at most {max} expected):\n  {}",
-                list.len(),
-                list.join("\n  ")
-            );
-        }
-    }
+    let named = |what: &str, got: &[String], pinned: &[&str]| {
+        let got: std::collections::BTreeSet<&str> = got.iter().map(String::as_str).collect();
+        let pinned: std::collections::BTreeSet<&str> = pinned.iter().copied().collect();
+        assert!(
+            got == pinned,
+            "the overlaps that {what} changed: now {got:?}, the named ones {pinned:?}"
+        );
+    };
+    assert!(
+        disagreements.is_empty(),
+        "{} cases disagree on step 2:\n  {}",
+        disagreements.len(),
+        disagreements.join("\n  ")
+    );
+    named(
+        "YADE never established",
+        &never_established,
+        &NEVER_ESTABLISHED,
+    );
+    named(
+        "have a normal YADE does not determine",
+        &undetermined,
+        &UNDETERMINED_NORMALS,
+    );
+    let far_ids: Vec<String> = far.iter().map(|(id, _)| id.clone()).collect();
+    named("disagree far from the origin", &far_ids, &FAR_DISAGREEMENTS);
+    assert!(
+        agree >= MIN_AGREEING,
+        "only {agree} overlaps agree (at least {MIN_AGREEING})"
+    );
+    assert!(
+        normals_compared >= MIN_NORMALS_COMPARED && forces_compared >= MIN_FORCES_COMPARED,
+        "only {normals_compared} normals and {forces_compared} forces compared (at least \
+         {MIN_NORMALS_COMPARED} and {MIN_FORCES_COMPARED})"
+    );
 }

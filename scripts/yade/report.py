@@ -39,10 +39,13 @@ YADE_V_MIN = 1e-25  # intersections with V <= this get no geometry
 CONTAINMENT_REL = 1e-9
 # Error models of YADE's double-precision constructions (golden/yade/README.md), with the
 # factors tests/yade_contact.rs allows. Measured maxima of error / model on step 2: 9.6 (volume),
-# 2.0 (normal), over the cases they apply to.
-VOLUME_K = 100.0
-ANGLE_K = 100.0
+# 2.0 (normal), over the cases they apply to and over heap layouts.
+VOLUME_K = 20.0
+ANGLE_K = 10.0
 ANGLE_FLOOR = 1e-14  # rad
+# A normal whose allowed angle (ANGLE_K x model) exceeds this (rad) is not determined by YADE's
+# double precision: it is not compared (tests/yade_contact.rs names the three such cases).
+MAX_ANGLE_TOL = 1e-2
 POINT_TOL = 1e-10  # contact point distance / grain size; measured maximum 7.3e-13
 # Beyond this ratio of coordinate magnitude to grain size a pair is "far from the origin".
 FAR = 100.0
@@ -209,7 +212,8 @@ def metrics(ex, ycase, step):
     m["flip_explained"] = m["flipped"] and dot(n, sub(ycase["grains"]["b"]["centroid"], s["contact_point"])) < 0
     line = angle(s["normal"], [-x for x in n]) if m["flip_explained"] else angle(s["normal"], n)
     m["line_angle"] = math.degrees(line)
-    if m["normal_ok"] and not m["coplanar"]:
+    m["undetermined"] = ANGLE_K * max(angle_model(ex), ANGLE_FLOOR) > MAX_ANGLE_TOL
+    if m["normal_ok"] and not m["coplanar"] and not m["undetermined"]:
         m["angle_ratio"] = line / max(angle_model(ex), ANGLE_FLOOR)
     if "normal_force" in ex:
         F = ex["normal_force"]["f64"]
@@ -403,8 +407,10 @@ def main():
                [m["line_angle"] for _, _, m in both2 if "angle_ratio" in m]))
     w(dist_row("contact point distance / size (L <= %g x size)" % FAR, [m["point"] for m in near]))
     w("")
-    w("Allowed by the test: volume <= %g x model, normal <= %g x model (at least %g rad), contact "
-      "point <= %g x size." % (VOLUME_K, ANGLE_K, ANGLE_FLOOR, POINT_TOL))
+    w("Allowed by the test: volume <= %g x model, normal <= %g x model (at least %g rad; a normal "
+      "whose allowance would exceed %g rad is not determined by YADE's double precision and is not "
+      "compared), contact point <= %g x size."
+      % (VOLUME_K, ANGLE_K, ANGLE_FLOOR, MAX_ANGLE_TOL, POINT_TOL))
     w("")
     verdicts = {}
     for ex, y in pairs:
@@ -420,13 +426,13 @@ def main():
         for cid, d in verdicts.get(c, []):
             w("- %s: `%s`: %s" % (c, cid, d))
     w("")
-    blind = ["`%s` (model %s rad, seen %s deg)" % (ex["id"], g3(angle_model(ex)), g3(m["line_angle"]))
-             for ex, _, m in both2 if "angle_ratio" in m and angle_model(ex) > 1e-2]
-    w("Compared normals that the model says YADE cannot resolve (model > 0.01 rad: a small shell "
-      "curve far from the origin): %s." % (", ".join(blind) or "none"))
-    w("")
-    excluded = [(ex["id"], "coplanar faces" if m["coplanar"] else "normal " + ex["normal"]["status"])
-                for ex, _, m in both2 if "angle_ratio" not in m]
+    def why(ex, m):
+        if m["coplanar"]:
+            return "coplanar faces"
+        if ex["normal"]["status"] != "ok":
+            return "normal " + ex["normal"]["status"]
+        return "undetermined: model %s rad, seen %s deg" % (g3(angle_model(ex)), g3(m["line_angle"]))
+    excluded = [(ex["id"], why(ex, m)) for ex, _, m in both2 if "angle_ratio" not in m]
     w("Normals not compared on step 2 (%d): %s." % (len(excluded), ", ".join(
         "`%s` (%s)" % e for e in excluded) or "none"))
     w("")
