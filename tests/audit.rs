@@ -431,3 +431,160 @@ fn extreme_engine_values_give_finite_reports() {
     assert!(!err.contains("panicked"), "{err}");
     common::assert_no_non_finite(&dir.join("r"));
 }
+
+/// Each threshold is tested where it bites: a planted error of 0.9 times the default limit
+/// passes, one of 1.1 times fails naming that check, for the volume (V (1 + r)), the contact
+/// point (moved by r d along x, d = (6 V_s / pi)^(1/3) with V_s the smaller grain's exact
+/// volume), the normal (turned by r degrees) and the normal force (k_n V (1 + r)); and each count
+/// passes at its limit and fails one above it (a deleted contact against `missed` 1 and 0, a
+/// flipped normal against `flipped_normals` 1 and 0). The clean state's own errors are a few ulps.
+#[test]
+fn planted_errors_just_below_each_threshold_pass_and_just_above_fail() {
+    let clean = clean_state();
+    let file = parse_scene(&scene()).unwrap();
+    let k = 1;
+    let c = &clean["contacts"][k];
+    let ids: Vec<Value> = clean["bodies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["id"].clone())
+        .collect();
+    let volume_of = |id: &Value| {
+        let i = ids
+            .iter()
+            .position(|x| x == id)
+            .expect("a body of the pair");
+        file.scene.bodies[i].volume.to_f64()
+    };
+    let v_s = volume_of(&c["pair"][0]).min(volume_of(&c["pair"][1]));
+    let d = (6.0 * v_s / std::f64::consts::PI).cbrt();
+    let f64s = |v: &Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let n = f64s(&c["normal"]);
+    // A unit vector perpendicular to n.
+    let e = if n[0].abs() < 0.5 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let t = [
+        n[1] * e[2] - n[2] * e[1],
+        n[2] * e[0] - n[0] * e[2],
+        n[0] * e[1] - n[1] * e[0],
+    ];
+    let tn = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+    let dir = scratch("near-threshold");
+    let run = |name: &str, s: &Value, thresholds: Option<&str>| -> (Option<i32>, Vec<String>) {
+        let d = dir.join(name);
+        std::fs::create_dir_all(&d).unwrap();
+        let mut extra = Vec::new();
+        if let Some(t) = thresholds {
+            let p = d.join("t.json");
+            std::fs::write(&p, t).unwrap();
+            extra = vec!["--thresholds".to_string(), p.to_str().unwrap().to_string()];
+        }
+        let extra: Vec<&str> = extra.iter().map(String::as_str).collect();
+        let o = audit(&write_state(&d, s), &d.join("r"), &extra);
+        (o.status.code(), exceeded(&report(&d.join("r"))))
+    };
+    type Plant<'a> = Box<dyn Fn(&mut Value, f64) + 'a>;
+    let plants: [(&str, f64, Plant); 4] = [
+        (
+            "volume_rel",
+            1e-6,
+            Box::new(|s, r| {
+                let v = s["contacts"][k]["volume"].as_f64().unwrap();
+                s["contacts"][k]["volume"] = json!(v * (1.0 + r));
+            }),
+        ),
+        (
+            "point_rel",
+            1e-6,
+            Box::new(|s, r| {
+                let p = f64s(&s["contacts"][k]["point"]);
+                s["contacts"][k]["point"] = json!([p[0] + r * d, p[1], p[2]]);
+            }),
+        ),
+        (
+            "normal_angle_deg",
+            1e-4,
+            Box::new(|s, r| {
+                let a = r.to_radians();
+                let turned: Vec<f64> = (0..3)
+                    .map(|i| n[i] * a.cos() + t[i] / tn * a.sin())
+                    .collect();
+                s["contacts"][k]["normal"] = json!(turned);
+            }),
+        ),
+        (
+            "normal_force_rel",
+            1e-6,
+            Box::new(|s, r| {
+                let f = s["contacts"][k]["normal_force"].as_f64().unwrap();
+                s["contacts"][k]["normal_force"] = json!(f * (1.0 + r));
+            }),
+        ),
+    ];
+    for (check, limit, plant) in &plants {
+        for (factor, fails) in [(0.9, false), (1.1, true)] {
+            let mut s = clean.clone();
+            plant(&mut s, factor * limit);
+            let (code, exceeded) = run(&format!("{check}-{factor}"), &s, None);
+            if fails {
+                assert_eq!(code, Some(1), "{check} at {factor} x its limit passed");
+                assert_eq!(exceeded, [check.to_string()], "{check} at {factor} x");
+            } else {
+                assert_eq!(
+                    code,
+                    Some(0),
+                    "{check} at {factor} x its limit failed: {exceeded:?}"
+                );
+            }
+        }
+    }
+    let counts: [(&str, Plant); 2] = [
+        (
+            "missed",
+            Box::new(|s, _| {
+                s["contacts"].as_array_mut().unwrap().remove(k);
+            }),
+        ),
+        (
+            "flipped_normals",
+            Box::new(|s, _| {
+                let flipped: Vec<f64> = f64s(&s["contacts"][k]["normal"])
+                    .iter()
+                    .map(|x| -x)
+                    .collect();
+                s["contacts"][k]["normal"] = json!(flipped);
+            }),
+        ),
+    ];
+    for (check, plant) in &counts {
+        let mut s = clean.clone();
+        plant(&mut s, 0.0);
+        for (allowed, fails) in [(1, false), (0, true)] {
+            // (A flipped normal is also 180 degrees off: the angle check is disabled here.)
+            let t = format!(
+                r#"{{"format": "polyoracle-audit-thresholds/1", "{check}": {allowed}, "normal_angle_deg": null}}"#
+            );
+            let (code, exceeded) = run(&format!("{check}-{allowed}"), &s, Some(&t));
+            assert_eq!(
+                code,
+                Some(if fails { 1 } else { 0 }),
+                "{check} = 1 against {allowed}"
+            );
+            assert_eq!(
+                exceeded.contains(&check.to_string()),
+                fails,
+                "{check}: {exceeded:?}"
+            );
+        }
+    }
+}
