@@ -139,6 +139,39 @@ pub struct Overlap {
 /// zero component needs an enclosure narrower than the smallest subnormal, about 1100 bits).
 pub const NORMAL_LADDER: [u32; 3] = [1, 4, 16];
 
+/// The precisions of the covariance's output rounding ([`covariance_rounded`]), as multiples of
+/// the working precision: an entry that is exactly zero while its terms are irrational needs an
+/// enclosure inside +-2^-1075, about 1100 bits plus the entries' magnitude.
+pub const COVARIANCE_LADDER: [u32; 4] = [1, 4, 16, 64];
+
+/// The correctly rounded f64 of every entry of the overlap's covariance (a zero as `+0.0`),
+/// certified from its rigorous enclosure recomputed at each level of [`COVARIANCE_LADDER`] until
+/// both ends of every entry round to the same f64; `None` when some entry is not certified at the
+/// last level. An empty shell curve has the zero matrix. (The engine never needs this: it is the
+/// golden output of the `contact` op; [`Overlap::covariance`] stays the working-precision
+/// midpoint.)
+pub fn covariance_rounded(o: &Overlap, prec: Precision) -> Option<[[f64; 3]; 3]> {
+    let v = o.intersection.vertices();
+    let segments: Vec<Segment> = o
+        .shell_curve
+        .iter()
+        .map(|&(i, j)| Segment::new(&v[0], &v[i], &v[j]))
+        .collect();
+    if segments.is_empty() {
+        return Some([[0.0; 3]; 3]);
+    }
+    COVARIANCE_LADDER.iter().find_map(|&m| {
+        let cov = covariance_enclosure(&segments, &o.length_squared, Precision(prec.bits() * m));
+        let mut out = [[0.0; 3]; 3];
+        for (row, enclosure) in out.iter_mut().zip(&cov) {
+            for (x, e) in row.iter_mut().zip(enclosure) {
+                *x = e.round_f64_zero_positive()?;
+            }
+        }
+        Some(out)
+    })
+}
+
 /// The contact of two grains.
 #[derive(Clone, Debug)]
 pub enum ContactOutcome {

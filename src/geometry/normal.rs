@@ -4,11 +4,12 @@
 //! eigenvalue of the shell curve's exact length-weighted covariance C (its entries involve the
 //! square roots of the segments' exact squared lengths, so C is irrational), rounded component by
 //! component to the nearest f64 (ties to even; a component that rounds to zero is written `+0.0`),
-//! then oriented from A towards B: the rounded vector n is negated (IEEE negation: a zero
-//! component becomes `-0.0`) when `n . (c_B - c_A) < 0`
-//! exactly (c the exact centroids of the grains), and when that product is exactly zero, when its
-//! first non-zero component is negative. Rounding commutes with negation, so this is well defined
-//! although u is only defined up to its sign.
+//! then oriented from A towards B: the non-zero components of the rounded vector n are negated
+//! when `n . (c_B - c_A) < 0` exactly (c the exact centroids of the grains), and when that
+//! product is exactly zero, when its first non-zero component is negative; zero components stay
+//! `+0.0`. Rounding commutes with negation and zeros keep their sign, so this is well defined
+//! although u is only defined up to its sign (an IEEE negation of the zeros would make their sign
+//! depend on which of +-u was rounded).
 //!
 //! **How it is certified** ([`rounded_eigenvector`]). From a rigorous interval enclosure of C at a
 //! precision p (every matrix in it is a candidate for the exact C):
@@ -239,8 +240,9 @@ pub fn rounded_unit(n: &[Interval; 3]) -> Option<[f64; 3]> {
 }
 
 /// Orients a rounded normal by the sign of `n . (c_B - c_A)` as given by `dot` (module
-/// documentation): negated when negative, and when zero, when its first non-zero component is
-/// negative. `None` when `dot` cannot decide the sign.
+/// documentation): its non-zero components negated when negative, and when zero, when its first
+/// non-zero component is negative; zero components stay `+0.0`. `None` when `dot` cannot decide
+/// the sign.
 pub fn orient_rounded(
     n: [f64; 3],
     dot: impl FnOnce(&[f64; 3]) -> Option<Ordering>,
@@ -253,5 +255,9 @@ pub fn orient_rounded(
             .find(|x| **x != 0.0)
             .is_some_and(|x| x.is_sign_negative()),
     };
-    Some(if flip { n.map(|x| -x) } else { n })
+    Some(if flip {
+        n.map(|x| if x == 0.0 { 0.0 } else { -x })
+    } else {
+        n
+    })
 }

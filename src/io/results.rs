@@ -4,7 +4,7 @@ use super::cases::{Case, InputError, Op};
 use crate::exact::num::rational_string;
 use crate::exact::{Plane, Point, Precision, rational_to_f64};
 use crate::geometry::contact::{
-    Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind,
+    Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind, covariance_rounded,
 };
 use crate::geometry::grain::{Grain, grain};
 use crate::geometry::split::{Criterion, Decision, Reported, SplitAnalysis, split};
@@ -398,14 +398,27 @@ fn contact_json(
                 "shell_curve".into(),
                 json!({"segments": segments, "length_squared": l2}),
             );
-            let cov: Vec<Value> = o
-                .covariance
-                .iter()
-                .map(|row| float_f64s(row))
-                .collect::<Result<_, _>>()?;
+            // Correctly rounded where certified (always, in the golden data), else the rounded
+            // midpoint of the working-precision enclosure.
+            let (cov, correctly_rounded): (Vec<Value>, bool) = match covariance_rounded(o, prec) {
+                Some(m) => (
+                    m.iter()
+                        .map(|row| row.iter().map(|&x| f64_json(x)).collect::<Result<_, _>>())
+                        .collect::<Result<_, _>>()?,
+                    true,
+                ),
+                None => (
+                    o.covariance
+                        .iter()
+                        .map(|row| float_f64s(row))
+                        .collect::<Result<_, _>>()?,
+                    false,
+                ),
+            };
             out.insert(
                 "covariance".into(),
-                json!({"precision_bits": prec.bits(), "f64": cov}),
+                json!({"precision_bits": prec.bits(), "f64": cov,
+                       "correctly_rounded": correctly_rounded}),
             );
             out.insert(
                 "normal".into(),
