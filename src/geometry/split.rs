@@ -18,14 +18,19 @@
 //!   also rounds the principal moments of `mass.rs`), an integer eigenvalue is recognised exactly,
 //!   and an irrational one is rounded by locating it between two adjacent f64s and testing it
 //!   against their midpoint. No tolerance anywhere.
-//! - **Directions**: for three distinct values, the eigenvectors of Jacobi rotations in MPFR at
-//!   the case's precision (default 256 bits), rounded to f64 (not certified). For repeated values
+//! - **Directions**: for three distinct values, a rational eigenvalue's exact null vector of
+//!   sigma - r Id (`null_vector`), an irrational one's eigenvector of Jacobi rotations in MPFR at
+//!   the case's precision (default 256 bits) with its exactly zero components set to zero
+//!   (`zero_components_of_irrational`, exact) and renormalised; rounded to f64 (Jacobi's non-zero
+//!   components are not certified). For repeated values
 //!   the exact rational construction of [`principal_stresses`]: the simple eigenvector u is a
 //!   non-zero column of sigma - r Id (r the repeated value); the axis chosen in the repeated
 //!   eigenspace u^perp is the projection of the coordinate axis x_k with the smallest |u_k|
 //!   (the first such k), x_k - (u_k / |u|^2) u; the third axis is their cross product; all three
-//!   equal (hydrostatic): the coordinate axes x, y, z. Each direction is normalised in MPFR and
-//!   made to have a positive first non-zero f64 component.
+//!   equal (hydrostatic): the coordinate axes x, y, z. An exact vector is normalised in MPFR as
+//!   sign(v_k) sqrt(v_k^2 / |v|^2) per component (exact zeros stay zero; equal magnitudes give
+//!   equal values, so e_I +- e_III cancels exactly where exactly zero). Each direction is made to
+//!   have a positive first non-zero f64 component.
 //! - **Criterion** `paper` (eq. (3)): sigma_e = sigma_I - sigma_III / 2; `yade_von_mises`
 //!   (YADE's `PolyhedraSplitter`): sigma_e = sqrt(((s1-s2)^2 + (s1-s3)^2 + (s2-s3)^2)/2), whose
 //!   square (3 tr(sigma^2) - tr(sigma)^2)/2 is exact. Strength f_t = f0 (r0 / r_eq)^alpha,
@@ -863,10 +868,16 @@ fn principal_of(
 ) -> Result<PrincipalStresses, OutOfRange> {
     let values = spectrum.rounded_descending()?;
     let p = prec.bits();
+    // The unit vector along an exact rational v, each component sign(v_k) sqrt(v_k^2 / |v|^2)
+    // from the exact ratio: an exact zero stays zero, and components of equal exact magnitude (in
+    // this or another such vector) get identical MPFR values, so that e_I +- e_III cancels
+    // exactly where it is exactly zero.
     let mpfr_unit = |v: &[Rational; 3]| -> [Float; 3] {
         let n2: Rational = v.iter().map(|x| Rational::from(x * x)).sum();
-        let norm = Float::with_val(p, &n2).sqrt();
-        std::array::from_fn(|k| Float::with_val(p, &v[k]) / &norm)
+        std::array::from_fn(|k| {
+            let m = Float::with_val(p, Rational::from(&v[k] * &v[k]) / &n2).sqrt();
+            if v[k] < 0 { -m } else { m }
+        })
     };
     let axis =
         |k: usize| -> [Rational; 3] { std::array::from_fn(|i| Rational::from(u32::from(i == k))) };
@@ -886,7 +897,36 @@ fn principal_of(
                     .unwrap_or(Ordering::Equal)
                     .then(x.cmp(&y))
             });
-            order.map(|col| std::array::from_fn(|row| vecs[row][col].clone()))
+            let jacobi: [[Float; 3]; 3] =
+                order.map(|col| std::array::from_fn(|row| vecs[row][col].clone()));
+            // Exact where exactness is available (module documentation, "Directions"): a
+            // rational eigenvalue has an exact null vector of sigma - lambda Id; an irrational
+            // one keeps Jacobi's vector with its exactly zero components (decided exactly) set
+            // to zero and the rest renormalised.
+            let mut dirs = jacobi;
+            for (k, d) in dirs.iter_mut().enumerate() {
+                match &spectrum.roots[2 - k] {
+                    Root::Exact(r) => *d = mpfr_unit(&null_vector(sigma, r)),
+                    Root::Bracket { .. } => {
+                        let zero = zero_components_of_irrational(sigma);
+                        if zero.iter().any(|&z| z) {
+                            for (x, &z) in d.iter_mut().zip(&zero) {
+                                if z {
+                                    *x = Float::with_val(p, 0);
+                                }
+                            }
+                            let n2 = d.iter().fold(Float::with_val(p, 0), |acc, x| {
+                                acc + Float::with_val(p, x * x)
+                            });
+                            let norm = n2.sqrt();
+                            for x in d.iter_mut() {
+                                *x = Float::with_val(p, &*x / &norm);
+                            }
+                        }
+                    }
+                }
+            }
+            dirs
         }
         Repeated::All => [0, 1, 2].map(|k| mpfr_unit(&axis(k))),
         repeated => {
@@ -938,6 +978,61 @@ fn principal_of(
         directions_mpfr: dirs,
         repeated: spectrum.repeated,
         precision: prec,
+    })
+}
+
+/// A non-zero exact null vector of sigma - r Id for a simple rational eigenvalue r: the first
+/// non-zero cross product of two of its rows (rank 2).
+fn null_vector(sigma: &[[Rational; 3]; 3], r: &Rational) -> [Rational; 3] {
+    let row = |i: usize| -> [Rational; 3] {
+        std::array::from_fn(|j| {
+            let mut x = sigma[i][j].clone();
+            if i == j {
+                x -= r;
+            }
+            x
+        })
+    };
+    let cross = |u: &[Rational; 3], w: &[Rational; 3]| -> [Rational; 3] {
+        std::array::from_fn(|i| {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            Rational::from(&u[j] * &w[k]) - Rational::from(&u[k] * &w[j])
+        })
+    };
+    [(0, 1), (0, 2), (1, 2)]
+        .iter()
+        .map(|&(i, j)| cross(&row(i), &row(j)))
+        .find(|v| v.iter().any(|x| *x != 0))
+        .expect("a simple eigenvalue leaves sigma - r Id of rank 2")
+}
+
+/// Which components of the eigenvectors of the irrational simple eigenvalues of sigma are exactly
+/// zero. For a simple eigenvalue lambda, adj(sigma - lambda Id) is a non-zero multiple of u u^T,
+/// so u_k = 0 exactly when the principal 2x2 minor q_k(lambda) = det(sigma_(-k) - lambda Id) is 0.
+/// An irrational lambda is a root of the quadratic q_k exactly when q_k divides the characteristic
+/// polynomial p (then p = q_k (x - r) with r rational, and the irrational eigenvalues are q_k's
+/// roots); with q_k = x^2 - s x + m and p = x^3 - t x^2 + c x - d that is s (t - s) + m = c and
+/// m (t - s) = d. The answer is the same for both irrational eigenvalues.
+fn zero_components_of_irrational(sigma: &[[Rational; 3]; 3]) -> [bool; 3] {
+    let t: Rational = (0..3).map(|i| sigma[i][i].clone()).sum();
+    let minor = |i: usize, j: usize| -> Rational {
+        Rational::from(&sigma[i][i] * &sigma[j][j]) - Rational::from(&sigma[i][j] * &sigma[j][i])
+    };
+    let c = minor(0, 1) + minor(0, 2) + minor(1, 2);
+    let det = {
+        let m = sigma;
+        let cof = |a: usize, b: usize, x: usize, y: usize| {
+            Rational::from(&m[a][x] * &m[b][y]) - Rational::from(&m[a][y] * &m[b][x])
+        };
+        Rational::from(&m[0][0] * &cof(1, 2, 1, 2)) - Rational::from(&m[0][1] * &cof(1, 2, 0, 2))
+            + Rational::from(&m[0][2] * &cof(1, 2, 0, 1))
+    };
+    std::array::from_fn(|k| {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let s = Rational::from(&sigma[i][i] + &sigma[j][j]);
+        let m = minor(i, j);
+        let u = Rational::from(&t - &s);
+        Rational::from(&s * &u) + &m == c && Rational::from(&m * &u) == det
     })
 }
 
