@@ -2,7 +2,7 @@
 //! moments (correctly rounded f64) and principal axes (MPFR).
 
 use super::polyhedron::ConvexPolyhedron;
-use super::sturm::{Characteristic, Eigenvalues};
+use super::sturm::{Characteristic, Eigenvalues, zero_eigenvector_components};
 use crate::exact::{Point, Precision, rational_to_f64};
 use rug::{Float, Integer, Rational};
 use std::cmp::Ordering;
@@ -289,13 +289,14 @@ pub fn jacobi_mpfr_floats(
 pub const JACOBI_MAX_SWEEPS: usize = 50;
 
 impl MassProperties {
-    /// Principal moments (correctly rounded) and axes (MPFR at `prec`, then rounded to f64).
+    /// Principal moments (correctly rounded) and axes (MPFR at `prec`, then rounded to f64, exact
+    /// zeros decided exactly).
     ///
     /// Axes are ordered like the moments; each is made to have a positive first non-zero f64
     /// component. For a repeated moment the axes are one orthonormal basis of its eigenspace.
     pub fn principal(&self, prec: Precision) -> Principal {
         let moments = eigenvalues_rounded(&self.inertia);
-        let (vals, vecs) = jacobi_mpfr(&self.inertia, prec);
+        let (vals, mut vecs) = jacobi_mpfr(&self.inertia, prec);
         let mut order = [0usize, 1, 2];
         order.sort_by(|&x, &y| {
             vals[x]
@@ -303,6 +304,33 @@ impl MassProperties {
                 .unwrap_or(Ordering::Equal)
                 .then(x.cmp(&y))
         });
+        // Three distinct eigenvalues: the components of their eigenvectors that are exactly zero
+        // (decided exactly, `zero_eigenvector_components`) are set to zero and the rest
+        // renormalised, so that no rounding residue stands for an exact zero (and decides the
+        // sign rule below).
+        if matches!(
+            Characteristic::of(&self.inertia).eigenvalues,
+            Eigenvalues::Distinct(_)
+        ) {
+            let zero = zero_eigenvector_components(&self.inertia);
+            let p = prec.bits();
+            for (rank, &col) in order.iter().enumerate() {
+                if zero[rank].iter().any(|&z| z) {
+                    for (row, &z) in zero[rank].iter().enumerate() {
+                        if z {
+                            vecs[row][col] = Float::with_val(p, 0);
+                        }
+                    }
+                    let n2 = (0..3).fold(Float::with_val(p, 0), |acc, row| {
+                        acc + Float::with_val(p, &vecs[row][col] * &vecs[row][col])
+                    });
+                    let norm = n2.sqrt();
+                    for row in &mut vecs {
+                        row[col] = Float::with_val(p, &row[col] / &norm);
+                    }
+                }
+            }
+        }
         let axes = order.map(|col| {
             let mut ax = [0, 1, 2].map(|row| vecs[row][col].to_f64());
             if ax.iter().find(|x| **x != 0.0).is_some_and(|x| *x < 0.0) {

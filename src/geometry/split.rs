@@ -21,7 +21,7 @@
 //! - **Directions**: for three distinct values, a rational eigenvalue's exact null vector of
 //!   sigma - r Id (`null_vector`), an irrational one's eigenvector of Jacobi rotations in MPFR at
 //!   the case's precision (default 256 bits) with its exactly zero components set to zero
-//!   (`zero_components_of_irrational`, exact) and renormalised; rounded to f64 (Jacobi's non-zero
+//!   (`zero_eigenvector_components`, exact) and renormalised; rounded to f64 (Jacobi's non-zero
 //!   components are not certified). For repeated values
 //!   the exact rational construction of [`principal_stresses`]: the simple eigenvector u is a
 //!   non-zero column of sigma - r Id (r the repeated value); the axis chosen in the repeated
@@ -126,7 +126,9 @@
 
 use super::mass::jacobi_mpfr;
 use super::polyhedron::ConvexPolyhedron;
-use super::sturm::{Characteristic, Dyadic, Eigenvalues, Root, RootCounter};
+use super::sturm::{
+    Characteristic, Dyadic, Eigenvalues, Root, RootCounter, zero_eigenvector_components,
+};
 use crate::exact::interval::Interval;
 use crate::exact::num::rational_to_f64;
 use crate::exact::{Plane, Precision};
@@ -908,7 +910,7 @@ fn principal_of(
                 match &spectrum.roots[2 - k] {
                     Root::Exact(r) => *d = mpfr_unit(&null_vector(sigma, r)),
                     Root::Bracket { .. } => {
-                        let zero = zero_components_of_irrational(sigma);
+                        let zero = zero_eigenvector_components(sigma)[2 - k];
                         if zero.iter().any(|&z| z) {
                             for (x, &z) in d.iter_mut().zip(&zero) {
                                 if z {
@@ -1004,36 +1006,6 @@ fn null_vector(sigma: &[[Rational; 3]; 3], r: &Rational) -> [Rational; 3] {
         .map(|&(i, j)| cross(&row(i), &row(j)))
         .find(|v| v.iter().any(|x| *x != 0))
         .expect("a simple eigenvalue leaves sigma - r Id of rank 2")
-}
-
-/// Which components of the eigenvectors of the irrational simple eigenvalues of sigma are exactly
-/// zero. For a simple eigenvalue lambda, adj(sigma - lambda Id) is a non-zero multiple of u u^T,
-/// so u_k = 0 exactly when the principal 2x2 minor q_k(lambda) = det(sigma_(-k) - lambda Id) is 0.
-/// An irrational lambda is a root of the quadratic q_k exactly when q_k divides the characteristic
-/// polynomial p (then p = q_k (x - r) with r rational, and the irrational eigenvalues are q_k's
-/// roots); with q_k = x^2 - s x + m and p = x^3 - t x^2 + c x - d that is s (t - s) + m = c and
-/// m (t - s) = d. The answer is the same for both irrational eigenvalues.
-fn zero_components_of_irrational(sigma: &[[Rational; 3]; 3]) -> [bool; 3] {
-    let t: Rational = (0..3).map(|i| sigma[i][i].clone()).sum();
-    let minor = |i: usize, j: usize| -> Rational {
-        Rational::from(&sigma[i][i] * &sigma[j][j]) - Rational::from(&sigma[i][j] * &sigma[j][i])
-    };
-    let c = minor(0, 1) + minor(0, 2) + minor(1, 2);
-    let det = {
-        let m = sigma;
-        let cof = |a: usize, b: usize, x: usize, y: usize| {
-            Rational::from(&m[a][x] * &m[b][y]) - Rational::from(&m[a][y] * &m[b][x])
-        };
-        Rational::from(&m[0][0] * &cof(1, 2, 1, 2)) - Rational::from(&m[0][1] * &cof(1, 2, 0, 2))
-            + Rational::from(&m[0][2] * &cof(1, 2, 0, 1))
-    };
-    std::array::from_fn(|k| {
-        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-        let s = Rational::from(&sigma[i][i] + &sigma[j][j]);
-        let m = minor(i, j);
-        let u = Rational::from(&t - &s);
-        Rational::from(&s * &u) + &m == c && Rational::from(&m * &u) == det
-    })
 }
 
 /// An enclosure of f_t = f0 (r0 / r_eq)^alpha, r_eq = (3 V / (4 pi))^(1/3), at `bits`: exact when
