@@ -8,7 +8,8 @@
 //! - no grain of the vibration stage has a vertex above the removal height (exact rationals read
 //!   from its scene file),
 //! - per variant, the logged removed volume is the exact difference of the crushable volumes
-//!   of the start and final states (recomputed from the files through the library),
+//!   of the start and final states (recomputed from the files through the library), also in a
+//!   variant that removes fragments (so that it is not 0 against 0),
 //! - the plots and pictures exist (PNG signature, SVG root element).
 //!
 //! Bad configurations exit 2 with the field named.
@@ -194,6 +195,53 @@ fn smoke_runs_resumes_and_keeps_its_reviewed_summary() {
         got,
         read(&golden),
         "the smoke summary changed: review, then regenerate (see this file's documentation)"
+    );
+}
+
+/// A variant that crushes and removes fragments, so that the mass balance compares something:
+/// the smoke preset at f0 = 6 MPa with fragments below 4 cm^3 removed (measured: 10 breakages,
+/// 29 cm^3 removed). The removed volume the series logs must be the exact difference of the
+/// crushable volumes of the start and final states (recomputed here through the library), and
+/// positive; the summary's removed mass the difference of its start and end masses.
+#[test]
+fn a_variant_that_removes_fragments_balances_its_mass() {
+    let dir = scratch("removal");
+    let cfg = dir.join("removal.json");
+    std::fs::write(
+        &cfg,
+        r#"{"format": "polyoracle-oedometer/1", "crushing": {"f0": [6e6], "min_volume": 4e-6}}"#,
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (code, err) = finish(start(&out, &["--config", cfg.to_str().unwrap()]));
+    assert_eq!(code, 0, "{err}");
+    independent_checks(&out);
+    let vd = out.join("f0-6");
+    let start = parse_scene(&json(&vd.join("stage.json"))).unwrap().scene;
+    let end = restore_checkpoint(&json(&vd.join("final.json")))
+        .unwrap()
+        .scene;
+    let removed = crushable_volume(&start) - crushable_volume(&end);
+    assert!(
+        removed > 0,
+        "no fragment was removed: the check compares nothing"
+    );
+    let summary = json(&out.join("summary.json"));
+    let v = &summary["variants"][0];
+    assert!(v["breakages"].as_u64().unwrap() >= 2, "{v}");
+    let m = &v["mass"];
+    let (s, e, r) = (
+        m["start"].as_f64().unwrap(),
+        m["end"].as_f64().unwrap(),
+        m["removed"].as_f64().unwrap(),
+    );
+    assert!(
+        r > 0.0 && ((s - e) - r).abs() <= 4.0 * f64::EPSILON * s,
+        "{m}"
+    );
+    assert_eq!(
+        m["removed_volume"].as_f64().unwrap(),
+        Float::with_val(53, &removed).to_f64()
     );
 }
 
