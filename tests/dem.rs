@@ -38,10 +38,14 @@ fn run_to_end(doc: &Value) -> Scene {
     s.scene
 }
 
-/// Without damping and friction the collision of two cubes (face to face, the normal force a
-/// function of the gap only) is elastic: the kinetic energy after separation equals the one
-/// before up to the integration error, which must shrink at least linearly with dt (measured:
-/// second order). The bookkeeping identity (kinetic - works) holds to rounding at every dt.
+/// Without damping and friction the collision of two cubes (face to face, B's face inside A's, so
+/// V_I = A delta: a linear spring k = k_n A with the pair's k_n) is elastic: the kinetic energy
+/// after separation equals the one before up to the integration error. Its bound, derived in
+/// `tests/analytic.rs` (`face_on_cubes_are_a_linear_spring`): the relative exit velocity is within
+/// a factor [cos(w' dt/2), 1/cos(w' dt/2)] of the entry one (w' the leapfrog's frequency of
+/// w = sqrt(k/m*)), so the kinetic energy changes by at most tan^2(w' dt/2) of itself: second
+/// order in dt, checked at every dt. The bookkeeping identity (kinetic - works) holds to
+/// rounding at every dt.
 #[test]
 fn collision_energy_error_shrinks_with_dt() {
     let ke0 = parse_scene(&head_on(1e-5, 0))
@@ -62,15 +66,18 @@ fn collision_energy_error_shrinks_with_dt() {
         );
         // The cubes bounced: velocities reversed.
         assert!(s.bodies[0].state.vel[0] < 0.0 && s.bodies[1].state.vel[0] > 0.0);
-        errors.push((ke - ke0).abs() / ke0);
+        let (ma, mb) = (s.bodies[0].mass, s.bodies[1].mass);
+        let w = (1e10 / 2.0 * 9e-4 / (ma * mb / (ma + mb))).sqrt();
+        let wd = 2.0 * (w * dt / 2.0).asin() / dt;
+        let bound = (wd * dt / 2.0).tan().powi(2) + 1e-12;
+        let error = (ke - ke0).abs() / ke0;
+        assert!(
+            error <= bound,
+            "dt {dt}: relative energy error {error} above tan^2(w' dt/2) = {bound}"
+        );
+        errors.push(error);
     }
-    let orders: Vec<f64> = errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
-    eprintln!("relative energy errors {errors:?}, observed orders {orders:?}");
-    assert!(errors[0] > errors[3], "{errors:?}");
-    assert!(
-        orders.iter().all(|&o| o > 0.9),
-        "convergence order below 1: {orders:?}"
-    );
+    eprintln!("relative energy errors {errors:?}");
 }
 
 /// An oblique, rotating, frictional collision of two grains with gravity and damping: two runs

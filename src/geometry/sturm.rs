@@ -420,6 +420,70 @@ impl RootCounter {
     }
 }
 
+/// Which components of the unit eigenvectors of a symmetric rational 3x3 matrix m with three
+/// distinct eigenvalues are exactly zero: `zero[r][k]` for the eigenvalue of ascending rank r and
+/// component k. Exact, no eigenvalue needed.
+///
+/// For a simple eigenvalue lambda, adj(m - lambda Id) is a non-zero multiple of u u^T (u its unit
+/// eigenvector), so u_k = 0 exactly when the principal 2x2 minor q_k(lambda) = det(m_(-k) -
+/// lambda Id), a monic quadratic, vanishes: lambda is a common root of q_k and the
+/// characteristic polynomial p = x^3 - t x^2 + c x - d. Dividing, p = q_k (x - w) + R with R
+/// linear. R = 0: q_k divides p, the two eigenvalues other than w are q_k's roots. Otherwise the
+/// only possible common root is R's root s, when q_k(s) = 0. The rank of the rational eigenvalue
+/// w or s among the three follows exactly from the quadratic p / (x - w): below both of its
+/// roots, between them, or above.
+pub(crate) fn zero_eigenvector_components(m: &[[Rational; 3]; 3]) -> [[bool; 3]; 3] {
+    let t: Rational = (0..3).map(|i| m[i][i].clone()).sum();
+    let minor = |i: usize, j: usize| -> Rational {
+        Rational::from(&m[i][i] * &m[j][j]) - Rational::from(&m[i][j] * &m[j][i])
+    };
+    let c = minor(0, 1) + minor(0, 2) + minor(1, 2);
+    let d = {
+        let cof = |a: usize, b: usize, x: usize, y: usize| {
+            Rational::from(&m[a][x] * &m[b][y]) - Rational::from(&m[a][y] * &m[b][x])
+        };
+        Rational::from(&m[0][0] * &cof(1, 2, 1, 2)) - Rational::from(&m[0][1] * &cof(1, 2, 0, 2))
+            + Rational::from(&m[0][2] * &cof(1, 2, 0, 1))
+    };
+    // The rank (0, 1, 2 ascending) of a rational eigenvalue w: p = (x - w)(x^2 + b x + e).
+    let rank_of = |w: &Rational| -> usize {
+        let b = Rational::from(w - &t);
+        let e = Rational::from(&b * w) + &c;
+        let quad = Rational::from(w * w) + Rational::from(&b * w) + &e;
+        if quad < 0 {
+            1
+        } else if Rational::from(w * 2u32) < Rational::from(-&b) {
+            0
+        } else {
+            2
+        }
+    };
+    let mut zero = [[false; 3]; 3];
+    for k in 0..3 {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        // q_k = x^2 - s1 x + s0.
+        let s1 = Rational::from(&m[i][i] + &m[j][j]);
+        let s0 = minor(i, j);
+        let w = Rational::from(&t - &s1);
+        // R = p - q_k (x - w) = (c - s0 - s1 w) x + (s0 w - d).
+        let alpha = Rational::from(&c - &s0) - Rational::from(&s1 * &w);
+        let beta = Rational::from(&s0 * &w) - &d;
+        if alpha == 0 && beta == 0 {
+            let r = rank_of(&w);
+            for (rank, z) in zero.iter_mut().enumerate() {
+                z[k] = rank != r;
+            }
+        } else if alpha != 0 {
+            let s = -Rational::from(&beta / &alpha);
+            let q = Rational::from(&s * &s) - Rational::from(&s1 * &s) + &s0;
+            if q == 0 {
+                zero[rank_of(&s)][k] = true;
+            }
+        }
+    }
+    zero
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -495,68 +559,75 @@ mod tests {
         assert_eq!(roots, [q(-3, 1), q(-7, 10), q(1, 3)]);
         assert_eq!(counter.rounded_root(1, 0.0), Some(-0.7));
     }
-}
 
-/// Which components of the unit eigenvectors of a symmetric rational 3x3 matrix m with three
-/// distinct eigenvalues are exactly zero: `zero[r][k]` for the eigenvalue of ascending rank r and
-/// component k. Exact, no eigenvalue needed.
-///
-/// For a simple eigenvalue lambda, adj(m - lambda Id) is a non-zero multiple of u u^T (u its unit
-/// eigenvector), so u_k = 0 exactly when the principal 2x2 minor q_k(lambda) = det(m_(-k) -
-/// lambda Id), a monic quadratic, vanishes: lambda is a common root of q_k and the
-/// characteristic polynomial p = x^3 - t x^2 + c x - d. Dividing, p = q_k (x - w) + R with R
-/// linear. R = 0: q_k divides p, the two eigenvalues other than w are q_k's roots. Otherwise the
-/// only possible common root is R's root s, when q_k(s) = 0. The rank of the rational eigenvalue
-/// w or s among the three follows exactly from the quadratic p / (x - w): below both of its
-/// roots, between them, or above.
-pub(crate) fn zero_eigenvector_components(m: &[[Rational; 3]; 3]) -> [[bool; 3]; 3] {
-    let t: Rational = (0..3).map(|i| m[i][i].clone()).sum();
-    let minor = |i: usize, j: usize| -> Rational {
-        Rational::from(&m[i][i] * &m[j][j]) - Rational::from(&m[i][j] * &m[j][i])
-    };
-    let c = minor(0, 1) + minor(0, 2) + minor(1, 2);
-    let d = {
-        let cof = |a: usize, b: usize, x: usize, y: usize| {
-            Rational::from(&m[a][x] * &m[b][y]) - Rational::from(&m[a][y] * &m[b][x])
-        };
-        Rational::from(&m[0][0] * &cof(1, 2, 1, 2)) - Rational::from(&m[0][1] * &cof(1, 2, 0, 2))
-            + Rational::from(&m[0][2] * &cof(1, 2, 0, 1))
-    };
-    // The rank (0, 1, 2 ascending) of a rational eigenvalue w: p = (x - w)(x^2 + b x + e).
-    let rank_of = |w: &Rational| -> usize {
-        let b = Rational::from(w - &t);
-        let e = Rational::from(&b * w) + &c;
-        let quad = Rational::from(w * w) + Rational::from(&b * w) + &e;
-        if quad < 0 {
-            1
-        } else if Rational::from(w * 2u32) < Rational::from(-&b) {
-            0
-        } else {
-            2
-        }
-    };
-    let mut zero = [[false; 3]; 3];
-    for k in 0..3 {
-        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-        // q_k = x^2 - s1 x + s0.
-        let s1 = Rational::from(&m[i][i] + &m[j][j]);
-        let s0 = minor(i, j);
-        let w = Rational::from(&t - &s1);
-        // R = p - q_k (x - w) = (c - s0 - s1 w) x + (s0 w - d).
-        let alpha = Rational::from(&c - &s0) - Rational::from(&s1 * &w);
-        let beta = Rational::from(&s0 * &w) - &d;
-        if alpha == 0 && beta == 0 {
-            let r = rank_of(&w);
-            for (rank, z) in zero.iter_mut().enumerate() {
-                z[k] = rank != r;
-            }
-        } else if alpha != 0 {
-            let s = -Rational::from(&beta / &alpha);
-            let q = Rational::from(&s * &s) - Rational::from(&s1 * &s) + &s0;
-            if q == 0 {
-                zero[rank_of(&s)][k] = true;
-            }
-        }
+    #[test]
+    fn exactly_zero_eigenvector_components_are_found() {
+        let q = |n: i64, d: i64| Rational::from((n, d));
+        // diag(1, 2, 3): every axis is a coordinate axis; ascending ranks 0, 1, 2.
+        let d3 = [
+            [q(1, 1), q(0, 1), q(0, 1)],
+            [q(0, 1), q(2, 1), q(0, 1)],
+            [q(0, 1), q(0, 1), q(3, 1)],
+        ];
+        let z = super::zero_eigenvector_components(&d3);
+        assert_eq!(
+            z,
+            [
+                [false, true, true],
+                [true, false, true],
+                [true, true, false]
+            ]
+        );
+        // [[2, 1, 0], [1, 2, 0], [0, 0, 5]]: eigenvalues 1, 3 (axes (1, -1, 0), (1, 1, 0)/sqrt 2)
+        // and 5 (z), all rational.
+        let b = [
+            [q(2, 1), q(1, 1), q(0, 1)],
+            [q(1, 1), q(2, 1), q(0, 1)],
+            [q(0, 1), q(0, 1), q(5, 1)],
+        ];
+        let z = super::zero_eigenvector_components(&b);
+        assert_eq!(
+            z,
+            [
+                [false, false, true],
+                [false, false, true],
+                [true, true, false]
+            ]
+        );
+        // [[1, 1, 0], [1, 3, 0], [0, 0, 7]]: irrational eigenvalues 2 -+ sqrt 2 in the xy block
+        // (z components exactly zero), 7 along z.
+        let c = [
+            [q(1, 1), q(1, 1), q(0, 1)],
+            [q(1, 1), q(3, 1), q(0, 1)],
+            [q(0, 1), q(0, 1), q(7, 1)],
+        ];
+        let z = super::zero_eigenvector_components(&c);
+        assert_eq!(
+            z,
+            [
+                [false, false, true],
+                [false, false, true],
+                [true, true, false]
+            ]
+        );
+        // The same with 7 replaced by 2: the rational eigenvalue is in the middle.
+        let mut c2 = c.clone();
+        c2[2][2] = q(2, 1);
+        let z = super::zero_eigenvector_components(&c2);
+        assert_eq!(
+            z,
+            [
+                [false, false, true],
+                [true, true, false],
+                [false, false, true]
+            ]
+        );
+        // A generic matrix: no zero component.
+        let g = [
+            [q(4, 1), q(1, 1), q(2, 1)],
+            [q(1, 1), q(3, 1), q(1, 3)],
+            [q(2, 1), q(1, 3), q(1, 1)],
+        ];
+        assert_eq!(super::zero_eigenvector_components(&g), [[false; 3]; 3]);
     }
-    zero
 }
