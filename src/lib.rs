@@ -3,6 +3,7 @@
 //!
 //! Layers, imports flowing downward only (see `ARCHITECTURE.md`):
 //! - [`fs`]: files written atomically, never over a non-regular file, no temporary file left;
+//! - [`progress`]: progress on standard error (a bar on a terminal, plain lines in a log);
 //! - [`exact`]: rationals, exact points and planes, sign predicates, rounding to f64, MPFR precision;
 //! - [`geometry`]: convex polyhedra: hull, half-space intersection, clipping, mass properties;
 //! - [`io`]: case and result files (`golden/README.md`), evaluation of cases, grain libraries;
@@ -23,6 +24,7 @@ pub mod exact;
 pub mod fs;
 pub mod geometry;
 pub mod io;
+pub mod progress;
 pub mod report;
 pub mod scenario;
 

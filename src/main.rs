@@ -21,6 +21,7 @@ use polyoracle::io::library::{LibraryError, LibrarySpec, grain_seed, write_libra
 use polyoracle::io::{
     Case, Op, evaluate, evaluate_all, parse_cases, results_text, write_atomically,
 };
+use polyoracle::progress::Progress;
 use polyoracle::report::grain_stats::{GrainSet, GrainStat, markdown, read_grains, stats_json};
 use polyoracle::report::plot::{csv_series, grain_histograms, line_chart, png_atomically};
 use polyoracle::scenario::placement::{
@@ -141,7 +142,7 @@ enum Command {
         /// MPFR precision in bits for the principal axes.
         #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(53..=65536))]
         precision: u32,
-        /// No progress bar.
+        /// No progress output (neither the bar on a terminal nor the progress lines in a log)
         #[arg(long)]
         quiet: bool,
         /// Also write the Voronoi step alone as a case file: one `voronoi_cell` case per grain
@@ -212,7 +213,7 @@ enum Command {
         /// Output scene file.
         #[arg(short, long)]
         output: PathBuf,
-        /// No progress bar.
+        /// No progress output (neither the bar on a terminal nor the progress lines in a log)
         #[arg(long)]
         quiet: bool,
     },
@@ -242,7 +243,7 @@ enum Command {
         /// refused.
         #[arg(long)]
         overwrite: bool,
-        /// No progress bar.
+        /// No progress output (neither the bar on a terminal nor the progress lines in a log)
         #[arg(long)]
         quiet: bool,
         /// Stop at this step after writing a checkpoint, as if interrupted (to test --resume).
@@ -356,7 +357,7 @@ enum Command {
         /// Stop as if interrupted after this many steps in this process (tests resumption).
         #[arg(long, hide = true)]
         stop_after: Option<u64>,
-        /// No progress bar.
+        /// No progress output (neither the bar on a terminal nor the progress lines in a log)
         #[arg(long)]
         quiet: bool,
         /// Output directory.
@@ -386,7 +387,7 @@ enum Command {
         /// MPFR precision in bits of our normals and the irrational error measures.
         #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(64..=65536))]
         precision: u32,
-        /// No progress bar.
+        /// No progress output (neither the bar on a terminal nor the progress lines in a log)
         #[arg(long)]
         quiet: bool,
     },
@@ -412,7 +413,7 @@ enum Command {
         /// Seed of the stream.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// No progress bar.
+        /// No progress output (neither the bar on a terminal nor the progress lines in a log)
         #[arg(long)]
         quiet: bool,
     },
@@ -513,8 +514,9 @@ fn oedometer(
     ));
     let bar = progress_bar(
         1,
+        "step",
         quiet,
-        "{elapsed_precise} {prefix} [{bar:30}] {pos}/{len} {msg} (ETA {eta})",
+        "{elapsed_precise} {prefix} [{bar:30}] {pos}/{len} {msg}",
     )?;
     let mut stage = String::new();
     let started = Instant::now();
@@ -525,12 +527,11 @@ fn oedometer(
     let result = run(&doc, &cfg, output, &opts, &mut |p| {
         if p.stage != stage {
             stage = p.stage.clone();
-            bar.reset();
-            bar.set_prefix(p.stage.clone());
+            bar.set_prefix(format!("oedometer {}", p.stage));
         }
         bar.set_length(p.max_steps.max(1));
-        bar.set_position(p.step);
         bar.set_message(format!("{}, t = {:.4} s", p.phase, p.time));
+        bar.set_position(p.step);
     });
     bar.finish_and_clear();
     let summary = match result {
@@ -824,8 +825,9 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             };
             let bar = progress_bar(
                 count,
+                "grains",
                 quiet,
-                "{elapsed_precise} [{bar:40}] {pos}/{len} grains ({per_sec}, ETA {eta})",
+                "{elapsed_precise} [{bar:40}] {pos}/{len} grains {msg}",
             )?;
             let started = Instant::now();
             let mut collected = Vec::new();
@@ -932,8 +934,9 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             };
             let bar = progress_bar(
                 count as u64,
+                "grains",
                 quiet,
-                "{elapsed_precise} [{bar:40}] {pos}/{len} grains {msg} (ETA {eta})",
+                "{elapsed_precise} [{bar:40}] {pos}/{len} grains {msg}",
             )?;
             let started = Instant::now();
             let placement = place(grains, &spec, |placed, skipped| {
@@ -1028,8 +1031,9 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             let steps = file.steps;
             let bar = progress_bar(
                 steps,
+                "step",
                 quiet,
-                "{elapsed_precise} [{bar:40}] step {pos}/{len} t = {msg} s ({per_sec}, ETA {eta})",
+                "{elapsed_precise} [{bar:40}] step {pos}/{len} {msg}",
             )?;
             let started = Instant::now();
             let name = file.name.clone();
@@ -1038,9 +1042,10 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 (false, true) => Start::Overwrite,
                 (false, false) => Start::New,
             };
+            bar.set_prefix(format!("run {name}"));
             let end = run_scene(file, &output_dir, start, stop_after, |step, _, t| {
                 bar.set_position(step);
-                bar.set_message(format!("{t:.6}"));
+                bar.set_message(format!("t = {t:.6} s"));
             })
             .map_err(|e| match e {
                 RunError::Input(m) => (2, m),
@@ -1194,8 +1199,9 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
         Command::CertifyCheck { pairs, seed, quiet } => {
             let bar = progress_bar(
                 pairs,
+                "pairs",
                 quiet,
-                "{elapsed_precise} [{bar:40}] pair {pos}/{len} ({per_sec}, ETA {eta})",
+                "{elapsed_precise} [{bar:40}] pair {pos}/{len} {msg}",
             )?;
             let c = polyoracle::geometry::lazy_check::check_range(
                 seed,
@@ -1327,8 +1333,9 @@ fn audit_command(
     let mut csv = std::io::BufWriter::new(file);
     let bar = progress_bar(
         0,
+        "pairs",
         quiet,
-        "{elapsed_precise} [{bar:40}] {pos}/{len} pairs ({per_sec}, ETA {eta})",
+        "{elapsed_precise} [{bar:40}] {pos}/{len} pairs {msg}",
     )?;
     let opts = AuditOptions {
         precision: Precision(precision),
@@ -1417,19 +1424,16 @@ fn labels_for(files: &[PathBuf], labels: Option<String>) -> Result<Vec<String>, 
     Ok(labels)
 }
 
-/// A progress bar on standard error (drawn only on a terminal; hidden with `quiet`).
-fn progress_bar(len: u64, quiet: bool, template: &str) -> Result<ProgressBar, (u8, String)> {
-    let bar = if quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(len)
-    };
-    bar.set_style(
-        ProgressStyle::with_template(template)
-            .map_err(|e| (1, e.to_string()))?
-            .progress_chars("=> "),
-    );
-    Ok(bar)
+/// Progress on standard error (`polyoracle::progress`: a bar on a terminal, a plain line every
+/// `POLYORACLE_PROGRESS_SECONDS` in a log; nothing with `quiet`). `{msg}` in the bar's template
+/// receives the message, the recent rate of `unit` per second and the ETA.
+fn progress_bar(
+    len: u64,
+    unit: &str,
+    quiet: bool,
+    template: &str,
+) -> Result<Progress, (u8, String)> {
+    Progress::new(len, unit, quiet, template).map_err(|e| (1, e))
 }
 
 /// Grain parameters from the `grains` arguments (lengths: grading in mm, written in m).

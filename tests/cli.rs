@@ -392,3 +392,62 @@ fn picture_draws_scenes_and_refuses_bad_arguments() {
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(std::fs::read(&keep).unwrap(), before);
 }
+
+/// Off a terminal (stderr is a pipe here) a run writes plain progress lines at the interval of
+/// `POLYORACLE_PROGRESS_SECONDS`, with the stage, the count, the rate and the ETA, and a last
+/// line; `--quiet` and an interval of 0 write none; the result files are the same bytes.
+#[test]
+fn progress_lines_in_a_log() {
+    let dir = scratch("progress");
+    let scene = dir.join("scene.json");
+    std::fs::write(
+        &scene,
+        r#"{"format": "polyoracle-scene/1", "name": "fall", "dt": 1e-4, "steps": 3000,
+            "gravity": [0, 0, -9.81],
+            "materials": [{"name": "m", "density": 2600, "k_n": 1e9}],
+            "bodies": [{"name": "b", "material": "m", "shape": {"box": [[0, 0, 0], [1, 1, 1]]}}]}"#,
+    )
+    .unwrap();
+    let go = |out: &str, seconds: &str, quiet: bool| {
+        let mut c = bin();
+        c.env("POLYORACLE_PROGRESS_SECONDS", seconds)
+            .args(["run", scene.to_str().unwrap(), "-o"])
+            .arg(dir.join(out));
+        if quiet {
+            c.arg("--quiet");
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stderr).unwrap()
+    };
+    let log = go("logged", "0.001", false);
+    let lines: Vec<&str> = log
+        .lines()
+        .filter(|l| l.starts_with("progress: "))
+        .collect();
+    assert!(lines.len() >= 2, "{log}");
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("progress: run fall: step ")
+                && l.contains("/3000 (")
+                && l.contains("t = ")
+                && l.contains(" elapsed")),
+        "{log}"
+    );
+    assert!(
+        lines
+            .last()
+            .unwrap()
+            .starts_with("progress: run fall: done, step 3000/3000 in "),
+        "{log}"
+    );
+    for (out, seconds, quiet) in [("quiet", "0.001", true), ("off", "0", false)] {
+        let log = go(out, seconds, quiet);
+        assert!(!log.contains("progress: "), "{out}: {log}");
+        assert_eq!(
+            std::fs::read(dir.join(out).join("series.csv")).unwrap(),
+            std::fs::read(dir.join("logged/series.csv")).unwrap()
+        );
+    }
+}
