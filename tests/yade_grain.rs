@@ -35,9 +35,10 @@ const CENTROID_TOL: f64 = 1e-14;
 const MOMENT_TOL: f64 = 1e-13;
 /// Principal axis angle allowed (as lines), in units of the model eps I_3 / gap_k, gap_k the
 /// distance of moment k to the nearest other moment (an eigenvector's sensitivity to a relative
-/// perturbation eps of the tensor). Axes of a repeated moment are not compared. Measured
-/// maximum: 2.1.
-const AXIS_K: f64 = 100.0;
+/// perturbation eps of the tensor; the first-order constant is 1). Axes of a repeated moment are
+/// not compared. Measured maximum: 2.1; allowed about 10 times that (other heap layouts change
+/// YADE's last bits).
+const AXIS_K: f64 = 20.0;
 /// YADE's `Polyhedra::Initialize` keeps the world-axis diagonal of the inertia tensor as the
 /// principal moments (orientation identity) when the off-diagonal entries of the unit-density
 /// tensor sum to less than 1e-13 in absolute value (m^5). Wrong moments from that shortcut are

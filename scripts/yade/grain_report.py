@@ -38,7 +38,7 @@ EPS = 2.0 ** -52
 VOLUME_TOL = 1e-13
 CENTROID_TOL = 1e-14
 MOMENT_TOL = 1e-13
-AXIS_K = 100.0
+AXIS_K = 20.0
 # Scale probe (grain.py): each grain also scaled by 2^-k, d_eq from 5 cm down to 0.5 mm. YADE's
 # "inertia already diagonal" test is absolute (off-diagonal entries of the unit-density tensor
 # summing to < 1e-13 m^5): below d_eq ~ 5 mm it keeps the tensor's diagonal in world axes as the
