@@ -169,7 +169,13 @@ fn go_scene(scene: &std::path::Path, out: &std::path::Path) {
 }
 
 /// A spinning brick dropped onto a fixed steel plate with YADE's default damping (0.2) comes to
-/// rest on it: small velocity, in contact, its weight carried by the contact forces.
+/// rest on it: small velocity, in contact, flat on its largest face, its weight carried by the
+/// contact forces. The support's bound follows from the residual motion: lying flat, the brick
+/// on the plate is a linear spring k = k_n A (the pair's k_n, A = 40 x 30 mm), so the net
+/// vertical force m a_z of a residual oscillation is at most m w v_amp (w = sqrt(k/m), v_amp the
+/// largest |v_z| over the last 4 ms, several periods), and local damping scales the acceleration
+/// by at most 1 + d: |F_z - W| <= m w v_amp (1 + d) / (1 - d), plus the rocking the same way from
+/// the angular velocity (|w_x|, |w_y| times the half-width, as a vertical speed).
 #[test]
 fn a_brick_dropped_on_a_plate_comes_to_rest() {
     let doc = json!({"format": "polyoracle-scene/1", "name": "drop", "dt": 2e-5, "steps": 5000,
@@ -191,20 +197,44 @@ fn a_brick_dropped_on_a_plate_comes_to_rest() {
     file.scene.bodies[1].state.pos[2] += 1e-3 - low;
     let mut s = file.scene;
     let mut touched = false;
-    for _ in 0..file.steps {
+    let mut v_amp = 0.0f64;
+    for step in 0..file.steps {
         s.advance().unwrap();
         touched |= !s.last_contacts.is_empty();
+        if step + 200 >= file.steps {
+            let st = &s.bodies[1].state;
+            let rocking = st.angvel[0].abs().max(st.angvel[1].abs()) * 0.02;
+            v_amp = v_amp.max(st.vel[2].abs() + rocking);
+        }
     }
     assert!(touched);
     let g = &s.bodies[1];
     let speed = polyoracle::dem::vec::norm(g.state.vel);
     assert!(!s.last_contacts.is_empty(), "not in contact with the plate");
     assert!(speed < 0.02, "still moving at {speed} m/s");
+    // Flat on its 40 x 30 mm face: the lowest vertices are the four of that face.
+    let zs: Vec<f64> = g
+        .world_shape()
+        .vertices()
+        .iter()
+        .map(|v| v.to_f64()[2])
+        .collect();
+    let low = zs.iter().copied().fold(f64::INFINITY, f64::min);
+    let high = zs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        zs.iter().filter(|&&z| z - low < 1e-3).count() == 4 && (high - low - 0.02).abs() < 1e-4,
+        "not lying flat on its largest face: {zs:?}"
+    );
     let fz: f64 = s.last_contacts.iter().map(|c| c.forces.force[2]).sum();
     let weight = g.mass * 9.81;
+    let k_n = 1e9 * 1e10 / (1e9 + 1e10);
+    let w = (k_n * 0.04 * 0.03 / g.mass).sqrt();
+    let d = 0.2;
+    let bound = g.mass * w * v_amp * (1.0 + d) / (1.0 - d);
+    eprintln!("support {fz} N, weight {weight} N, residual speed {v_amp} m/s, bound {bound} N");
     assert!(
-        (fz.abs() - weight).abs() < 0.2 * weight,
-        "support {fz} N vs weight {weight} N"
+        (fz.abs() - weight).abs() <= bound,
+        "support {fz} N vs weight {weight} N: off by more than {bound} N"
     );
 }
 
