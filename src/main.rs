@@ -54,7 +54,7 @@ macro_rules! say {
 
 /// Exact-geometry reference for polyhedral DEM (Eliáš 2014): evaluates case files exactly.
 #[derive(Parser)]
-#[command(name = "polyoracle", version, about, long_about = None)]
+#[command(name = "polyoracle", version, propagate_version = true, about, long_about = None)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -109,22 +109,33 @@ fn eval_writes_results_to_stdout_and_file() {
     assert_eq!(left.len(), 2, "{left:?}");
 }
 
+/// Every subcommand `polyoracle --help` lists has `--help` and `--version`.
 #[test]
 fn every_subcommand_has_help() {
-    for sub in [
-        "eval",
-        "golden",
-        "demo",
-        "grains",
-        "grain-stats",
-        "place",
-        "time-contacts",
-        "audit",
-        "state-at",
-    ] {
+    let top = String::from_utf8(run(&["--help"]).stdout).unwrap();
+    let subs: Vec<&str> = top
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|s| *s != "help")
+        .collect();
+    assert!(subs.len() >= 14, "{top}");
+    for sub in subs {
         let o = run(&[sub, "--help"]);
-        assert!(o.status.success());
-        assert!(String::from_utf8(o.stdout).unwrap().contains("Usage"));
+        assert!(o.status.success(), "{sub} --help");
+        assert!(
+            String::from_utf8(o.stdout).unwrap().contains("Usage"),
+            "{sub}"
+        );
+        let o = run(&[sub, "--version"]);
+        assert!(o.status.success(), "{sub} --version");
+        let v = String::from_utf8(o.stdout).unwrap();
+        assert!(
+            v.starts_with(&format!("polyoracle-{sub} ")),
+            "{sub} --version: {v}"
+        );
     }
 }
 

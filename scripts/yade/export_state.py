@@ -34,7 +34,7 @@
 #     volume = penetrationVolume, point = contactPoint, normal, normal_force = phys.normalForce
 #     (vector), shear_force = phys.shearForce, k_n = phys.kn, and flags: first_step (the
 #     interaction became real on this step: i.iterMadeReal == O.iter, YADE's first computation of
-#     a new contact, with its interior-point defect, REFERENCE.md section 2) and age (steps since
+#     a new contact, with its interior-point defect, golden/yade/README.md) and age (steps since
 #     it became real).
 #
 # Files are written atomically (temporary file, then rename). Numbers are repr() of the doubles

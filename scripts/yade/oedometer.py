@@ -63,7 +63,7 @@
 #     {"auto": s} is refused, since the file's steps already depend on the dt the pipeline chose).
 #     Local damping acts on the plate too, in both engines (its acceleration, not the load).
 #
-# Known differences from polyoracle / the paper (/work/shared/REFERENCE.md, section 2):
+# Known differences from polyoracle / the paper (golden/yade/README.md, golden/yade/REPORT.md):
 #   - Law2's shear force lives in one member of the functor, not per contact: shear leaks between
 #     contacts (hundreds of newtons in a 3-body test), so frictional forces are not the paper's;
 #   - the first step of every new contact computes its volume through an ill-conditioned dual

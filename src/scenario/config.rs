@@ -31,7 +31,8 @@ impl std::fmt::Display for ConfigError {
 
 impl std::error::Error for ConfigError {}
 
-/// The paper preset (section 5 of the paper, REFERENCE.md section 1): every default.
+/// The paper preset (section 5 of the paper; each value and its source or reason: golden/README.md,
+/// "Oedometer"): every default.
 fn paper() -> Value {
     json!({
         "format": CONFIG_FORMAT,
