@@ -10,6 +10,7 @@
 //! naming the case and the field.
 
 mod common;
+use common::canonical_rational as rational;
 
 use common::{golden, read_json};
 use rug::{Integer, Rational};
@@ -28,26 +29,6 @@ fn oracle_file() -> Value {
         &golden("oracle/grain.json"),
         "scripts/oracle/run (python3 scripts/oracle/grain.py golden/cases/grain.json golden/oracle/grain.json)",
     )
-}
-
-/// A canonical output rational "p/q" (lowest terms, q > 0, denominator written), or why not.
-fn rational(v: &Value) -> Result<Rational, String> {
-    let s = v.as_str().ok_or_else(|| format!("not a string: {v}"))?;
-    let (p, q) = s
-        .split_once('/')
-        .ok_or_else(|| format!("{s:?} has no denominator"))?;
-    let (p, q) = (
-        p.parse::<Integer>().map_err(|e| format!("{s:?}: {e}"))?,
-        q.parse::<Integer>().map_err(|e| format!("{s:?}: {e}"))?,
-    );
-    if q <= 0 {
-        return Err(format!("{s:?}: denominator not positive"));
-    }
-    let r = Rational::from((p, q));
-    if format!("{}/{}", r.numer(), r.denom()) != s {
-        return Err(format!("{s:?} is not in lowest terms"));
-    }
-    Ok(r)
 }
 
 /// The exact string of a golden `{"exact": .., "f64": ..}` value.

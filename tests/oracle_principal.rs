@@ -24,6 +24,7 @@
 //! plant single changes and check that the comparison reports each one.
 
 mod common;
+use common::canonical_rational as rational;
 
 thread_local! {
     /// Whether a component the oracle proves exactly zero may be MPFR noise within the Jacobi
@@ -32,7 +33,7 @@ thread_local! {
 }
 
 use common::{golden, read_json};
-use rug::{Float, Integer, Rational};
+use rug::{Float, Rational};
 use serde_json::Value;
 use std::collections::BTreeMap;
 
@@ -59,26 +60,6 @@ fn exact_file(name: &str) -> Value {
         &golden(&format!("exact/{name}.json")),
         "`polyoracle golden`",
     )
-}
-
-/// A canonical output rational "p/q" (lowest terms, q > 0, denominator written), or why not.
-fn rational(v: &Value) -> Result<Rational, String> {
-    let s = v.as_str().ok_or_else(|| format!("not a string: {v}"))?;
-    let (p, q) = s
-        .split_once('/')
-        .ok_or_else(|| format!("{s:?} has no denominator"))?;
-    let (p, q) = (
-        p.parse::<Integer>().map_err(|e| format!("{s:?}: {e}"))?,
-        q.parse::<Integer>().map_err(|e| format!("{s:?}: {e}"))?,
-    );
-    if q <= 0 {
-        return Err(format!("{s:?}: denominator not positive"));
-    }
-    let r = Rational::from((p, q));
-    if format!("{}/{}", r.numer(), r.denom()) != s {
-        return Err(format!("{s:?} is not in lowest terms"));
-    }
-    Ok(r)
 }
 
 /// The f64 nearest to `r` (ties to even); None outside the normal range (never for a moment).

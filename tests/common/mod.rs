@@ -97,3 +97,25 @@ pub fn assert_no_non_finite(dir: &Path) {
         }
     }
 }
+
+/// A canonical output rational "p/q" (lowest terms, q > 0, denominator written), or why not.
+pub fn canonical_rational(v: &Value) -> Result<rug::Rational, String> {
+    let s = v.as_str().ok_or_else(|| format!("not a string: {v}"))?;
+    let (p, q) = s
+        .split_once('/')
+        .ok_or_else(|| format!("{s:?} has no denominator"))?;
+    let (p, q) = (
+        p.parse::<rug::Integer>()
+            .map_err(|e| format!("{s:?}: {e}"))?,
+        q.parse::<rug::Integer>()
+            .map_err(|e| format!("{s:?}: {e}"))?,
+    );
+    if q <= 0 {
+        return Err(format!("{s:?}: denominator not positive"));
+    }
+    let r = rug::Rational::from((p, q));
+    if format!("{}/{}", r.numer(), r.denom()) != s {
+        return Err(format!("{s:?} is not in lowest terms"));
+    }
+    Ok(r)
+}
