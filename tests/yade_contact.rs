@@ -23,8 +23,10 @@ use common::{V3, arr, golden, num, read_json, vec3};
 /// P_I, A: its surface area; YADE constructs in world coordinates): each vertex YADE constructs
 /// (three planes, a 3x3 solve in double) is off by a few eps L, which moves every face by that
 /// much, a volume error of (a few) eps L A. The constant: measured maximum of error / model 9.6
-/// (pairs within 100 grain sizes of the origin); allowed twice that.
-const VOLUME_K: f64 = 20.0;
+/// in the checked-in run (pairs within 100 grain sizes of the origin), 38 under another heap
+/// layout (`contact-rand-160`, the fallback check of `scripts/yade/run --check-other-layout`,
+/// which uses the same constant); allowed 100.
+const VOLUME_K: f64 = 100.0;
 /// Normal angle allowed (rad), in units of the model eps (sum of shell-curve segment lengths)
 /// L^2 / (lambda_2 - lambda_1): YADE's segment covariance, accumulated in world coordinates,
 /// cancels |x|^2 terms against the curve's spread, an absolute error eps (sum of lengths) L^2

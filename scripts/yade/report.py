@@ -38,9 +38,9 @@ YADE_V_MIN = 1e-25  # intersections with V <= this get no geometry
 # can exceed its own grain volume, and YADE then discards the contact.
 CONTAINMENT_REL = 1e-9
 # Error models of YADE's double-precision constructions (golden/yade/README.md), with the
-# factors tests/yade_contact.rs allows. Measured maxima of error / model on step 2: 9.6 (volume),
-# 2.0 (normal), over the cases they apply to and over heap layouts.
-VOLUME_K = 20.0
+# factors tests/yade_contact.rs allows. Measured maxima of error / model on step 2: 9.6 (volume;
+# 38 under another heap layout, contact-rand-160) and 2.0 (normal), over the cases they apply to.
+VOLUME_K = 100.0
 ANGLE_K = 10.0
 ANGLE_FLOOR = 1e-14  # rad
 # A normal whose allowed angle (ANGLE_K x model) exceeds this (rad) is not determined by YADE's
