@@ -52,6 +52,15 @@ macro_rules! say {
     };
 }
 
+/// The exit statuses, at the end of every subcommand's `--help` (README, "Bad input,
+/// interruptions and exit codes").
+const EXIT_STATUS: &str = "Exit status: 0 done; 1 a failure (a file cannot be written, an audit \
+threshold exceeded, a check failed); 2 bad input or arguments (one line naming the field, nothing \
+written); 3 stopped by --stop-after (a checkpoint written; run the same command again to \
+continue); 4 a step made the state non-finite (named; the last checkpoint kept); 130 interrupted \
+by SIGINT, SIGTERM or SIGHUP (temporary files removed; what was kept is said). Not every status \
+arises in every command.";
+
 /// Exact-geometry reference for polyhedral DEM (Eliáš 2014): evaluates case files exactly.
 #[derive(Parser)]
 #[command(name = "polyoracle", version, propagate_version = true, about, long_about = None)]
@@ -66,7 +75,7 @@ enum Command {
     ///
     /// Exit status 2 on bad input (one line naming the case and field); no output file is
     /// written then. Geometrically degenerate but valid cases get their status in the results.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Eval {
         /// Case file (see golden/README.md).
         cases: PathBuf,
@@ -81,7 +90,7 @@ enum Command {
         time_repeats: Option<u32>,
     },
     /// Regenerate golden/exact/*.json from golden/cases/*.json and say which files changed.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Golden {
         /// The golden directory (holding cases/ and exact/).
         #[arg(long, default_value = "golden")]
@@ -96,7 +105,7 @@ enum Command {
     /// for the engine's certified path (world enclosures, certified contact, the exact contact
     /// when undecided)<TAB>seconds for the plain-f64 baseline<TAB>certified|exact` (see
     /// scripts/bench_contact).
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     TimeContacts {
         /// Case file with `contact` cases (other ops are skipped).
         cases: PathBuf,
@@ -109,7 +118,7 @@ enum Command {
     ///
     /// Grain i is the `grain` op with the seed SplitMix64(SEED) output i and the parameters in
     /// the file's header. Exit status 2 on bad arguments; the file is written atomically.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Grains {
         /// Number of grains.
         #[arg(long)]
@@ -153,7 +162,7 @@ enum Command {
     },
     /// Statistics of grain sets (libraries or vertex files), side by side: prints a table and
     /// writes stats.md, stats.json and histograms.png to the output directory.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     GrainStats {
         /// Grain libraries (polyoracle-grains/1) or vertex files (polyoracle-grain-vertices/1).
         #[arg(required = true)]
@@ -177,7 +186,7 @@ enum Command {
     /// from the seed. The cylinder is make_scene.py's: a floor and STAVES planar steel staves.
     /// Scene: gravity 5 g, dt {"auto": 0.2}, materials as scripts/crushing/make_scene.py
     /// (src/scenario/placement.rs). Exit status 2 on bad arguments; written atomically.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Place {
         /// Grain library (polyoracle-grains/1, from `polyoracle grains`).
         #[arg(long)]
@@ -227,7 +236,7 @@ enum Command {
     /// the quantity; nothing of that step is written, the last checkpoint is kept); 3 after
     /// --stop-after; 130 when interrupted (temporary files removed; resume with --resume); 1 on
     /// any other failure.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Run {
         /// Scene file.
         scene: PathBuf,
@@ -252,7 +261,7 @@ enum Command {
     },
     /// Turn a checkpoint into a new scene file whose bodies are the exact world shapes at that
     /// state (with their velocities): the same packing for another run or another engine.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     SceneAt {
         /// A checkpoint (checkpoint.json or final.json of a run).
         checkpoint: PathBuf,
@@ -267,7 +276,7 @@ enum Command {
     ///
     /// Example: `polyoracle plot out/bodies.csv golden/yade/scenes/drop.csv --x time --y z
     /// --where body=1 --labels polyoracle,YADE -o drop-z.png`.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Plot {
         /// CSV files with a header row, one series each.
         #[arg(required = true)]
@@ -296,7 +305,7 @@ enum Command {
     ///
     /// Free bodies are coloured by index, fixed and prescribed ones pale. Example:
     /// `polyoracle picture scene.json out/final.json --titles before,after -o crush.png`.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Picture {
         /// Scene files or checkpoints.
         #[arg(required = true)]
@@ -336,7 +345,7 @@ enum Command {
     /// is written), 1 on a failure, 3 when stopped by --stop-after, 4 when a step makes the
     /// state non-finite (the stage's last checkpoint is kept), 130 when interrupted (temporary
     /// files removed; run the same command again to resume).
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Oedometer {
         /// The preset the configuration starts from: smoke (minutes) or paper (the full test).
         #[arg(long, default_value = "smoke")]
@@ -371,7 +380,7 @@ enum Command {
     /// Exit status 0: within the thresholds; 1: a threshold exceeded (the report is written and
     /// the exceeded checks are printed); 2: bad input (one line naming the body or contact and
     /// the field; nothing written).
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Audit {
         /// State file (golden/README.md, "Engine states").
         state: PathBuf,
@@ -393,7 +402,7 @@ enum Command {
     },
     /// Write the state of our own engine at a checkpoint as polyoracle-state/1: the bodies at
     /// that step and the contacts our engine computes from them (for `polyoracle audit`).
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     StateAt {
         /// A checkpoint (checkpoint.json or final.json of a run).
         checkpoint: PathBuf,
@@ -405,7 +414,7 @@ enum Command {
     /// (random, bisected to 1 ulp from a change of contact, touching and coplanar cubes, scaled
     /// by 2^+-990): every classification and every f64 bit must agree. Exit status 1 on any
     /// disagreement.
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     CertifyCheck {
         /// Number of pairs.
         #[arg(long, default_value_t = 100_000)]
@@ -418,7 +427,7 @@ enum Command {
         quiet: bool,
     },
     /// Evaluate the embedded example cases and print a summary (the README's first command).
-    #[command(allow_negative_numbers = true)]
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Demo {
         /// Also write the full results here.
         #[arg(short, long)]

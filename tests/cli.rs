@@ -109,7 +109,8 @@ fn eval_writes_results_to_stdout_and_file() {
     assert_eq!(left.len(), 2, "{left:?}");
 }
 
-/// Every subcommand `polyoracle --help` lists has `--help` and `--version`.
+/// Every subcommand `polyoracle --help` lists has `--help` (ending with the exit statuses) and
+/// `--version`.
 #[test]
 fn every_subcommand_has_help() {
     let top = String::from_utf8(run(&["--help"]).stdout).unwrap();
@@ -125,9 +126,11 @@ fn every_subcommand_has_help() {
     for sub in subs {
         let o = run(&[sub, "--help"]);
         assert!(o.status.success(), "{sub} --help");
+        let help = String::from_utf8(o.stdout).unwrap();
+        assert!(help.contains("Usage"), "{sub}");
         assert!(
-            String::from_utf8(o.stdout).unwrap().contains("Usage"),
-            "{sub}"
+            help.contains("Exit status: 0 done") && help.contains("130 interrupted"),
+            "{sub} --help does not list the exit statuses"
         );
         let o = run(&[sub, "--version"]);
         assert!(o.status.success(), "{sub} --version");
