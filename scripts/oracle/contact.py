@@ -192,15 +192,10 @@ def dot(u, v):
 
 
 def primitive(v):
-    """Positive rescaling of a rational vector to a primitive integer tuple."""
-    den = 1
-    for c in v:
-        den = den * c.denominator // math.gcd(den, c.denominator)
-    w = [int(c * den) for c in v]
-    g = 0
-    for c in w:
-        g = math.gcd(g, abs(c))
-    return tuple(c // g for c in w)
+    """Positive rescaling of a non-zero rational vector to a primitive integer tuple."""
+    w = G.primitive_int(v)
+    assert w is not None, "a zero vector"
+    return w
 
 
 def volume_centroid(verts, faces):

@@ -704,15 +704,10 @@ def directions(m, eig):
 
 
 def primitive(v):
-    den = 1
-    for c in v:
-        den = den * c.denominator // math.gcd(den, c.denominator)
-    ints = [int(c * den) for c in v]
-    g = 0
-    for c in ints:
-        g = math.gcd(g, abs(c))
-    assert g > 0
-    return [str(c // g) for c in ints]
+    """A non-zero rational vector as primitive integers (positive rescaling), as strings."""
+    ints = gen_cases.primitive_int(v)
+    assert ints is not None, "a zero vector"
+    return [str(c) for c in ints]
 
 
 def plane_of(normal_comps, cen_f64, gap):
