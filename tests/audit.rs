@@ -5,24 +5,14 @@
 //! bodies in world coordinates; bad input exits 2 naming the field and writes nothing.
 
 mod common;
+use common::{bin, scratch};
 
 use polyoracle::audit::state::engine_state_text;
 use polyoracle::dem::file::parse_scene;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::sync::OnceLock;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_polyoracle"))
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("polyoracle-audit-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// Five ballast grains in a row, 40 mm apart (neighbours overlap), one far away, on two fixed
 /// plates that overlap each other (a pair of fixed bodies: not computed by engines).

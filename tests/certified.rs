@@ -3,6 +3,7 @@
 //! most pairs (a filter that silently stopped working would pass equality by deciding nothing).
 
 mod common;
+use common::bin;
 
 use polyoracle::exact::Precision;
 use polyoracle::geometry::lazy_check::check_range;
@@ -135,10 +136,6 @@ fn certified_contact_matches_eval_on_every_golden_case() {
         cases_seen >= 370 && certified * 3 >= cases_seen,
         "{certified} of {cases_seen}"
     );
-}
-
-fn bin() -> std::process::Command {
-    std::process::Command::new(env!("CARGO_BIN_EXE_polyoracle"))
 }
 
 fn scratch(name: &str) -> std::path::PathBuf {

@@ -1,12 +1,10 @@
 //! The command line: bad input gives one line naming case and field, exit status 2, and leaves
 //! any existing output file untouched; good input gives results on stdout or in the file.
 
+mod common;
+use common::bin;
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_polyoracle"))
-}
+use std::process::Output;
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("polyoracle-cli-{}-{name}", std::process::id()));

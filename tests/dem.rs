@@ -1,21 +1,11 @@
 //! The DEM engine: energy behaviour of a collision as dt shrinks, bit-identical reruns, exact
 //! resumption from a checkpoint, a grain coming to rest on a plate, and bad scenes.
 
+mod common;
+use common::{bin, scratch};
 use polyoracle::dem::file::parse_scene;
 use polyoracle::dem::scene::Scene;
 use serde_json::{Value, json};
-use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_polyoracle"))
-}
-
-fn scratch(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("polyoracle-dem-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// Cubes of side 40 mm and 30 mm approaching head-on at 1 m/s on a common axis, no gravity,
 /// damping or friction. (The smaller one's face lies inside the larger one's: the shell curve is a

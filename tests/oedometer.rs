@@ -15,6 +15,7 @@
 //! Bad configurations exit 2 with the field named.
 
 mod common;
+use common::scratch;
 
 use polyoracle::dem::file::{parse_scene, restore_checkpoint};
 use polyoracle::dem::scene::Scene;
@@ -23,13 +24,6 @@ use rug::{Float, Rational};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command};
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("polyoracle-oedo-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn start(dir: &Path, extra: &[&str]) -> Child {
     Command::new(env!("CARGO_BIN_EXE_polyoracle"))
