@@ -26,7 +26,7 @@
 //! rounding ([`Energy`]).
 
 use super::body::Body;
-use super::scene::Params;
+use super::params::Params;
 use super::vec::{V3, add, dot, dot_q, mat_t_vec, mat_vec, normalized, quat_matrix, scale, sub};
 
 /// Accumulated energies (module documentation).

@@ -10,6 +10,7 @@ pub mod crush;
 pub mod file;
 pub mod integrator;
 pub mod law;
+pub mod params;
 pub mod run;
 pub mod scene;
 pub mod vec;

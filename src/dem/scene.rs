@@ -29,7 +29,7 @@ use super::law::{
     ContactForces, ContactState, Kinematics, Material, NormalLoad, PairProps, apply_law, pair_props,
 };
 use super::vec::{V3, add, cross, sub};
-use crate::exact::{Precision, rational_to_f64};
+use crate::exact::rational_to_f64;
 use crate::geometry::ConvexPolyhedron;
 use crate::geometry::broad_phase::{Aabb, candidate_pairs};
 use crate::geometry::contact::{Candidate, ContactError, ContactOutcome, contact};
@@ -40,18 +40,7 @@ use crate::geometry::lazy::{
 use crate::geometry::plain::{PlainShape, plain_contact};
 use std::collections::BTreeMap;
 
-/// Global parameters.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Params {
-    /// Time step, s.
-    pub dt: f64,
-    /// Gravity, m/s^2.
-    pub gravity: V3,
-    /// Local non-viscous damping coefficient (YADE's form), 0 <= d < 1.
-    pub damping: f64,
-    /// MPFR precision of the contact normals and body frames.
-    pub precision: Precision,
-}
+pub use super::params::Params;
 
 /// A contact as seen in the last step (for output).
 #[derive(Clone, Debug, PartialEq)]
