@@ -906,11 +906,16 @@ fn principal_of(
             // one keeps Jacobi's vector with its exactly zero components (decided exactly) set
             // to zero and the rest renormalised.
             let mut dirs = jacobi;
+            let irrational = spectrum
+                .roots
+                .iter()
+                .any(|r| matches!(r, Root::Bracket { .. }));
+            let zeros = irrational.then(|| zero_eigenvector_components(sigma));
             for (k, d) in dirs.iter_mut().enumerate() {
-                match &spectrum.roots[2 - k] {
-                    Root::Exact(r) => *d = mpfr_unit(&null_vector(sigma, r)),
-                    Root::Bracket { .. } => {
-                        let zero = zero_eigenvector_components(sigma)[2 - k];
+                match (&spectrum.roots[2 - k], &zeros) {
+                    (Root::Exact(r), _) => *d = mpfr_unit(&null_vector(sigma, r)),
+                    (Root::Bracket { .. }, Some(zeros)) => {
+                        let zero = zeros[2 - k];
                         if zero.iter().any(|&z| z) {
                             for (x, &z) in d.iter_mut().zip(&zero) {
                                 if z {
@@ -926,6 +931,8 @@ fn principal_of(
                             }
                         }
                     }
+                    // (`zeros` is computed whenever a root is irrational.)
+                    (Root::Bracket { .. }, None) => {}
                 }
             }
             dirs
