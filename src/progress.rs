@@ -118,11 +118,13 @@ impl Progress {
         })
     }
 
-    fn update(&self, log: bool, f: impl FnOnce(&mut State)) {
+    /// Applies `f`; `position` when it set the position (which starts a new stage's rate), `log`
+    /// when a progress line may follow.
+    fn update(&self, position: bool, log: bool, f: impl FnOnce(&mut State)) {
         let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
         f(&mut s);
         let now = Instant::now();
-        if s.restart && log {
+        if s.restart && position {
             // The first position of a new stage.
             s.restart = false;
             s.stage_start = (now, s.pos);
@@ -158,28 +160,28 @@ impl Progress {
 
     /// Sets the position.
     pub fn set_position(&self, pos: u64) {
-        self.update(true, |s| s.pos = pos);
+        self.update(true, true, |s| s.pos = pos);
     }
 
     /// Advances the position.
     pub fn inc(&self, n: u64) {
-        self.update(true, |s| s.pos += n);
+        self.update(true, true, |s| s.pos += n);
     }
 
     /// Sets the total.
     pub fn set_length(&self, len: u64) {
-        self.update(false, |s| s.len = len);
+        self.update(false, false, |s| s.len = len);
     }
 
     /// Sets the message (shown after the count).
     pub fn set_message(&self, message: String) {
-        self.update(true, |s| s.message = message);
+        self.update(false, false, |s| s.message = message);
     }
 
     /// Sets the prefix (the stage), restarting the rate when it changes (counted from the next
     /// position set).
     pub fn set_prefix(&self, prefix: String) {
-        self.update(false, |s| {
+        self.update(false, false, |s| {
             if s.prefix != prefix {
                 s.prefix = prefix;
                 s.rate = None;
