@@ -17,30 +17,11 @@ use serde_json::{Value, json};
 
 const EPS: f64 = f64::EPSILON;
 
-type V3 = [f64; 3];
+mod common;
+use common::{V3, cross, dot, norm, sub};
 
 fn scene(doc: &Value) -> Scene {
     parse_scene(doc).expect("a valid scene").scene
-}
-
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
-}
-
-fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 /// The body-to-world matrix of a unit quaternion (w, x, y, z), written out here from its

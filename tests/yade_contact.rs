@@ -17,7 +17,7 @@
 use serde_json::Value;
 use std::collections::BTreeMap;
 mod common;
-use common::{V3, arr, golden, num, read_json, vec3};
+use common::{V3, arr, cross, dot, golden, norm, num, read_json, sub, vec3};
 
 /// Relative volume error allowed, in units of the model eps L A / V (L: largest coordinate of
 /// P_I, A: its surface area; YADE constructs in world coordinates): each vertex YADE constructs
@@ -98,26 +98,6 @@ const YADE_V_MIN: f64 = 1e-25;
 /// YADE gives no geometry when V > min(V_A, V_B); an exact V this close (relative) to the smaller
 /// grain volume is a containment, where YADE's rounded V can exceed its rounded grain volume.
 const CONTAINMENT_REL: f64 = 1e-9;
-
-fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
-}
 
 fn neg(a: V3) -> V3 {
     [-a[0], -a[1], -a[2]]

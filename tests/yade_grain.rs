@@ -20,7 +20,7 @@
 use serde_json::Value;
 use std::collections::BTreeMap;
 mod common;
-use common::{V3, arr, golden, num, read_json, vec3};
+use common::{V3, arr, cross, dot, golden, norm, num, read_json, sub, vec3};
 
 /// Relative volume error allowed, |V_yade - V| / V. Measured maximum: 4.6e-16 (60 grains and
 /// 381 scaled copies; the rounding of the vertices and of a sum over a few dozen tetrahedra).
@@ -58,26 +58,6 @@ const MAX_FACE_COUNT_CHANGES: usize = 0;
 fn count(v: &Value, what: &str) -> u64 {
     v.as_u64()
         .unwrap_or_else(|| panic!("{what}: expected a count, got {v}"))
-}
-
-fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
 }
 
 /// Angle between two lines (rad), accurate also for tiny angles.
