@@ -1,7 +1,8 @@
 //! The library's layers import downward only (ARCHITECTURE.md): a parse of every `crate::X` path
 //! in the code (comments skipped) of `src/`, each module against its layer's rank. Inside the
-//! engine (`src/dem/`), the leaf modules (vectors, parameters, bodies, the contact law) import no
-//! module that steps the scene, and the integrator does not import the scene.
+//! engine (`src/dem/`), the leaf modules (vectors, parameters, bodies, the contact law, the
+//! integrator, the crushing check) import no module that steps the scene: the scene calls them and
+//! applies what they return.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -20,8 +21,8 @@ const LAYERS: [(&str, u32); 9] = [
 ];
 
 /// Inside `src/dem/`: modules that may not be imported by the listed leaves.
-const DEM_LEAVES: [&str; 5] = ["vec", "params", "body", "law", "integrator"];
-const DEM_STEPPING: [&str; 4] = ["scene", "crush", "file", "run"];
+const DEM_LEAVES: [&str; 6] = ["vec", "params", "body", "law", "integrator", "crush"];
+const DEM_STEPPING: [&str; 3] = ["scene", "file", "run"];
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for e in std::fs::read_dir(dir).unwrap() {

@@ -28,9 +28,9 @@
 //! pieces).
 
 use super::body::{Body, Motion};
-use super::scene::Scene;
-use super::vec::{add, cross, sub};
-use crate::exact::{Point, rational_to_f64};
+use super::law::{ContactRecord, Material};
+use super::vec::{add, cross, dot, sub};
+use crate::exact::{Point, Precision, rational_to_f64};
 use crate::geometry::split::{ContactLoad, Decision, Splitting, check_with, pieces};
 use rug::Rational;
 
@@ -77,11 +77,31 @@ pub struct PieceRecord {
     pub vertices: Vec<Point>,
 }
 
+/// A body that splits in this check: its breakage record (the pieces' indices are filled in
+/// when the scene adds them) and its kept pieces, in order, each a new body and the record a
+/// checkpoint rebuilds it from.
+#[derive(Clone, Debug)]
+pub struct Split {
+    /// The record; `pieces` empty until the scene adds the bodies.
+    pub breakage: Breakage,
+    /// The kept pieces.
+    pub pieces: Vec<(Body, PieceRecord)>,
+}
+
+/// What one crushing check decides: the splits, in body order, and the number of undecided
+/// checks (counted as intact).
+#[derive(Clone, Debug, Default)]
+pub struct Check {
+    /// The bodies that split.
+    pub splits: Vec<Split>,
+    /// Checks left undecided at the precision cap.
+    pub undecided: u64,
+}
+
 /// The loads on body `b` in this step: contact points and forces on it, exact.
-fn loads_on(scene: &Scene, b: usize) -> Vec<ContactLoad> {
+fn loads_on(contacts: &[ContactRecord], b: usize) -> Vec<ContactLoad> {
     let exact = |v: [f64; 3]| v.map(|x| Rational::from_f64(x).expect("finite"));
-    scene
-        .last_contacts
+    contacts
         .iter()
         .filter(|c| c.pair.0 == b || c.pair.1 == b)
         .map(|c| {
@@ -98,49 +118,45 @@ fn loads_on(scene: &Scene, b: usize) -> Vec<ContactLoad> {
         .collect()
 }
 
-impl Scene {
-    /// The crushing check of this step (module documentation), at the bodies' states of this step
-    /// (before the integrator moves them). Returns the number of undecided checks.
-    pub(crate) fn crush(&mut self, c: &Crushing) -> u64 {
-        let mut undecided = 0;
-        let n = self.bodies.len();
-        for b in 0..n {
-            let body = &self.bodies[b];
-            if !body.active
-                || body.motion != Motion::Free
-                || !self.materials[body.material].crushable
-            {
+/// The crushing check of step `step` (module documentation), at the bodies' states of this step
+/// (before the integrator moves them), from this step's contacts: which bodies split and into
+/// which pieces. The scene applies it ([`super::scene::Scene`]); nothing here changes a body.
+pub fn check(
+    bodies: &[Body],
+    materials: &[Material],
+    contacts: &[ContactRecord],
+    precision: Precision,
+    c: &Crushing,
+    step: u64,
+) -> Check {
+    let mut out = Check::default();
+    for (b, body) in bodies.iter().enumerate() {
+        if !body.active || body.motion != Motion::Free || !materials[body.material].crushable {
+            continue;
+        }
+        let loads = loads_on(contacts, b);
+        if loads.is_empty() {
+            continue;
+        }
+        let reference = body
+            .state
+            .pos
+            .map(|x| Rational::from_f64(x).expect("finite"));
+        let Ok(a) = check_with(&body.volume, &reference, &loads, &c.splitting, precision) else {
+            continue; // a stress beyond the f64 range: no decision (cannot happen for f64 loads)
+        };
+        match a.decision {
+            Decision::Intact => continue,
+            Decision::Undecided => {
+                out.undecided += 1;
                 continue;
             }
-            let loads = loads_on(self, b);
-            if loads.is_empty() {
-                continue;
-            }
-            let reference = body
-                .state
-                .pos
-                .map(|x| Rational::from_f64(x).expect("finite"));
-            let Ok(a) = check_with(
-                &body.volume,
-                &reference,
-                &loads,
-                &c.splitting,
-                self.params.precision,
-            ) else {
-                continue; // a stress beyond the f64 range: no decision (cannot happen for f64 loads)
-            };
-            match a.decision {
-                Decision::Intact => continue,
-                Decision::Undecided => {
-                    undecided += 1;
-                    continue;
-                }
-                Decision::Split => {}
-            }
-            let parent = self.bodies[b].clone();
-            let density = self.materials[parent.material].density;
-            let mut record = Breakage {
-                step: self.step + 1,
+            Decision::Split => {}
+        }
+        let density = materials[body.material].density;
+        let mut split = Split {
+            breakage: Breakage {
+                step,
                 body: b,
                 pieces: Vec::new(),
                 sigma_e: a.sigma_e.f64,
@@ -148,60 +164,48 @@ impl Scene {
                 removed_volume: 0.0,
                 removed_mass: 0.0,
                 removed_kinetic: 0.0,
+            },
+            pieces: Vec::new(),
+        };
+        let (v0, w0, x0) = (body.state.vel, body.state.angvel, body.state.pos);
+        // The exact world shape, only for a body that splits (crushable bodies are free).
+        let parts = pieces(&body.world_shape(), &a.cuts);
+        let mut kept = Rational::new();
+        for (k, piece) in parts.into_iter().flatten().enumerate() {
+            let name = format!("{}.{k}", body.name);
+            let (vol, _) = piece.volume_centroid();
+            let made = if vol >= c.min_volume {
+                Body::new(&name, &piece, density, body.material, precision).ok()
+            } else {
+                None
             };
-            let (v0, w0, x0) = (parent.state.vel, parent.state.angvel, parent.state.pos);
-            // The exact world shape, only for a body that splits (crushable bodies are free).
-            let parts = pieces(&parent.world_shape(), &a.cuts);
-            let mut kept = Rational::new();
-            for (k, piece) in parts.into_iter().flatten().enumerate() {
-                let name = format!("{}.{k}", parent.name);
-                let (vol, _) = piece.volume_centroid();
-                let made = if vol >= c.min_volume {
-                    Body::new(
-                        &name,
-                        &piece,
-                        density,
-                        parent.material,
-                        self.params.precision,
-                    )
-                    .ok()
-                } else {
-                    None
-                };
-                match made {
-                    Some(mut nb) => {
-                        kept += &vol;
-                        nb.state.vel = add(v0, cross(w0, sub(nb.state.pos, x0)));
-                        nb.set_angular_velocity(w0);
-                        self.pieces.push(PieceRecord {
-                            name,
-                            material: parent.material,
-                            vertices: piece.vertices().to_vec(),
-                        });
-                        record.pieces.push(self.add_body(nb));
-                    }
-                    None => {
-                        let m =
-                            rational_to_f64(&(Rational::from_f64(density).expect("finite") * &vol));
-                        let (_, cen) = piece.volume_centroid();
-                        let cen = cen.map(|x| rational_to_f64(&x));
-                        let vel = add(v0, cross(w0, sub(cen, x0)));
-                        record.removed_kinetic += 0.5 * m * super::vec::dot(vel, vel);
-                    }
+            match made {
+                Some(mut nb) => {
+                    kept += &vol;
+                    nb.state.vel = add(v0, cross(w0, sub(nb.state.pos, x0)));
+                    nb.set_angular_velocity(w0);
+                    let record = PieceRecord {
+                        name,
+                        material: body.material,
+                        vertices: piece.vertices().to_vec(),
+                    };
+                    split.pieces.push((nb, record));
+                }
+                None => {
+                    let m = rational_to_f64(&(Rational::from_f64(density).expect("finite") * &vol));
+                    let (_, cen) = piece.volume_centroid();
+                    let cen = cen.map(|x| rational_to_f64(&x));
+                    let vel = add(v0, cross(w0, sub(cen, x0)));
+                    split.breakage.removed_kinetic += 0.5 * m * dot(vel, vel);
                 }
             }
-            // Removed: the pieces below the minimum and the gap's slabs, exactly.
-            let removed = Rational::from(&parent.volume - &kept);
-            record.removed_volume = rational_to_f64(&removed);
-            record.removed_mass =
-                rational_to_f64(&(Rational::from_f64(density).expect("finite") * &removed));
-            self.bodies[b].active = false;
-            self.contacts.retain(|p, _| p.0 != b && p.1 != b);
-            self.hints.retain(|p, _| p.0 != b && p.1 != b);
-            self.removed_mass += record.removed_mass;
-            self.energy.removed_kinetic += record.removed_kinetic;
-            self.breakages.push(record);
         }
-        undecided
+        // Removed: the pieces below the minimum and the gap's slabs, exactly.
+        let removed = Rational::from(&body.volume - &kept);
+        split.breakage.removed_volume = rational_to_f64(&removed);
+        split.breakage.removed_mass =
+            rational_to_f64(&(Rational::from_f64(density).expect("finite") * &removed));
+        out.splits.push(split);
     }
+    out
 }

@@ -26,6 +26,15 @@ use super::vec::{V3, add, cross, dot, norm, scale, sub};
 use crate::exact::rational_to_f64;
 use rug::{Float, Rational};
 
+/// A contact as seen in a step (for output and for the crushing check's loads).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactRecord {
+    /// Body indices, i < j.
+    pub pair: (usize, usize),
+    /// The forces.
+    pub forces: ContactForces,
+}
+
 /// A material.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {

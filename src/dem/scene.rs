@@ -26,7 +26,7 @@ use super::body::{Body, Motion};
 use super::crush::{Breakage, Crushing, PieceRecord};
 use super::integrator::{Energy, integrate_body, move_prescribed};
 use super::law::{
-    ContactForces, ContactState, Kinematics, Material, NormalLoad, PairProps, apply_law, pair_props,
+    ContactState, Kinematics, Material, NormalLoad, PairProps, apply_law, pair_props,
 };
 use super::vec::{V3, add, cross, sub};
 use crate::exact::rational_to_f64;
@@ -40,16 +40,8 @@ use crate::geometry::lazy::{
 use crate::geometry::plain::{PlainShape, plain_contact};
 use std::collections::BTreeMap;
 
+pub use super::law::ContactRecord;
 pub use super::params::Params;
-
-/// A contact as seen in the last step (for output).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ContactRecord {
-    /// Body indices, i < j.
-    pub pair: (usize, usize),
-    /// The forces.
-    pub forces: ContactForces,
-}
 
 /// A simulation.
 #[derive(Clone, Debug)]
@@ -493,10 +485,22 @@ impl Scene {
                 self.step + 1
             )));
         }
-        if let Some(c) = self.crushing.clone() {
-            if (self.step + 1) % c.every == 0 {
-                self.undecided += self.crush(&c);
-            }
+        let check = self
+            .crushing
+            .as_ref()
+            .filter(|c| (self.step + 1) % c.every == 0)
+            .map(|c| {
+                super::crush::check(
+                    &self.bodies,
+                    &self.materials,
+                    &self.last_contacts,
+                    self.params.precision,
+                    c,
+                    self.step + 1,
+                )
+            });
+        if let Some(check) = check {
+            self.apply(check);
         }
         forces.resize(self.bodies.len(), [0.0; 3]);
         torques.resize(self.bodies.len(), [0.0; 3]);
@@ -589,6 +593,27 @@ impl Scene {
                 )
             })
         })
+    }
+
+    /// Applies a crushing check: per split, in order, its kept pieces become new bodies, the
+    /// parent is deactivated and its contact states and hints are dropped, and the removed mass
+    /// and kinetic energy are logged.
+    fn apply(&mut self, check: super::crush::Check) {
+        self.undecided += check.undecided;
+        for split in check.splits {
+            let mut record = split.breakage;
+            for (body, piece) in split.pieces {
+                self.pieces.push(piece);
+                record.pieces.push(self.add_body(body));
+            }
+            let b = record.body;
+            self.bodies[b].active = false;
+            self.contacts.retain(|p, _| p.0 != b && p.1 != b);
+            self.hints.retain(|p, _| p.0 != b && p.1 != b);
+            self.removed_mass += record.removed_mass;
+            self.energy.removed_kinetic += record.removed_kinetic;
+            self.breakages.push(record);
+        }
     }
 
     /// Appends a body (a piece made by crushing); its index.
