@@ -339,9 +339,9 @@ enum Command {
     ///
     /// Restart the same command to resume after an interruption: finished stages are kept,
     /// the interrupted one continues from its checkpoint, the result is the same. The variants
-    /// are independent: after `--prepare-only`, run one process per `--f0 X` into the same
-    /// OUTDIR side by side (or as cluster jobs), then once more without --f0 overrides for the
-    /// combined report. Exit status 2 on bad input (naming the field; checked before anything
+    /// are independent: one process runs them `--jobs` at a time; or, after `--prepare-only`,
+    /// run one process per `--f0 X` into the same OUTDIR side by side (or as cluster jobs), then
+    /// once more without --f0 overrides for the combined report. Exit status 2 on bad input (naming the field; checked before anything
     /// is written), 1 on a failure, 3 when stopped by --stop-after, 4 when a step makes the
     /// state non-finite (the stage's last checkpoint is kept), 130 when interrupted (temporary
     /// files removed; run the same command again to resume).
@@ -360,6 +360,10 @@ enum Command {
         /// Stop after the shared preparation (to run the variants side by side afterwards).
         #[arg(long)]
         prepare_only: bool,
+        /// Variants run side by side in this process (threads; default: the number of cores).
+        /// The results are the same bytes for any number.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1024))]
+        jobs: Option<u32>,
         /// Write the effective configuration (preset + file) to OUTDIR/config.json and stop.
         #[arg(long)]
         print_config: bool,
@@ -472,6 +476,7 @@ fn oedometer(
     config: Option<&Path>,
     f0: Option<&str>,
     prepare_only: bool,
+    jobs: Option<u32>,
     print_config: bool,
     stop_after: Option<u64>,
     quiet: bool,
@@ -529,9 +534,14 @@ fn oedometer(
     )?;
     let mut stage = String::new();
     let started = Instant::now();
+    let jobs = jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |j| j as usize,
+    );
     let opts = Options {
         prepare_only,
         stop_after,
+        jobs,
     };
     let result = run(&doc, &cfg, output, &opts, &mut |p| {
         if p.stage != stage {
@@ -1083,6 +1093,7 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             config,
             f0,
             prepare_only,
+            jobs,
             print_config,
             stop_after,
             quiet,
@@ -1092,6 +1103,7 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             config.as_deref(),
             f0.as_deref(),
             prepare_only,
+            jobs,
             print_config,
             stop_after,
             quiet,

@@ -1,18 +1,33 @@
-//! `polyoracle oedometer --preset smoke` (src/scenario/oedometer.rs): the whole pipeline runs,
-//! its summary is the reviewed one (golden/oedometer/smoke/summary.json; after a deliberate
-//! change, regenerate it with `POLYORACLE_UPDATE_GOLDEN=1 cargo test --release --test oedometer`
-//! and review the diff), a run interrupted twice and restarted gives the same bytes as an
-//! uninterrupted one, and the outputs are checked independently where they can be:
+//! `polyoracle oedometer` (src/scenario/oedometer.rs).
+//!
+//! The smoke preset, the README's main job, is run once: its summary is the reviewed one
+//! (golden/oedometer/smoke/summary.json; after a deliberate change, regenerate it with
+//! `POLYORACLE_UPDATE_GOLDEN=1 cargo test --release --test oedometer` and review the diff), and
+//! it shows the physics it is meant to show, recomputed here from its files, not read from its
+//! summary: at least 30 grains; the fall and the settling end on the unbalanced-force threshold;
+//! at every step outside 5 ms after a breakage the plate's out-of-balance force stays below 2 %
+//! of the peak load (the loading is quasi-static; a breakage is a dynamic event: its pieces
+//! spring apart and the plate briefly loses support); at the quasi-static moments (the plate
+//! within 0.5 % of balance, at least half the peak load, 10 ms after a breakage) the plate's load
+//! is carried by the floor, the staves and the grains' weight: the grains' own out-of-balance
+//! force is below the settling's threshold ratio (0.05) of it; grains break during loading; the
+//! weaker the grains, the further the plate goes down; the summary's largest plate imbalance
+//! (breakages included) is the one recomputed here.
+//!
+//! Its outputs are checked independently where they can be:
 //! - the applied load of every row is the haversine of the configuration (recomputed here with
 //!   MPFR's correctly rounded cos),
 //! - no grain of the vibration stage has a vertex above the removal height (exact rationals read
 //!   from its scene file),
 //! - per variant, the logged removed volume is the exact difference of the crushable volumes
-//!   of the start and final states (recomputed from the files through the library), also in a
-//!   variant that removes fragments (so that it is not 0 against 0),
+//!   of the start and final states (recomputed from the files through the library), and in one
+//!   variant it is not 0,
 //! - the plots and pictures exist (PNG signature, SVG root element).
 //!
-//! Bad configurations exit 2 with the field named.
+//! A smaller configuration (scripts/oedometer/quick.json, the pipeline in seconds) checks that a run interrupted
+//! twice and restarted gives the same bytes as an uninterrupted one run with two jobs, and that a
+//! load stage begun without the `staves_fz` column continues in its own columns. Bad
+//! configurations exit 2 with the field named.
 
 mod common;
 use common::scratch;
@@ -92,14 +107,7 @@ fn independent_checks(dir: &Path) {
         }
     }
     assert_eq!(grains, summary["removal"]["kept"].as_u64().unwrap());
-    let load = &cfg["loading"];
-    let (peak, tl, tu) = (
-        load["peak_force"].as_f64().unwrap(),
-        load["load_time"].as_f64().unwrap(),
-        load["unload_time"].as_f64().unwrap(),
-    );
-    let pi = std::f64::consts::PI;
-    let cos = |x: f64| Float::with_val(53, x).cos().to_f64();
+    let applied = haversine(&cfg, dt);
     for v in summary["variants"].as_array().unwrap() {
         let name = format!("f0-{}", v["f0"].as_f64().unwrap() / 1e6);
         let vd = dir.join(&name);
@@ -112,19 +120,25 @@ fn independent_checks(dir: &Path) {
         let mut rows = 0;
         for l in lines {
             let c: Vec<&str> = l.split(',').collect();
-            let t = c[cs].parse::<u64>().unwrap() as f64 * dt;
-            let f = if t <= tl {
-                peak * (1.0 - cos(pi * t / tl)) / 2.0
-            } else if t <= tl + tu {
-                peak * (1.0 + cos(pi * (t - tl) / tu)) / 2.0
-            } else {
-                0.0
-            };
+            let f = applied(c[cs].parse::<u64>().unwrap());
             assert_eq!(c[cf].parse::<f64>().unwrap(), f, "{name}: row {l}");
             last_removed = c[cr].parse().unwrap();
             rows += 1;
         }
         assert!(rows > 10, "{name}: {rows} rows");
+        // One line of breakages.csv per breakage, at the steps where the series counts them.
+        let breakages = read(&vd.join("breakages.csv"));
+        let lines: Vec<&str> = breakages.lines().collect();
+        assert!(
+            lines[0].starts_with("step,time,body,pieces"),
+            "{name}: {}",
+            lines[0]
+        );
+        assert_eq!(
+            lines.len() as u64 - 1,
+            v["breakages"].as_u64().unwrap(),
+            "{name}: breakages.csv"
+        );
         let start = parse_scene(&json(&vd.join("stage.json"))).unwrap().scene;
         let end = restore_checkpoint(&json(&vd.join("final.json")))
             .unwrap()
@@ -149,24 +163,298 @@ fn independent_checks(dir: &Path) {
     assert!(read(&dir.join("load_displacement.svg")).contains("<svg"));
 }
 
+/// The applied load of step n from the configuration, recomputed: the haversine to the peak and
+/// back (MPFR's correctly rounded cos).
+fn haversine(cfg: &Value, dt: f64) -> impl Fn(u64) -> f64 {
+    let load = &cfg["loading"];
+    let (peak, tl, tu) = (
+        load["peak_force"].as_f64().unwrap(),
+        load["load_time"].as_f64().unwrap(),
+        load["unload_time"].as_f64().unwrap(),
+    );
+    let pi = std::f64::consts::PI;
+    let cos = |x: f64| Float::with_val(53, x).cos().to_f64();
+    move |n| {
+        let t = n as f64 * dt;
+        if t <= tl {
+            peak * (1.0 - cos(pi * t / tl)) / 2.0
+        } else if t <= tl + tu {
+            peak * (1.0 + cos(pi * (t - tl) / tu)) / 2.0
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The element of a JSON array whose "name" is `name`.
+fn named<'a>(list: &'a Value, name: &str) -> &'a Value {
+    list.as_array()
+        .unwrap()
+        .iter()
+        .find(|b| b["name"] == name)
+        .unwrap_or_else(|| panic!("no {name:?}"))
+}
+
 fn read_bytes(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
+/// scripts/oedometer/quick.json: the smoke preset of an earlier version, the pipeline in
+/// seconds (11 grains, loaded in 10 ms: plumbing, not physics), as changes to today's smoke
+/// preset.
+fn quick_config() -> String {
+    read(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/oedometer/quick.json"))
+}
+
+fn quick(dir: &Path) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let p = dir.join("quick.json");
+    std::fs::write(&p, quick_config()).unwrap();
+    p
+}
+
+/// A load stage's rows, as (column name -> value) maps.
+fn rows(p: &Path) -> Vec<std::collections::BTreeMap<String, f64>> {
+    let text = read(p);
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .cloned()
+                .zip(l.split(',').map(|x| x.parse::<f64>().unwrap()))
+                .collect()
+        })
+        .collect()
+}
+
+/// The plate's mass from its vertices in the stage file: a prism over a polygon (shoelace area
+/// times thickness, in f64) times the steel's density.
+fn plate_mass(stage: &Value) -> f64 {
+    let plate = named(&stage["bodies"], "plate");
+    let q = |v: &Value| {
+        Float::with_val(53, &parse_rational_string(v.as_str().unwrap()).unwrap()).to_f64()
+    };
+    let v: Vec<[f64; 3]> = plate["shape"]["vertices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [q(&p[0]), q(&p[1]), q(&p[2])])
+        .collect();
+    let z0 = v.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
+    let z1 = v.iter().map(|p| p[2]).fold(f64::NEG_INFINITY, f64::max);
+    let low: Vec<&[f64; 3]> = v.iter().filter(|p| p[2] == z0).collect();
+    let area: f64 = (0..low.len())
+        .map(|i| {
+            let (a, b) = (low[i], low[(i + 1) % low.len()]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum::<f64>()
+        .abs()
+        / 2.0;
+    let steel = named(&stage["materials"], "steel");
+    area * (z1 - z0) * steel["density"].as_f64().unwrap()
+}
+
+/// The physics the smoke preset must show (this file's documentation), from its files.
+fn shows_the_physics(dir: &Path) {
+    let cfg = json(&dir.join("config.json"));
+    let summary = json(&dir.join("summary.json"));
+    let grains = summary["sample"]["grains"].as_u64().unwrap();
+    assert!(grains >= 30, "{grains} grains");
+    for stage in ["fall", "vibrate"] {
+        let r: Vec<_> = rows_of_prep(&dir.join("prep").join(stage).join("series.csv"));
+        let last = r.last().unwrap();
+        let threshold = if stage == "fall" {
+            &cfg["fall"]
+        } else {
+            &cfg["settle"]
+        };
+        let t = threshold["unbalanced"].as_f64().unwrap();
+        assert!(
+            last.1 < t,
+            "{stage}: ended at unbalanced ratio {} (threshold {t})",
+            last.1
+        );
+        let max_time = threshold["max_time"].as_f64().unwrap();
+        assert!(last.0 < max_time, "{stage}: ended at its time limit");
+    }
+    let peak = cfg["loading"]["peak_force"].as_f64().unwrap();
+    let tl = cfg["loading"]["load_time"].as_f64().unwrap();
+    let dt = summary["dt"].as_f64().unwrap();
+    let applied = haversine(&cfg, dt);
+    let g = 9.81 * cfg["settle"]["gravity_factor"].as_f64().unwrap();
+    let density = cfg["materials"]["ballast"]["density"].as_f64().unwrap();
+    let unbalanced = cfg["settle"]["unbalanced"].as_f64().unwrap();
+    let mut peak_displacements = Vec::new();
+    let mut broke_while_loading = false;
+    for v in summary["variants"].as_array().unwrap() {
+        let name = format!("f0-{}", v["f0"].as_f64().unwrap() / 1e6);
+        let vd = dir.join(&name);
+        let stage = json(&vd.join("stage.json"));
+        let plate_weight = plate_mass(&stage) * g;
+        let r = rows(&vd.join("series.csv"));
+        assert_eq!(
+            r.len() as u64,
+            v["steps"].as_u64().unwrap() + 1,
+            "{name}: a row at every step"
+        );
+        let peak_step = (tl / dt).round() as u64;
+        // A breakage's transient: 5 ms (the summary's definition).
+        let after = (0.005 / dt).round() as u64;
+        let (mut quasi_static, mut last_breakage, mut worst) = (0, None, 0.0_f64);
+        let mut missed_without_staves = 0;
+        for (prev, row) in r.iter().zip(&r[1..]) {
+            let n = row["step"] as u64;
+            if row["breakages"] != prev["breakages"] {
+                last_breakage = Some(n);
+            }
+            let calm = last_breakage.is_none_or(|b| n >= b + after);
+            // The grains' assembly takes longer to come back to rest: 10 ms.
+            let settled = last_breakage.is_none_or(|b| n >= b + 2 * after);
+            // The plate during the step that ended at row n: contact force, load F((n-1) dt)
+            // downwards, weight.
+            let plate = row["plate_fz"] - applied(n - 1) - plate_weight;
+            worst = worst.max(plate.abs() / peak);
+            assert!(
+                !calm || plate.abs() < 0.02 * peak,
+                "{name}: step {n}: the plate's out-of-balance force {plate} N is not below 2 % of the peak load"
+            );
+            // The grains: weight minus what they push on the plate, the floor and the staves,
+            // at the quasi-static moments, against the settling's unbalanced-force threshold.
+            let grains = -density * row["volume"] * g
+                - (row["plate_fz"] + row["floor_fz"] + row["staves_fz"]);
+            if settled && applied(n - 1) >= 0.5 * peak && plate.abs() < 0.005 * peak {
+                quasi_static += 1;
+                // Without the staves' friction the balance would miss (the check sees it).
+                if (grains + row["staves_fz"]).abs() >= unbalanced * row["plate_fz"] {
+                    missed_without_staves += 1;
+                }
+                assert!(
+                    grains.abs() < unbalanced * row["plate_fz"],
+                    "{name}: step {n}: the grains' out-of-balance force {grains} N against a plate load of {} N",
+                    row["plate_fz"]
+                );
+            }
+            if n <= peak_step && row["breakages"] > 0.0 {
+                broke_while_loading = true;
+            }
+        }
+        assert!(
+            quasi_static > r.len() / 4,
+            "{name}: {quasi_static} quasi-static rows of {}",
+            r.len()
+        );
+        assert!(
+            missed_without_staves > quasi_static / 2,
+            "{name}: the balance holds without the staves in {} of {quasi_static} rows: it checks little",
+            quasi_static - missed_without_staves
+        );
+        // The summary's measure over every step, breakages included, is the one recomputed here.
+        let said = v["quasi_static"]["max_plate_imbalance"].as_f64().unwrap();
+        assert!(
+            (said - worst).abs() <= 1e-9 * worst,
+            "{name}: summary {said}, recomputed {worst}"
+        );
+        peak_displacements.push(
+            r.iter()
+                .map(|x| x["displacement"])
+                .fold(f64::NEG_INFINITY, f64::max),
+        );
+    }
+    assert!(broke_while_loading, "no grain broke during loading");
+    // Variants in increasing f0: the plate goes down less.
+    for w in peak_displacements.windows(2) {
+        assert!(
+            w[0] >= w[1],
+            "peak displacements not ordered by strength: {peak_displacements:?}"
+        );
+    }
+}
+
+/// A preparation stage's rows as (time, unbalanced ratio or NaN when there is none).
+fn rows_of_prep(p: &Path) -> Vec<(f64, f64)> {
+    let text = read(p);
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (ct, cu) = (
+        head.iter().position(|h| *h == "time").unwrap(),
+        head.iter().position(|h| *h == "unbalanced").unwrap(),
+    );
+    lines
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            // (no unbalanced ratio while there is no contact)
+            (c[ct].parse().unwrap(), c[cu].parse().unwrap_or(f64::NAN))
+        })
+        .collect()
+}
+
 #[test]
-fn smoke_runs_resumes_and_keeps_its_reviewed_summary() {
+fn smoke_shows_the_physics_and_keeps_its_reviewed_summary() {
+    let dir = scratch("smoke");
+    let (code, err) = finish(start(&dir, &[]));
+    assert_eq!(code, 0, "{err}");
+    independent_checks(&dir);
+    shows_the_physics(&dir);
+    // Fragments were removed somewhere, so that the mass balance compares something.
+    let summary = json(&dir.join("summary.json"));
+    let removed: Vec<f64> = summary["variants"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["mass"]["removed"].as_f64().unwrap())
+        .collect();
+    assert!(
+        removed.iter().any(|&r| r > 0.0),
+        "no fragment removed: {removed:?}"
+    );
+    for v in summary["variants"].as_array().unwrap() {
+        let m = &v["mass"];
+        let (s, e, r) = (
+            m["start"].as_f64().unwrap(),
+            m["end"].as_f64().unwrap(),
+            m["removed"].as_f64().unwrap(),
+        );
+        assert!(((s - e) - r).abs() <= 4.0 * f64::EPSILON * s, "{m}");
+    }
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("golden/oedometer/smoke/summary.json");
+    let got = read(&dir.join("summary.json"));
+    if std::env::var_os("POLYORACLE_UPDATE_GOLDEN").is_some() {
+        std::fs::create_dir_all(golden.parent().unwrap()).unwrap();
+        std::fs::write(&golden, &got).unwrap();
+    }
+    assert_eq!(
+        got,
+        read(&golden),
+        "the smoke summary changed: review, then regenerate (see this file's documentation)"
+    );
+}
+
+#[test]
+fn a_run_interrupted_twice_gives_the_bytes_of_an_uninterrupted_one() {
     let (a, b) = (scratch("whole"), scratch("interrupted"));
-    // The uninterrupted run and the first leg of the interrupted one, side by side.
-    let whole = start(&a, &[]);
-    let leg1 = start(&b, &["--stop-after", "700"]);
-    let (code, err) = finish(leg1);
+    let (qa, qb) = (quick(&a.join("cfg")), quick(&b.join("cfg")));
+    let (a, b) = (a.join("out"), b.join("out"));
+    let with = |q: &Path, extra: &[&str]| -> Vec<String> {
+        let mut v = vec!["--config".to_string(), q.display().to_string()];
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let run = |dir: &Path, v: Vec<String>| {
+        let refs: Vec<&str> = v.iter().map(String::as_str).collect();
+        start(dir, &refs)
+    };
+    // The uninterrupted run (two variants at a time) and the first leg of the interrupted one
+    // (one at a time: a step budget runs them in turn), side by side.
+    let whole = run(&a, with(&qa, &["--jobs", "2"]));
+    // With this configuration: fall 1256 steps, vibration and settling 529, each load stage 251:
+    // the first leg stops in the fall, the second at step 64 of the second variant.
+    let (code, err) = finish(run(&b, with(&qb, &["--stop-after", "700"])));
     assert_eq!(code, 3, "{err}");
-    // The second leg stops inside a load stage (with the smoke preset of this writing: fall
-    // 1256 steps, vibration and settling 529, each load stage 251: 700 + 1400 = 2100 is step 64
-    // of the second variant).
-    let (code, err) = finish(start(&b, &["--stop-after", "1400"]));
+    let (code, err) = finish(run(&b, with(&qb, &["--stop-after", "1400"])));
     assert_eq!(code, 3, "{err}");
-    let (code, err) = finish(start(&b, &[]));
+    let (code, err) = finish(run(&b, with(&qb, &[])));
     assert_eq!(code, 0, "{err}");
     let (code, err) = finish(whole);
     assert_eq!(code, 0, "{err}");
@@ -179,63 +467,58 @@ fn smoke_runs_resumes_and_keeps_its_reviewed_summary() {
         assert!(x == y, "{}: differs after the interruptions", p.display());
     }
     independent_checks(&a);
-    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("golden/oedometer/smoke/summary.json");
-    let got = read(&a.join("summary.json"));
-    if std::env::var_os("POLYORACLE_UPDATE_GOLDEN").is_some() {
-        std::fs::create_dir_all(golden.parent().unwrap()).unwrap();
-        std::fs::write(&golden, &got).unwrap();
-    }
-    assert_eq!(
-        got,
-        read(&golden),
-        "the smoke summary changed: review, then regenerate (see this file's documentation)"
-    );
 }
 
-/// A variant that crushes and removes fragments, so that the mass balance compares something:
-/// the smoke preset at f0 = 6 MPa with fragments below 4 cm^3 removed (measured: 10 breakages,
-/// 29 cm^3 removed). The removed volume the series logs must be the exact difference of the
-/// crushable volumes of the start and final states (recomputed here through the library), and
-/// positive; the summary's removed mass the difference of its start and end masses.
+/// A load stage whose series was begun without the `staves_fz` column (an earlier version)
+/// continues in its own columns; a series of any other columns is refused, naming the file.
 #[test]
-fn a_variant_that_removes_fragments_balances_its_mass() {
-    let dir = scratch("removal");
-    let cfg = dir.join("removal.json");
-    std::fs::write(
-        &cfg,
-        r#"{"format": "polyoracle-oedometer/1", "crushing": {"f0": [6e6], "min_volume": 4e-6}}"#,
-    )
-    .unwrap();
-    let out = dir.join("out");
-    let (code, err) = finish(start(&out, &["--config", cfg.to_str().unwrap()]));
+fn a_load_stage_begun_without_staves_fz_continues_in_its_columns() {
+    let d = scratch("columns");
+    let q = quick(&d.join("cfg"));
+    let out = d.join("out");
+    let q = q.to_str().unwrap();
+    // Into the first variant's load stage (fall 1256, vibration and settling 529): step 115.
+    let (code, err) = finish(start(
+        &out,
+        &["--config", q, "--stop-after", "1900", "--jobs", "1"],
+    ));
+    assert_eq!(code, 3, "{err}");
+    let csv = out.join("f0-12.5/series.csv");
+    let text = read(&csv);
+    let cut: String = text
+        .lines()
+        .map(|l| format!("{}\n", l.rsplit_once(',').unwrap().0))
+        .collect();
+    assert!(cut.starts_with("step,time,"), "{cut}");
+    std::fs::write(&csv, &cut).unwrap();
+    let (code, err) = finish(start(&out, &["--config", q, "--f0", "12.5"]));
     assert_eq!(code, 0, "{err}");
-    independent_checks(&out);
-    let vd = out.join("f0-6");
-    let start = parse_scene(&json(&vd.join("stage.json"))).unwrap().scene;
-    let end = restore_checkpoint(&json(&vd.join("final.json")))
-        .unwrap()
-        .scene;
-    let removed = crushable_volume(&start) - crushable_volume(&end);
-    assert!(
-        removed > 0,
-        "no fragment was removed: the check compares nothing"
-    );
+    let head = cut.lines().next().unwrap();
+    for l in read(&csv).lines() {
+        assert_eq!(
+            l.split(',').count(),
+            head.split(',').count(),
+            "{l}: not in the stage's own columns"
+        );
+    }
     let summary = json(&out.join("summary.json"));
-    let v = &summary["variants"][0];
-    assert!(v["breakages"].as_u64().unwrap() >= 2, "{v}");
-    let m = &v["mass"];
-    let (s, e, r) = (
-        m["start"].as_f64().unwrap(),
-        m["end"].as_f64().unwrap(),
-        m["removed"].as_f64().unwrap(),
-    );
     assert!(
-        r > 0.0 && ((s - e) - r).abs() <= 4.0 * f64::EPSILON * s,
-        "{m}"
+        summary["variants"][0]["quasi_static"]["at_peak"].is_null(),
+        "{summary}"
     );
-    assert_eq!(
-        m["removed_volume"].as_f64().unwrap(),
-        Float::with_val(53, &removed).to_f64()
+    // Other columns: refused, naming the series.
+    let (code, err) = finish(start(
+        &out,
+        &["--config", q, "--f0", "15", "--stop-after", "100"],
+    ));
+    assert_eq!(code, 3, "{err}");
+    let csv = out.join("f0-15/series.csv");
+    std::fs::write(&csv, "step,time,something\n0,0e0,1\n").unwrap();
+    let (code, err) = finish(start(&out, &["--config", q, "--f0", "15"]));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("f0-15/series.csv") && err.contains("another version"),
+        "{err}"
     );
 }
 

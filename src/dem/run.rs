@@ -56,7 +56,8 @@ impl std::fmt::Display for RunError {
 impl std::error::Error for RunError {}
 
 const SERIES_HEAD: &str = "step,time,kinetic,gravity_potential,contact_work,gravity_work,external_work,damping_work,friction,balance,contacts,max_volume,sum_normal_force,bodies,breakages,removed_mass,removed_kinetic\n";
-const BREAKAGES_HEAD: &str =
+/// Columns of `breakages.csv` (also in the oedometer's load stages).
+pub const BREAKAGES_HEAD: &str =
     "step,time,body,pieces,sigma_e,f_t,parent_volume,piece_volumes,removed_volume,removed_mass\n";
 const BODIES_HEAD: &str = "step,time,body,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz,fx,fy,fz\n";
 const CONTACTS_HEAD: &str = "step,time,a,b,volume,px,py,pz,nx,ny,nz,f_n,fsx,fsy,fsz\n";
@@ -124,7 +125,8 @@ fn series_row(scene: &Scene) -> String {
     )
 }
 
-fn breakage_rows(scene: &Scene, from: usize) -> String {
+/// The rows of `breakages.csv` for the scene's breakages from index `from` on.
+pub fn breakage_rows(scene: &Scene, from: usize) -> String {
     let mut s = String::new();
     for b in &scene.breakages[from..] {
         let pieces: Vec<String> = b.pieces.iter().map(|p| p.to_string()).collect();

@@ -61,30 +61,32 @@ fn paper() -> Value {
     })
 }
 
-/// The smoke preset: the whole pipeline scaled down to run in minutes (golden/README.md says
-/// what is scaled and why): a 0.15 m cylinder and 14 grains, both stiffnesses 100 x softer, the
-/// load and the strengths 100 x smaller with them (the same overlaps, so the same geometry of
-/// contact at a 10 x larger time step), dt at 0.3 of the estimate, damping 0.4, every phase
-/// shortened. A functional check of the pipeline, not a physical result.
+/// The smoke preset: the paper's test scaled down to run in minutes and still show its physics
+/// (golden/README.md says what is scaled and why): 80 grains of 31.5-40 mm asked in a 0.15 m
+/// cylinder 0.4 m tall (about 37 kept), both stiffnesses 100 x softer, the load and the
+/// strengths 100 x smaller or less (the same overlaps at a 10 x larger time step), dt at 0.3 of
+/// the estimate, damping 0.4, the plate's steel 10 x lighter (the plate is the only steel body
+/// that moves; a light plate follows the packing, so that its inertial force stays small),
+/// loading in 120 ms and unloading in 60 ms, a row at every step.
 fn smoke() -> Value {
     let mut v = paper();
     let over = json!({
         "name": "smoke",
-        "grains": {"count": 14},
-        "placement": {"diameter": 0.15, "height": 0.2},
+        "grains": {"count": 80, "grading_mm": [31.5, 40.0]},
+        "placement": {"diameter": 0.15, "height": 0.4},
         "materials": {
             "ballast": {"k_n": 1e9, "k_s": 1e5},
-            "steel": {"k_n": 1e10, "k_s": 1e6}
+            "steel": {"density": 780.0, "k_n": 1e10, "k_s": 1e6}
         },
         "dt_safety": 0.3,
         "damping": 0.4,
-        "fall": {"min_time": 0.02, "max_time": 0.1},
+        "fall": {"min_time": 0.02, "max_time": 0.6},
         "removal": {"height": 0.1},
         "vibration": {"cycles": 1, "interval": 0.003},
-        "settle": {"min_time": 0.003, "max_time": 0.03},
-        "loading": {"peak_force": 3750.0, "load_time": 0.01, "unload_time": 0.01},
-        "crushing": {"f0": [1.25e7, 1.5e7, 2e7]},
-        "output": {"every": 10, "checkpoint_every": 200}
+        "settle": {"min_time": 0.003, "max_time": 0.2},
+        "loading": {"peak_force": 3750.0, "load_time": 0.12, "unload_time": 0.06},
+        "crushing": {"f0": [5e6, 6e6, 8e6]},
+        "output": {"every": 1, "checkpoint_every": 500}
     });
     merge(&mut v, &over, "smoke").expect("the smoke preset names only paper keys");
     v

@@ -35,7 +35,7 @@ use super::config::Config;
 use super::placement::{Cylinder, Placement, PlacementSpec, SceneParams, place, scene_text};
 use crate::dem::body::Motion;
 use crate::dem::file::{SceneFile, checkpoint_json, parse_scene, restore_checkpoint, scene_at};
-use crate::dem::run::vtk_text;
+use crate::dem::run::{BREAKAGES_HEAD, breakage_rows, vtk_text};
 use crate::dem::scene::{Scene, StepError};
 use crate::dem::vec::{add, norm, scale};
 use crate::exact::{rational_string, rational_to_f64};
@@ -107,6 +107,8 @@ pub struct Options {
     pub prepare_only: bool,
     /// Stop (as if killed, after a checkpoint) after this many steps in this process.
     pub stop_after: Option<u64>,
+    /// Variants run side by side (threads; at least 1). The results do not depend on it.
+    pub jobs: usize,
 }
 
 /// cos, correctly rounded (MPFR at 53 bits).
@@ -297,11 +299,18 @@ impl Driver for Vibrate {
 }
 
 /// Columns of `load.csv` (and of YADE's runs of the same stage).
-pub const LOAD_HEAD: &str = "step,time,applied_force,plate_z,displacement,plate_fz,floor_fz,bodies,volume,breakages,removed_volume\n";
+pub const LOAD_HEAD: &str = "step,time,applied_force,plate_z,displacement,plate_fz,floor_fz,bodies,volume,breakages,removed_volume,staves_fz\n";
+
+/// The columns of a load stage begun by a version before `staves_fz`: such a stage continues in
+/// its own columns, so that a long run resumes across versions.
+const LOAD_HEAD_WITHOUT_STAVES: &str = "step,time,applied_force,plate_z,displacement,plate_fz,floor_fz,bodies,volume,breakages,removed_volume\n";
 
 struct Load {
     plate: usize,
     floor: usize,
+    /// The staves, whose total contact force is a column, unless the stage's series was begun
+    /// without it (`None`).
+    staves: Option<Vec<usize>>,
     plate_z0: f64,
     volume0: Rational,
     peak: f64,
@@ -364,7 +373,11 @@ impl Driver for Load {
         }
     }
     fn head(&self) -> &'static str {
-        LOAD_HEAD
+        if self.staves.is_some() {
+            LOAD_HEAD
+        } else {
+            LOAD_HEAD_WITHOUT_STAVES
+        }
     }
     fn row(&self, scene: &Scene) -> String {
         let z = scene.bodies[self.plate].state.pos[2];
@@ -375,8 +388,12 @@ impl Driver for Load {
             .iter()
             .filter(|b| b.active && scene.materials[b.material].crushable)
             .count();
+        let staves = self.staves.as_ref().map_or(String::new(), |s| {
+            let f: f64 = s.iter().map(|&i| scene.last_forces[i][2]).sum();
+            format!(",{f:e}")
+        });
         format!(
-            "{},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{},{:e}\n",
+            "{},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{},{:e}{}\n",
             scene.step,
             scene.time,
             self.force(scene.step),
@@ -387,7 +404,8 @@ impl Driver for Load {
             bodies,
             rational_to_f64(&v),
             scene.breakages.len(),
-            rational_to_f64(&removed)
+            rational_to_f64(&removed),
+            staves
         )
     }
 }
@@ -430,10 +448,11 @@ fn run_stage(
     progress: &mut dyn FnMut(Progress),
 ) -> Res<(SceneFile, Scene)> {
     std::fs::create_dir_all(dir.join("vtk")).map_err(io(dir))?;
-    let (fin, ckpt, csv) = (
+    let (fin, ckpt, csv, breakages) = (
         dir.join("final.json"),
         dir.join("checkpoint.json"),
         dir.join("series.csv"),
+        dir.join("breakages.csv"),
     );
     if fin.exists() {
         let f = restore(&fin)?;
@@ -448,7 +467,26 @@ fn run_stage(
     }
     let file = match ckpt.exists().then(|| restore(&ckpt)).transpose()? {
         Some(f) if f.source == *doc => {
+            let text = std::fs::read_to_string(&csv).unwrap_or_default();
+            let head = text.split_inclusive('\n').next().unwrap_or("");
+            if !text.is_empty() && head != driver.head() {
+                return Err(OedometerError::Input(format!(
+                    "{}: its columns are {:?}, this version writes {:?}: the checkpoint was \
+                     written by another version of polyoracle; continue with that version, or \
+                     remove {} to run the stage again",
+                    csv.display(),
+                    head.trim_end(),
+                    driver.head().trim_end(),
+                    dir.display()
+                )));
+            }
             truncate_csv(&csv, driver.head(), f.scene.step)?;
+            if f.scene.crushing.is_some() {
+                // Every breakage so far, from the checkpoint (also for a stage begun before
+                // this file existed).
+                let rows = BREAKAGES_HEAD.to_string() + &breakage_rows(&f.scene, 0);
+                write_atomically(&breakages, &rows).map_err(io(&breakages))?;
+            }
             f
         }
         Some(_) => {
@@ -462,6 +500,9 @@ fn run_stage(
             write_json(&dir.join("stage.json"), doc)?;
             write_atomically(&csv, driver.head()).map_err(io(&csv))?;
             append(&csv, &driver.row(&f.scene))?;
+            if f.scene.crushing.is_some() {
+                write_atomically(&breakages, BREAKAGES_HEAD).map_err(io(&breakages))?;
+            }
             let vtk = dir.join("vtk").join("start.vtk");
             write_atomically(&vtk, &vtk_text(&f.scene, name)).map_err(io(&vtk))?;
             f
@@ -481,11 +522,15 @@ fn run_stage(
             return Err(OedometerError::Interrupted(budget.1));
         }
         driver.before(&mut scene);
+        let broken = scene.breakages.len();
         scene.advance().map_err(|e| match e {
             StepError::NonFinite(_) => OedometerError::NonFinite(format!("stage {name}: {e}")),
             StepError::Contact(_) => OedometerError::Failed(format!("stage {name}: {e}")),
         })?;
         budget.1 += 1;
+        if scene.breakages.len() > broken {
+            append(&breakages, &breakage_rows(&scene, broken))?;
+        }
         let done = driver.done(&scene);
         if scene.step % every == 0 || done || driver.snapshot(scene.step).is_some() {
             append(&csv, &driver.row(&scene))?;
@@ -863,9 +908,18 @@ fn load_variant(
     let start = parse_scene(&doc).map_err(|e| OedometerError::Failed(e.to_string()))?;
     let plate = body_index(&start.scene, "plate")?;
     let floor = body_index(&start.scene, "floor")?;
+    let begun_without_staves = dir.join("checkpoint.json").exists()
+        && std::fs::read_to_string(dir.join("series.csv"))
+            .is_ok_and(|t| t.split_inclusive('\n').next() == Some(LOAD_HEAD_WITHOUT_STAVES));
+    let staves = (!begun_without_staves).then(|| {
+        (0..start.scene.bodies.len())
+            .filter(|&i| start.scene.bodies[i].name.starts_with("stave"))
+            .collect()
+    });
     let driver = Load {
         plate,
         floor,
+        staves,
         plate_z0: start.scene.bodies[plate].state.pos[2],
         volume0: crushable_volume(&start.scene),
         peak: cfg.peak_force,
@@ -890,6 +944,7 @@ fn load_variant(
         .iter()
         .map(|b| root_of(&end, b.body))
         .collect();
+    let quasi_static = quasi_static(cfg, &driver, &rows, &start.scene);
     let m0 = mass_of(&start.scene);
     let m1 = mass_of(&end);
     let removed_volume = Rational::from(&driver.volume0 - &crushable_volume(&end));
@@ -908,11 +963,73 @@ fn load_variant(
         "displacement_at_peak_load": disp.get(rows.iter().position(|r| r.get("step").copied() == Some(driver.peak_step as f64)).unwrap_or(0)).copied(),
         "residual_displacement": disp.last().copied(),
         "peak_plate_force": col("plate_fz").iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        "quasi_static": quasi_static,
         "mass": {"start": m0, "end": m1,
                  "removed": rational_to_f64(&removed_mass),
                  "removed_volume": rational_to_f64(&removed_volume),
                  "removed_by_breakages": end.breakages.iter().map(|b| b.removed_volume).fold(0.0, |a, b| a + b)},
     }))
+}
+
+/// After a breakage, the time its transient is left out of the quasi-static measure "between
+/// breakages" (s): a crushed grain's pieces spring apart within a few steps and the load-driven
+/// plate loses part of its support, a dynamic event that no loading rate removes.
+pub const AFTER_BREAKAGE: f64 = 0.005;
+
+/// How far a load stage is from quasi-static, from its rows (every output step): the plate's
+/// out-of-balance force, the total force on it during the step that ended at the row (its contact
+/// force `plate_fz`, the applied load of that step, F((n - 1) dt) downwards, and its weight),
+/// which is its mass times its acceleration before damping; and at the peak row the grains' out
+/// of balance force, the sum of the forces on all grains: their weight (density times the row's
+/// exact volume, rounded) minus the contact forces they exert on the plate, the floor and the
+/// staves (by action and reaction), with the staves' share of the plate's load (wall friction).
+/// Ratios to the peak applied load (the grains' to the plate's contact force at the peak). The
+/// plate's measure is given over every row and over the rows outside [`AFTER_BREAKAGE`] after a
+/// breakage (rows whose breakage count changed).
+fn quasi_static(
+    cfg: &Config,
+    load: &Load,
+    rows: &[std::collections::BTreeMap<String, f64>],
+    start: &Scene,
+) -> Value {
+    let g = start.params.gravity[2];
+    let plate_weight = start.bodies[load.plate].mass * g;
+    let get = |r: &std::collections::BTreeMap<String, f64>, k: &str| {
+        r.get(k).copied().unwrap_or(f64::NAN)
+    };
+    let after = steps_for(AFTER_BREAKAGE, load.dt);
+    let (mut worst, mut between) = ((0.0_f64, 0u64), (0.0_f64, 0u64));
+    let (mut breakages, mut last_breakage) = (0.0, None);
+    for r in rows {
+        let n = get(r, "step") as u64;
+        if get(r, "breakages") != breakages {
+            breakages = get(r, "breakages");
+            last_breakage = Some(n);
+        }
+        if n == 0 {
+            continue;
+        }
+        let net = get(r, "plate_fz") - load.force(n - 1) + plate_weight;
+        let ratio = net.abs() / cfg.peak_force;
+        if ratio > worst.0 {
+            worst = (ratio, n);
+        }
+        if last_breakage.is_none_or(|b| n >= b + after) && ratio > between.0 {
+            between = (ratio, n);
+        }
+    }
+    let peak = rows
+        .iter()
+        .find(|r| get(r, "step") as u64 == load.peak_step && r.contains_key("staves_fz"))
+        .map(|r| {
+            let (p, fl, st) = (get(r, "plate_fz"), get(r, "floor_fz"), get(r, "staves_fz"));
+            let weight = cfg.ballast.density * get(r, "volume") * g;
+            json!({"grains_imbalance": (weight - (p + fl + st)).abs() / p,
+                   "wall_share": -st / p})
+        });
+    json!({"max_plate_imbalance": worst.0, "at_step": worst.1,
+           "between_breakages": {"max_plate_imbalance": between.0, "at_step": between.1},
+           "at_peak": peak})
 }
 
 /// The library grain a body comes from (a piece's root parent).
@@ -1010,16 +1127,16 @@ pub fn run(
         parse_scene(&prep.settled).map_err(|e| OedometerError::Failed(e.to_string()))?;
     let top = top_of(&settled_scene.scene)
         .ok_or_else(|| OedometerError::Failed("no grain in the settled packing".into()))?;
-    let mut variants = Vec::new();
-    for &f0 in &cfg.f0 {
-        let t = std::time::Instant::now();
-        let v = load_variant(cfg, out, &prep, &top, f0, &mut budget, progress)?;
-        let key = variant_name(f0);
-        timing[&key] = json!(timing[&key].as_f64().unwrap_or(0.0) + t.elapsed().as_secs_f64());
-        timing["filter_counts"] = budget.2.to_json();
-        write_json(&out.join("timing.json"), &timing)?;
-        variants.push(v);
-    }
+    let variants = load_variants(
+        cfg,
+        out,
+        opts,
+        &prep,
+        &top,
+        &mut budget,
+        &mut timing,
+        progress,
+    )?;
     record["sample"] = json!({
         "grains": settled_scene.scene.bodies.iter().filter(|b| is_grain(b)).count(),
         "mass": mass_of(&settled_scene.scene),
@@ -1031,6 +1148,118 @@ pub fn run(
 }
 
 /// One variant's finished load stage in `out`, by f0.
+/// The load stages of every variant, `opts.jobs` at a time (one at a time with a step budget,
+/// so that where it stops does not depend on the threads' timing); their summary records in the
+/// order of `cfg.f0`. Each variant's wall time is added to `timing` as it ends. With several
+/// jobs the progress reports them together: the stages' names and phases joined, their steps
+/// summed.
+#[allow(clippy::too_many_arguments)]
+fn load_variants(
+    cfg: &Config,
+    out: &Path,
+    opts: &Options,
+    prep: &Prep,
+    top: &Rational,
+    budget: &mut Budget,
+    timing: &mut Value,
+    progress: &mut dyn FnMut(Progress),
+) -> Res<Vec<Value>> {
+    let jobs = if budget.0.is_some() {
+        1
+    } else {
+        opts.jobs.clamp(1, cfg.f0.len().max(1))
+    };
+    let record_time =
+        |timing: &mut Value, f0: f64, t: std::time::Instant, counts: &FilterCounts| {
+            let key = variant_name(f0);
+            timing[&key] = json!(timing[&key].as_f64().unwrap_or(0.0) + t.elapsed().as_secs_f64());
+            timing["filter_counts"] = counts.to_json();
+            write_json(&out.join("timing.json"), timing)
+        };
+    if jobs == 1 {
+        let mut variants = Vec::new();
+        for &f0 in &cfg.f0 {
+            let t = std::time::Instant::now();
+            let v = load_variant(cfg, out, prep, top, f0, budget, progress)?;
+            record_time(timing, f0, t, &budget.2)?;
+            variants.push(v);
+        }
+        return Ok(variants);
+    }
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let shared = Mutex::new((std::mem::take(timing), std::mem::take(&mut budget.2)));
+    let results: Vec<Mutex<Option<Res<Value>>>> = cfg.f0.iter().map(|_| Mutex::new(None)).collect();
+    let record_time = &record_time;
+    std::thread::scope(|sc| {
+        // The jobs send their progress (per job slot; None when the slot ends) to this thread.
+        let (tx, rx) = std::sync::mpsc::channel::<(usize, Option<Progress>)>();
+        for slot in 0..jobs {
+            let (next, shared, results, tx) = (&next, &shared, &results, tx.clone());
+            sc.spawn(move || {
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(&f0) = cfg.f0.get(i) else { break };
+                    let t = std::time::Instant::now();
+                    let mut own = Budget(None, 0, FilterCounts::default());
+                    let mut report = |p: Progress| {
+                        let _ = tx.send((slot, Some(p)));
+                    };
+                    let r = load_variant(cfg, out, prep, top, f0, &mut own, &mut report);
+                    let _ = tx.send((slot, None));
+                    let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
+                    let (tm, counts) = &mut *g;
+                    counts.add(&own.2);
+                    let r = r.and_then(|v| record_time(tm, f0, t, counts).map(|()| v));
+                    let failed = r.is_err();
+                    *results[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(r);
+                    if failed {
+                        // No new variant starts after a failure.
+                        next.store(cfg.f0.len(), Ordering::SeqCst);
+                        break;
+                    }
+                }
+            });
+        }
+        drop(tx);
+        let mut shown: Vec<Option<Progress>> = (0..jobs).map(|_| None).collect();
+        for (slot, p) in rx {
+            shown[slot] = p;
+            let running: Vec<&Progress> = shown.iter().flatten().collect();
+            if running.is_empty() {
+                continue;
+            }
+            let joined = |f: fn(&Progress) -> &str| {
+                running.iter().map(|p| f(p)).collect::<Vec<_>>().join(" + ")
+            };
+            progress(Progress {
+                stage: joined(|p| &p.stage),
+                phase: joined(|p| &p.phase),
+                step: running.iter().map(|p| p.step).sum(),
+                max_steps: running.iter().map(|p| p.max_steps).sum(),
+                time: running.iter().map(|p| p.time).fold(f64::INFINITY, f64::min),
+            });
+        }
+    });
+    let (tm, counts) = shared.into_inner().unwrap_or_else(|e| e.into_inner());
+    *timing = tm;
+    budget.2 = counts;
+    // The first failure in the order of cfg.f0 (variants not started after it have no result).
+    let mut variants = Vec::new();
+    for r in results {
+        match r.into_inner().unwrap_or_else(|e| e.into_inner()) {
+            Some(r) => variants.push(r?),
+            None => {
+                return Err(OedometerError::Failed(
+                    "a variant was not run after another failed".into(),
+                ));
+            }
+        }
+    }
+    Ok(variants)
+}
+
 fn finished_variants(cfg: &Config, out: &Path) -> Vec<(f64, String, PathBuf)> {
     cfg.f0
         .iter()
