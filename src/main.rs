@@ -341,10 +341,11 @@ enum Command {
     /// the interrupted one continues from its checkpoint, the result is the same. The variants
     /// are independent: one process runs them `--jobs` at a time; or, after `--prepare-only`,
     /// run one process per `--f0 X` into the same OUTDIR side by side (or as cluster jobs), then
-    /// once more without --f0 overrides for the combined report. Exit status 2 on bad input (naming the field; checked before anything
-    /// is written), 1 on a failure, 3 when stopped by --stop-after, 4 when a step makes the
-    /// state non-finite (the stage's last checkpoint is kept), 130 when interrupted (temporary
-    /// files removed; run the same command again to resume).
+    /// once more without --f0 overrides for the combined report. Exit status 2 on bad input
+    /// (naming the field; checked before anything is written), 1 on a failure, 3 when stopped by
+    /// --stop-after, 4 when a step makes the state non-finite (the stage's last checkpoint is
+    /// kept), 130 when interrupted (temporary files removed; run the same command again to
+    /// resume).
     #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Oedometer {
         /// The preset the configuration starts from: smoke (minutes) or paper (the full test).

@@ -65,9 +65,9 @@ fn paper() -> Value {
 /// (golden/README.md says what is scaled and why): 80 grains of 31.5-40 mm asked in a 0.15 m
 /// cylinder 0.4 m tall (about 37 kept), both stiffnesses 100 x softer, the load and the
 /// strengths 100 x smaller or less (the same overlaps at a 10 x larger time step), dt at 0.3 of
-/// the estimate, damping 0.4, the plate's steel 10 x lighter (the plate is the only steel body
-/// that moves; a light plate follows the packing, so that its inertial force stays small),
-/// loading in 120 ms and unloading in 60 ms, a row at every step.
+/// the estimate, damping 0.4, the steel 10 x lighter (mass scaling of the plate, the only steel
+/// body that moves; its mass does not enter a quasi-static response), loading in 120 ms and
+/// unloading in 60 ms, a row at every step.
 fn smoke() -> Value {
     let mut v = paper();
     let over = json!({

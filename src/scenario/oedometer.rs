@@ -298,7 +298,8 @@ impl Driver for Vibrate {
     }
 }
 
-/// Columns of `load.csv` (and of YADE's runs of the same stage).
+/// Columns of a load stage's `series.csv` (YADE's runs of the same stage write the same ones,
+/// without `floor_fz` and `staves_fz`).
 pub const LOAD_HEAD: &str = "step,time,applied_force,plate_z,displacement,plate_fz,floor_fz,bodies,volume,breakages,removed_volume,staves_fz\n";
 
 /// The columns of a load stage begun by a version before `staves_fz`: such a stage continues in
@@ -410,6 +411,12 @@ impl Driver for Load {
     }
 }
 
+/// The header line (with its newline) of a stage's `series.csv`, if the file has one.
+fn series_head(dir: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(dir.join("series.csv")).ok()?;
+    text.split_inclusive('\n').next().map(String::from)
+}
+
 fn append(path: &Path, text: &str) -> Res<()> {
     crate::fs::append_to(path, text).map_err(io(path))
 }
@@ -467,9 +474,7 @@ fn run_stage(
     }
     let file = match ckpt.exists().then(|| restore(&ckpt)).transpose()? {
         Some(f) if f.source == *doc => {
-            let text = std::fs::read_to_string(&csv).unwrap_or_default();
-            let head = text.split_inclusive('\n').next().unwrap_or("");
-            if !text.is_empty() && head != driver.head() {
+            if let Some(head) = series_head(dir).filter(|h| h != driver.head()) {
                 return Err(OedometerError::Input(format!(
                     "{}: its columns are {:?}, this version writes {:?}: the checkpoint was \
                      written by another version of polyoracle; continue with that version, or \
@@ -909,8 +914,7 @@ fn load_variant(
     let plate = body_index(&start.scene, "plate")?;
     let floor = body_index(&start.scene, "floor")?;
     let begun_without_staves = dir.join("checkpoint.json").exists()
-        && std::fs::read_to_string(dir.join("series.csv"))
-            .is_ok_and(|t| t.split_inclusive('\n').next() == Some(LOAD_HEAD_WITHOUT_STAVES));
+        && series_head(&dir).as_deref() == Some(LOAD_HEAD_WITHOUT_STAVES);
     let staves = (!begun_without_staves).then(|| {
         (0..start.scene.bodies.len())
             .filter(|&i| start.scene.bodies[i].name.starts_with("stave"))
@@ -1147,7 +1151,6 @@ pub fn run(
     Ok(record)
 }
 
-/// One variant's finished load stage in `out`, by f0.
 /// The load stages of every variant, `opts.jobs` at a time (one at a time with a step budget,
 /// so that where it stops does not depend on the threads' timing); their summary records in the
 /// order of `cfg.f0`. Each variant's wall time is added to `timing` as it ends. With several
@@ -1260,6 +1263,7 @@ fn load_variants(
     Ok(variants)
 }
 
+/// One variant's finished load stage in `out`, by f0.
 fn finished_variants(cfg: &Config, out: &Path) -> Vec<(f64, String, PathBuf)> {
     cfg.f0
         .iter()
