@@ -7,32 +7,10 @@
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
-/// An f64 3-vector.
-pub type V3 = [f64; 3];
-
-/// a - b.
-pub fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-/// a . b.
-pub fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-/// a x b.
-pub fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-/// |a|.
-pub fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
-}
+/// The engine's f64 3-vectors (the same IEEE operations in a fixed order), for the tests' own
+/// arithmetic.
+#[allow(unused_imports)] // each test file uses a subset
+pub use polyoracle::dem::vec::{V3, cross, dot, norm, sub};
 
 /// `golden/REL` of this crate.
 pub fn golden(rel: &str) -> PathBuf {
