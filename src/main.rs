@@ -227,7 +227,9 @@ enum Command {
         quiet: bool,
     },
     /// Run a DEM scene (polyoracle-scene/1, golden/README.md): writes series.csv, bodies.csv,
-    /// contacts.csv, VTK snapshots, checkpoints and filter_counts.json into OUTPUT_DIR.
+    /// contacts.csv, VTK snapshots (legacy .vtk, and .vtu with the contact network, listed in
+    /// snapshots.pvd and contacts.pvd for ParaView), checkpoints and filter_counts.json into
+    /// OUTPUT_DIR.
     ///
     /// Contacts go through the certified path first (the exact path's bits, proved); with the
     /// environment variable POLYORACLE_EXACT_ONLY set, every contact goes through the exact path
@@ -248,7 +250,8 @@ enum Command {
         #[arg(long, conflicts_with = "overwrite")]
         resume: bool,
         /// Start over in an OUTPUT_DIR that holds a run: remove that run's outputs first (its CSV
-        /// files, checkpoints, filter_counts.json and vtk/*.vtk). Without it such a directory is
+        /// files, checkpoints, filter_counts.json, the .pvd collections and vtk/*.vtk, vtk/*.vtu).
+        /// Without it such a directory is
         /// refused.
         #[arg(long)]
         overwrite: bool,
@@ -414,6 +417,40 @@ enum Command {
         /// Output state file (written atomically).
         #[arg(short, long)]
         output: PathBuf,
+    },
+    /// Golden contact cases from a state (polyoracle-state/1, e.g. from `state-at`): every
+    /// candidate pair recomputed exactly, and the overlaps with the smallest volumes, the most
+    /// faces, the most ill-conditioned normals and those of pieces of crushed grains written as
+    /// `contact` cases (polyoracle-cases/1) with their exact world shapes, for `polyoracle golden`,
+    /// CGAL and other engines (golden/README.md, "Golden contacts from a state").
+    #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
+    ContactCases {
+        /// State file (golden/README.md, "Engine states").
+        state: PathBuf,
+        /// Output case file (written atomically).
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Cases with the smallest exact volumes.
+        #[arg(long, default_value_t = 60)]
+        smallest: usize,
+        /// Cases whose intersection has the most faces.
+        #[arg(long, default_value_t = 50)]
+        most_faces: usize,
+        /// Cases with the smallest relative eigenvalue gap of the shell curve's covariance.
+        #[arg(long, default_value_t = 50)]
+        ill_conditioned: usize,
+        /// Cases of pieces of crushed grains (bodies named PARENT.K), deepest generation first.
+        #[arg(long, default_value_t = 60)]
+        pieces: usize,
+        /// Case ids are PREFIX-CATEGORY-NNN.
+        #[arg(long, default_value = "state")]
+        prefix: String,
+        /// MPFR precision in bits of the exact path's normals.
+        #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(64..=65536))]
+        precision: u32,
+        /// No progress output (neither the bar on a terminal nor the progress lines in a log)
+        #[arg(long)]
+        quiet: bool,
     },
     /// Check the certified lazy contact against the exact path on a seeded stream of pairs
     /// (random, bisected to 1 ulp from a change of contact, touching and coplanar cubes, scaled
@@ -1218,6 +1255,25 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
             );
             Ok(ExitCode::SUCCESS)
         }
+        Command::ContactCases {
+            state,
+            output,
+            smallest,
+            most_faces,
+            ill_conditioned,
+            pieces,
+            prefix,
+            precision,
+            quiet,
+        } => {
+            let selection = polyoracle::audit::cases::Selection {
+                smallest,
+                most_faces,
+                ill_conditioned,
+                pieces,
+            };
+            contact_cases_command(&state, &output, &selection, &prefix, precision, quiet)
+        }
         Command::CertifyCheck { pairs, seed, quiet } => {
             let bar = progress_bar(
                 pairs,
@@ -1313,6 +1369,60 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
 
 /// `polyoracle audit`: read (exit 2 on bad input, nothing written), audit, report; exit 1 when
 /// a threshold is exceeded.
+fn contact_cases_command(
+    state_path: &Path,
+    output: &Path,
+    selection: &polyoracle::audit::cases::Selection,
+    prefix: &str,
+    precision: u32,
+    quiet: bool,
+) -> Result<ExitCode, (u8, String)> {
+    use polyoracle::audit::cases::{CATEGORIES, contact_cases};
+    let state = read_state(state_path, &mut |_| {})
+        .map_err(|e| (2, format!("{}: {e}", state_path.display())))?;
+    let bar = progress_bar(
+        0,
+        "pairs",
+        quiet,
+        "{elapsed_precise} [{bar:40}] {pos}/{len} pairs {msg}",
+    )?;
+    let source = state_path.file_name().map_or_else(
+        || state_path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let result = contact_cases(
+        &state,
+        &source,
+        prefix,
+        selection,
+        Precision(precision),
+        &mut |done, total| {
+            if done == 1 {
+                bar.set_length(total);
+            }
+            bar.set_position(done);
+        },
+    );
+    bar.finish_and_clear();
+    let (text, counts) = result.map_err(|e| (1, e.to_string()))?;
+    write_atomically(output, &text).map_err(|e| (1, format!("{}: {e}", output.display())))?;
+    let taken: Vec<String> = CATEGORIES
+        .iter()
+        .zip(counts.taken)
+        .map(|(c, n)| format!("{n} {c}"))
+        .collect();
+    say!(
+        "{} pairs, {} overlaps ({} of pieces): {} cases ({}) written to {}",
+        counts.pairs,
+        counts.overlaps,
+        counts.piece_overlaps,
+        counts.taken.iter().sum::<usize>(),
+        taken.join(", "),
+        output.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
 fn audit_command(
     state_path: &Path,
     thresholds: Option<&Path>,

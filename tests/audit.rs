@@ -578,3 +578,242 @@ fn planted_errors_just_below_each_threshold_pass_and_just_above_fail() {
         }
     }
 }
+
+#[test]
+fn a_crushed_parent_is_left_out_of_our_state() {
+    // A crushed grain's parent stays in the scene, inactive; its pieces take its place. Written
+    // into the state, it would overlap its neighbours with no contact reported: "missed".
+    let mut file = parse_scene(&scene()).unwrap();
+    let parent = 3;
+    file.scene.bodies[parent].active = false;
+    let text = engine_state_text(&file.scene).unwrap();
+    let s: Value = serde_json::from_str(&text).unwrap();
+    let ids: Vec<u64> = s["bodies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["id"].as_u64().unwrap())
+        .collect();
+    let expected: Vec<u64> = (0..file.scene.bodies.len() as u64)
+        .filter(|&i| i != parent as u64)
+        .collect();
+    assert_eq!(ids, expected);
+    assert!(
+        contacts(&s)
+            .iter()
+            .all(|c| c["pair"][0] != parent && c["pair"][1] != parent),
+        "a contact of the inactive body"
+    );
+    // The full state has contacts of the parent: leaving it out is what keeps the audit clean.
+    assert!(
+        contacts(clean_state())
+            .iter()
+            .any(|c| c["pair"][0] == parent || c["pair"][1] == parent)
+    );
+    let dir = scratch("crushed-parent");
+    let state = write_state(&dir, &s);
+    let o = audit(&state, &dir.join("r"), &[]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let r = report(&dir.join("r"));
+    assert_eq!(
+        (
+            r["counts"]["missed"].as_u64(),
+            r["counts"]["ghost"].as_u64()
+        ),
+        (Some(0), Some(0))
+    );
+}
+
+#[test]
+fn contact_cases_pick_each_category_once_and_evaluate() {
+    let dir = scratch("contact-cases");
+    let mut s = clean_state().clone();
+    // Name one grain as a piece of a crushed grain (PARENT.K) and one as a second generation.
+    s["bodies"][4]["name"] = json!("g3.1");
+    s["bodies"][5]["name"] = json!("g4.0.2");
+    let state = write_state(&dir, &s);
+    let cases = dir.join("cases.json");
+    let run = |extra: &[&str]| {
+        let mut c = bin();
+        c.args([
+            "contact-cases",
+            state.to_str().unwrap(),
+            "-o",
+            cases.to_str().unwrap(),
+            "--quiet",
+        ]);
+        c.args(extra);
+        c.output().unwrap()
+    };
+    let o = run(&[
+        "--smallest",
+        "1",
+        "--most-faces",
+        "1",
+        "--ill-conditioned",
+        "1",
+        "--pieces",
+        "9",
+        "--prefix",
+        "t",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let text = std::fs::read_to_string(&cases).unwrap();
+    let f: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(f["format"], "polyoracle-cases/1");
+    let list = f["cases"].as_array().unwrap();
+    let ids: Vec<&str> = list.iter().map(|c| c["id"].as_str().unwrap()).collect();
+    assert_eq!(
+        &ids[..3],
+        [
+            "t-smallest-001",
+            "t-most_faces-001",
+            "t-ill_conditioned-001"
+        ]
+    );
+    // Every pair once; the pieces' cases are exactly the overlaps of bodies 4 and 5 not taken
+    // before, deepest generation (body 5) first.
+    let notes: Vec<&str> = list.iter().map(|c| c["note"].as_str().unwrap()).collect();
+    let mut pairs: Vec<&str> = notes.iter().map(|n| n.split(';').next().unwrap()).collect();
+    pairs.sort();
+    pairs.dedup();
+    assert_eq!(pairs.len(), list.len());
+    let pieces: Vec<&&str> = notes.iter().filter(|n| n.contains("; pieces #")).collect();
+    assert!(!pieces.is_empty());
+    assert!(
+        pieces
+            .iter()
+            .all(|n| n.contains("g3.1") || n.contains("g4.0.2")),
+        "{pieces:?}"
+    );
+    assert!(pieces[0].contains("piece generation 2"), "{}", pieces[0]);
+    // The overlaps of the smallest volume come first: the first case's volume is no larger than
+    // any other's, by the exact contact that `eval` computes.
+    let out = dir.join("results.json");
+    let o = bin()
+        .args(["eval", cases.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let volumes: Vec<f64> = r["results"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["intersection"]["volume"]["f64"].as_f64().unwrap())
+        .collect();
+    assert_eq!(volumes.len(), list.len());
+    assert!(
+        volumes.iter().all(|&v| v > 0.0 && v >= volumes[0]),
+        "{volumes:?}"
+    );
+    // The same bytes again; bad input names the file and exits 2, writing nothing.
+    assert_eq!(
+        run(&[
+            "--smallest",
+            "1",
+            "--most-faces",
+            "1",
+            "--ill-conditioned",
+            "1",
+            "--pieces",
+            "9",
+            "--prefix",
+            "t"
+        ])
+        .status
+        .code(),
+        Some(0)
+    );
+    assert_eq!(std::fs::read_to_string(&cases).unwrap(), text);
+    let bad = dir.join("bad.json");
+    std::fs::write(
+        &bad,
+        "{\"format\": \"polyoracle-state/1\", \"bodies\": [{\"id\": 1}]}",
+    )
+    .unwrap();
+    let o = bin()
+        .args([
+            "contact-cases",
+            bad.to_str().unwrap(),
+            "-o",
+            dir.join("none.json").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("bad.json"));
+    assert!(!dir.join("none.json").exists());
+}
+
+/// golden/cases/paper_peak.json is what `state-at` and `contact-cases` write from the committed
+/// state of the paper's test at its peak load (golden/oedometer/paper/peak.json), byte for byte.
+#[test]
+fn the_paper_peak_cases_are_regenerated_from_the_committed_peak() {
+    let dir = scratch("paper-peak");
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
+    let state = dir.join("peak-state.json");
+    let o = bin()
+        .args(["state-at"])
+        .arg(golden.join("oedometer/paper/peak.json"))
+        .arg("-o")
+        .arg(&state)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let cases = dir.join("paper_peak.json");
+    let o = bin()
+        .args(["contact-cases", "--prefix", "paper-peak", "--quiet", "-o"])
+        .arg(&cases)
+        .arg(&state)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let fresh = std::fs::read(&cases).unwrap();
+    let committed = std::fs::read(golden.join("cases/paper_peak.json")).unwrap();
+    assert!(
+        fresh == committed,
+        "golden/cases/paper_peak.json is not what contact-cases writes from golden/oedometer/paper/peak.json"
+    );
+    // At least 200 cases, every category filled.
+    let f: Value = serde_json::from_slice(&fresh).unwrap();
+    let ids: Vec<&str> = f["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["id"].as_str().unwrap())
+        .collect();
+    assert!(ids.len() >= 200, "{} cases", ids.len());
+    for category in ["smallest", "most_faces", "ill_conditioned", "pieces"] {
+        let n = ids
+            .iter()
+            .filter(|i| i.starts_with(&format!("paper-peak-{category}-")))
+            .count();
+        assert!(n >= 50, "{category}: {n} cases");
+    }
+}

@@ -46,14 +46,19 @@ struct Files {
 }
 
 fn load() -> Files {
+    load_named("contact", "scripts/gen_cases.py")
+}
+
+/// golden/{cases,exact,oracle}/NAME.json; `made_by` names what writes the case file.
+fn load_named(name: &str, made_by: &str) -> Files {
     Files {
-        cases: common::read_json(
-            &common::golden("cases/contact.json"),
-            "scripts/gen_cases.py",
+        cases: common::read_json(&common::golden(&format!("cases/{name}.json")), made_by),
+        exact: common::read_json(
+            &common::golden(&format!("exact/{name}.json")),
+            "polyoracle golden",
         ),
-        exact: common::read_json(&common::golden("exact/contact.json"), "polyoracle golden"),
         oracle: common::read_json(
-            &common::golden("oracle/contact.json"),
+            &common::golden(&format!("oracle/{name}.json")),
             "scripts/oracle/run (python3 scripts/oracle/contact.py)",
         ),
     }
@@ -408,6 +413,47 @@ fn polyoracle_contact_results_agree_with_the_independent_oracle() {
          value(s) the oracle could not certify",
         rep.compared, rep.residues
     );
+}
+
+/// The contacts of the paper's test at its peak load (golden/cases/paper_peak.json): every one
+/// an overlap, every field compared with the oracle.
+#[test]
+fn paper_peak_contacts_agree_with_the_independent_oracle() {
+    let f = load_named("paper_peak", "polyoracle contact-cases (golden/README.md)");
+    let rep = compare(&f.cases, &f.exact, &f.oracle);
+    assert!(
+        rep.mismatches.is_empty(),
+        "{} mismatch(es) with golden/oracle/paper_peak.json:\n{}",
+        rep.mismatches.len(),
+        rep.mismatches.join("\n")
+    );
+    for field in [
+        "status",
+        "intersection",
+        "shell_curve",
+        "covariance",
+        "normal",
+        "normal_force",
+    ] {
+        let n = rep.compared.get(field).copied().unwrap_or(0);
+        assert!(
+            n >= 200,
+            "only {n} cases compared for {field}: {:?}",
+            rep.compared
+        );
+    }
+    // A planted one-ulp error in the normal of the most ill-conditioned certified contact is
+    // caught there too.
+    let at = first(&f.exact, |r| {
+        r["normal"]["status"] == "ok"
+            && r["id"]
+                .as_str()
+                .is_some_and(|i| i.starts_with("paper-peak-ill_conditioned-"))
+    });
+    let mut m = f.exact.clone();
+    let x = m["results"][at]["normal"]["f64"][0].as_f64().unwrap();
+    m["results"][at]["normal"]["f64"][0] = number(x.next_up());
+    assert_caught(&f, &m, at, "normal");
 }
 
 // ---------------------------------------------------------------------------------------------

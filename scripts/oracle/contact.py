@@ -83,6 +83,9 @@ from mpmath import iv, mp
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import gen_cases as G  # noqa: E402  (independent exact Python: canonical hull, A n B vertices)
 
+# Exact values of pieces of crushed grains run to thousands of digits (golden/cases/paper_peak.json).
+sys.set_int_max_str_digits(0)
+
 PRECISIONS = (256, 1024, 4096, 16384)
 
 

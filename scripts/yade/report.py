@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
 """Compare YADE's contacts (golden/yade/contact.json) with polyoracle's exact ones
 (golden/exact/contact.json) and write golden/yade/REPORT.md, with the grain section of
-grain_report.py (golden/yade/grain.json against golden/exact/grain.json) and the crushing section
-of split_report.py (golden/yade/split.json against golden/exact/split.json) at its end.
+grain_report.py (golden/yade/grain.json against golden/exact/grain.json), the crushing section
+of split_report.py (golden/yade/split.json against golden/exact/split.json) and the section of
+peak_report.py on the contacts of the paper's oedometric test at peak load
+(golden/yade/paper_peak.json against golden/exact/paper_peak.json) at its end.
 
     python3 scripts/yade/report.py [--exact PATH] [--yade PATH] [--grain-exact PATH]
                                    [--grain-yade PATH] [--split-cases PATH] [--split-exact PATH]
-                                   [--split-yade PATH] [--out PATH]
+                                   [--split-yade PATH] [--peak-exact PATH] [--peak-yade PATH]
+                                   [--out PATH]
 
 Standard library only. The output depends only on the two input files (no timestamps, no
 machine names). The definitions, error models and reasons are those of tests/yade_contact.rs,
@@ -354,8 +357,11 @@ def main():
     ap.add_argument("--split-cases", default=os.path.join(ROOT, "golden/cases/split.json"))
     ap.add_argument("--split-exact", default=os.path.join(ROOT, "golden/exact/split.json"))
     ap.add_argument("--split-yade", default=os.path.join(ROOT, "golden/yade/split.json"))
+    ap.add_argument("--peak-exact", default=os.path.join(ROOT, "golden/exact/paper_peak.json"))
+    ap.add_argument("--peak-yade", default=os.path.join(ROOT, "golden/yade/paper_peak.json"))
     ap.add_argument("--out", default=os.path.join(ROOT, "golden/yade/REPORT.md"))
     args = ap.parse_args()
+    import peak_report  # here, not above: it imports this module for its metrics
     _, results = load(args.exact, EXACT_FORMAT, "results")
     ydoc, ycases = load(args.yade, YADE_FORMAT, "cases")
     exact = {r["id"]: r for r in results if r.get("op") == "contact"}
@@ -509,6 +515,7 @@ def main():
     w("")
     out.extend(grain_report.section(args.grain_exact, args.grain_yade))
     out.extend(split_report.section(args.split_cases, args.split_exact, args.split_yade))
+    out.extend(peak_report.section(args.peak_exact, args.peak_yade))
     text = "\n".join(out) + "\n"
     tmp = "%s.tmp.%d" % (args.out, os.getpid())
     with open(tmp, "w") as fh:

@@ -35,6 +35,7 @@
 //! fixed log-scale histogram, the worst 20 contacts, up to 100 examples of each finding; the
 //! per-contact rows stream to `contacts.csv`.
 
+pub mod cases;
 pub mod report;
 pub mod state;
 

@@ -15,7 +15,7 @@
 //!
 //! Every problem is a [`StateError`] naming the body or contact and the field.
 
-use crate::dem::body::Motion;
+use crate::dem::body::{Body, Motion};
 use crate::dem::law::pair_props;
 use crate::dem::scene::{Scene, StepError};
 use crate::exact::num::{over_common_denominator, parse_json_number, parse_rational_string};
@@ -113,6 +113,9 @@ pub struct Header {
 pub struct StateBody {
     /// The id as written (a string or an integer).
     pub id: Value,
+    /// Its `name`, if the file gives one (polyoracle writes the body's name; a piece of a crushed
+    /// grain is named after its parent: `PARENT.K`).
+    pub name: Option<String>,
     /// The exact world shape.
     pub shape: ConvexPolyhedron,
     /// Its exact volume.
@@ -363,11 +366,17 @@ fn parse_body(v: &Value, position: usize) -> Result<RawBody, StateError> {
         Some(Value::Bool(b)) => *b,
         Some(_) => return Err(err(&at, "fixed", "expected true or false")),
     };
+    let name = match v.get("name") {
+        None => None,
+        Some(Value::String(s)) => Some(s.clone()),
+        Some(_) => return Err(err(&at, "name", "expected a string")),
+    };
     let volume = shape.volume_centroid().0;
     let aabb = Aabb::of(&shape);
     Ok(RawBody {
         body: StateBody {
             id,
+            name,
             shape,
             volume,
             aabb,
@@ -802,8 +811,9 @@ fn f64s(x: &[f64]) -> String {
 /// The state of polyoracle's engine at the scene's current step, in `polyoracle-state/1`: the
 /// bodies at this state (exact local shapes, f64 positions and quaternions) and the contacts our
 /// engine computes from them (one step is taken on a copy; `scene` is not changed). Bodies are
-/// identified by their index; fixed and prescribed bodies are marked `fixed` (the engine does not
-/// compute their pairs with each other). One body or contact per line.
+/// identified by their index in the scene; the parents of crushed grains, which take no part,
+/// are left out (their pieces are there); fixed and prescribed bodies are marked `fixed` (the
+/// engine does not compute their pairs with each other). One body or contact per line.
 pub fn engine_state_text(scene: &Scene) -> Result<String, StepError> {
     let mut next = scene.clone();
     next.advance()?;
@@ -815,7 +825,13 @@ pub fn engine_state_text(scene: &Scene) -> Result<String, StepError> {
     let head = head.to_string();
     s.push_str(&head[..head.len() - 1]);
     s.push_str(",\n \"bodies\": [\n");
-    for (i, b) in scene.bodies.iter().enumerate() {
+    let active: Vec<(usize, &Body)> = scene
+        .bodies
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.active)
+        .collect();
+    for (k, &(i, b)) in active.iter().enumerate() {
         let verts: Vec<Value> = b
             .local
             .vertices()
@@ -831,11 +847,7 @@ pub fn engine_state_text(scene: &Scene) -> Result<String, StepError> {
             f64s(&b.state.ori),
             b.motion != Motion::Free
         );
-        s.push_str(if i + 1 < scene.bodies.len() {
-            ",\n"
-        } else {
-            "\n"
-        });
+        s.push_str(if k + 1 < active.len() { ",\n" } else { "\n" });
     }
     s.push_str(" ],\n \"contacts\": [\n");
     let n = next.last_contacts.len();
