@@ -124,6 +124,41 @@ fn reruns_and_resumption_are_bit_identical() {
     });
     assert!(shear_seen, "no shear force in a frictional collision");
     assert!(dir.join("one/vtk/oblique_00000160.vtk").exists());
+    // The snapshots (legacy, XML, contact network) and the ParaView collections too.
+    let mut snapshots: Vec<String> = std::fs::read_dir(dir.join("one/vtk"))
+        .unwrap()
+        .map(|e| format!("vtk/{}", e.unwrap().file_name().to_string_lossy()))
+        .collect();
+    snapshots.sort();
+    for ext in ["vtk", "vtu", "_contacts.vtu"] {
+        assert!(
+            snapshots.iter().filter(|f| f.ends_with(ext)).count() >= 2,
+            "no {ext} snapshots: {snapshots:?}"
+        );
+    }
+    snapshots.extend(["snapshots.pvd".to_string(), "contacts.pvd".to_string()]);
+    for f in &snapshots {
+        let one = std::fs::read(dir.join("one").join(f)).unwrap();
+        assert_eq!(
+            one,
+            std::fs::read(dir.join("two").join(f)).unwrap(),
+            "rerun differs: {f}"
+        );
+        assert_eq!(
+            one,
+            std::fs::read(dir.join("cut").join(f)).unwrap(),
+            "resumed run differs: {f}"
+        );
+    }
+    let pvd = read("cut/snapshots.pvd");
+    assert_eq!(
+        pvd.matches("<DataSet ").count(),
+        snapshots
+            .iter()
+            .filter(|f| f.ends_with(".vtu") && !f.ends_with("_contacts.vtu"))
+            .count(),
+        "{pvd}"
+    );
     // The final state as a new scene: the same world shapes, exactly, and it runs.
     let at = dir.join("at.json");
     let o = bin()

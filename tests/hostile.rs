@@ -370,9 +370,18 @@ fn scenes_are_strict_and_their_outputs_stay_in_the_directory() {
         2,
         "holds a run already",
     );
-    std::fs::write(out.join("vtk").join("head_on_99999999.vtk"), "stale").unwrap();
+    for stale in ["head_on_99999999.vtk", "head_on_99999999.vtu"] {
+        std::fs::write(out.join("vtk").join(stale), "stale").unwrap();
+    }
     ok(&["--overwrite"]);
-    assert!(!out.join("vtk").join("head_on_99999999.vtk").exists());
+    for stale in ["head_on_99999999.vtk", "head_on_99999999.vtu"] {
+        assert!(!out.join("vtk").join(stale).exists(), "{stale}");
+    }
+    assert!(
+        !std::fs::read_to_string(out.join("snapshots.pvd"))
+            .unwrap()
+            .contains("99999999")
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 

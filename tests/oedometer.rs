@@ -156,6 +156,26 @@ fn independent_checks(dir: &Path) {
                 "{name}/{f}"
             );
         }
+        // The snapshots for ParaView: the three of a load stage, in time order.
+        let pvd = read(&vd.join("snapshots.pvd"));
+        let files: Vec<&str> = pvd
+            .lines()
+            .filter_map(|l| l.split("file=\"").nth(1)?.split('"').next())
+            .collect();
+        assert_eq!(
+            files,
+            ["vtk/start.vtu", "vtk/peak.vtu", "vtk/end.vtu"],
+            "{name}: {pvd}"
+        );
+        for f in ["start", "peak", "end"] {
+            let vtu = read(&vd.join(format!("vtk/{f}.vtu")));
+            assert!(vtu.contains("Name=\"parent_id\""), "{name}/{f}.vtu");
+            assert!(
+                vd.join(format!("vtk/{f}_contacts.vtu")).exists(),
+                "{name}/{f}"
+            );
+        }
+        assert!(read(&vd.join("contacts.pvd")).contains("vtk/peak_contacts.vtu"));
     }
     for f in ["load_displacement.png", "breakages.png", "removed_mass.png"] {
         assert!(read_bytes(&dir.join(f)).starts_with(b"\x89PNG"), "{f}");

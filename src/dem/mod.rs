@@ -14,3 +14,4 @@ pub mod params;
 pub mod run;
 pub mod scene;
 pub mod vec;
+pub mod vtk;

@@ -13,6 +13,9 @@
 //!   the exact volumes), removed volume and mass;
 //! - `vtk/NAME_STEP.vtk`: legacy VTK PolyData of every body's exact world shape rounded to f64
 //!   (one polygon per face; cell data: body id, velocity, grain stress tensor);
+//! - `vtk/NAME_STEP.vtu` and `vtk/NAME_STEP_contacts.vtu`: the same state as VTK XML, one
+//!   polyhedron per body with its arrays, and the contact network ([`super::vtk`]);
+//!   `snapshots.pvd` and `contacts.pvd` list them with their times for ParaView;
 //! - `checkpoint.json` (every `checkpoint_every` steps and at the end) and `final.json` (the
 //!   final checkpoint), written atomically. `--resume` continues from `checkpoint.json`: the CSV
 //!   rows after its step are dropped and the run goes on; the result is bit-identical to an
@@ -24,7 +27,7 @@
 
 use super::file::{SceneFile, checkpoint_json, restore_checkpoint};
 use super::scene::{Scene, StepError};
-use super::vec::sub;
+use super::vtk::{Collection, write_snapshot};
 use crate::exact::rational_to_f64;
 use crate::fs::write_atomically;
 use std::fmt::Write as _;
@@ -61,32 +64,6 @@ pub const BREAKAGES_HEAD: &str =
     "step,time,body,pieces,sigma_e,f_t,parent_volume,piece_volumes,removed_volume,removed_mass\n";
 const BODIES_HEAD: &str = "step,time,body,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz,fx,fy,fz\n";
 const CONTACTS_HEAD: &str = "step,time,a,b,volume,px,py,pz,nx,ny,nz,f_n,fsx,fsy,fsz\n";
-
-/// The per-body stress of the last step's contacts: sigma = (1/V) sum sym(l F^T), l = contact
-/// point - body position, F the force on the body (paper eq. (2), symmetrised; tension positive).
-pub fn grain_stresses(scene: &Scene) -> Vec<[[f64; 3]; 3]> {
-    let mut s = vec![[[0.0; 3]; 3]; scene.bodies.len()];
-    for c in &scene.last_contacts {
-        for (body, sign) in [(c.pair.0, -1.0), (c.pair.1, 1.0)] {
-            let l = sub(c.forces.point, scene.bodies[body].state.pos);
-            let f = c.forces.force.map(|x| sign * x);
-            for i in 0..3 {
-                for j in 0..3 {
-                    s[body][i][j] += 0.5 * (l[i] * f[j] + l[j] * f[i]);
-                }
-            }
-        }
-    }
-    for (b, m) in scene.bodies.iter().zip(&mut s) {
-        let v = rational_to_f64(&b.volume);
-        for row in m.iter_mut() {
-            for x in row.iter_mut() {
-                *x /= v;
-            }
-        }
-    }
-    s
-}
 
 fn series_row(scene: &Scene) -> String {
     let e = &scene.energy;
@@ -207,51 +184,6 @@ fn contacts_rows(scene: &Scene) -> String {
     s
 }
 
-/// Legacy VTK PolyData of all bodies at the current state.
-pub fn vtk_text(scene: &Scene, title: &str) -> String {
-    let stresses = grain_stresses(scene);
-    let mut points = String::new();
-    let mut polys = String::new();
-    let (mut np, mut nf, mut size) = (0usize, 0usize, 0usize);
-    let mut cells = Vec::new();
-    for (i, b) in scene.bodies.iter().enumerate().filter(|(_, b)| b.active) {
-        let w = b.world_shape();
-        for v in w.vertices() {
-            let c = v.to_f64();
-            let _ = writeln!(points, "{:e} {:e} {:e}", c[0], c[1], c[2]);
-        }
-        for f in w.faces() {
-            let _ = write!(polys, "{}", f.corners.len());
-            for k in &f.corners {
-                let _ = write!(polys, " {}", np + k);
-            }
-            polys.push('\n');
-            nf += 1;
-            size += f.corners.len() + 1;
-            cells.push(i);
-        }
-        np += w.vertices().len();
-    }
-    let mut s = format!(
-        "# vtk DataFile Version 3.0\n{title}\nASCII\nDATASET POLYDATA\nPOINTS {np} double\n{points}POLYGONS {nf} {size}\n{polys}CELL_DATA {nf}\nSCALARS body_id int 1\nLOOKUP_TABLE default\n"
-    );
-    for &i in &cells {
-        let _ = writeln!(s, "{i}");
-    }
-    s.push_str("VECTORS velocity double\n");
-    for &i in &cells {
-        let v = scene.bodies[i].state.vel;
-        let _ = writeln!(s, "{:e} {:e} {:e}", v[0], v[1], v[2]);
-    }
-    s.push_str("TENSORS stress double\n");
-    for &i in &cells {
-        for row in &stresses[i] {
-            let _ = writeln!(s, "{:e} {:e} {:e}", row[0], row[1], row[2]);
-        }
-    }
-    s
-}
-
 fn append(path: &Path, text: &str) -> Result<(), RunError> {
     crate::fs::append_to(path, text).map_err(|e| RunError::Io(path.into(), e))
 }
@@ -284,9 +216,10 @@ const RUN_FILES: [&str; 7] = [
     "filter_counts.json",
 ];
 
-/// Removes a previous run's outputs from `out` (the files of [`RUN_FILES`] and `vtk/*.vtk`).
+/// Removes a previous run's outputs from `out` (the files of [`RUN_FILES`], the collections and
+/// `vtk/*.vtk`, `vtk/*.vtu`).
 fn remove_run_outputs(out: &Path) -> std::io::Result<()> {
-    for f in RUN_FILES {
+    for f in RUN_FILES.iter().chain(&["snapshots.pvd", "contacts.pvd"]) {
         match std::fs::remove_file(out.join(f)) {
             Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
             _ => {}
@@ -295,7 +228,7 @@ fn remove_run_outputs(out: &Path) -> std::io::Result<()> {
     if let Ok(entries) = std::fs::read_dir(out.join("vtk")) {
         for e in entries {
             let p = e?.path();
-            if p.extension().is_some_and(|x| x == "vtk") && p.is_file() {
+            if p.extension().is_some_and(|x| x == "vtk" || x == "vtu") && p.is_file() {
                 std::fs::remove_file(&p)?;
             }
         }
@@ -368,6 +301,7 @@ pub fn run(
     }
     let steps = file.steps;
     let mut scene = file.scene.clone();
+    let mut snapshots = Collection::scan(&out.join("vtk"), scene.step).map_err(io(out))?;
     let write_ckpt = |scene: &Scene, path: &Path| -> Result<(), RunError> {
         let text = serde_json::to_string(&checkpoint_json(&file, scene)).expect("JSON") + "\n";
         write_atomically(path, &text).map_err(|e| RunError::Io(path.into(), e))
@@ -385,10 +319,9 @@ pub fn run(
             append(&series, &series_row(&scene))?;
             append(&bodies, &bodies_rows(&scene))?;
             append(&contacts, &contacts_rows(&scene))?;
-            let vtk = out
-                .join("vtk")
-                .join(format!("{}_{:08}.vtk", file.name, scene.step));
-            write_atomically(&vtk, &vtk_text(&scene, &file.name)).map_err(io(&vtk))?;
+            let stem = format!("{}_{:08}", file.name, scene.step);
+            write_snapshot(out, &stem, &scene, &file.name, &mut snapshots)
+                .map_err(|(p, e)| RunError::Io(p, e))?;
         }
         let stop = stop_after == Some(scene.step);
         if scene.step % file.checkpoint_every == 0 || scene.step == steps || stop {

@@ -35,9 +35,10 @@ use super::config::Config;
 use super::placement::{Cylinder, Placement, PlacementSpec, SceneParams, place, scene_text};
 use crate::dem::body::Motion;
 use crate::dem::file::{SceneFile, checkpoint_json, parse_scene, restore_checkpoint, scene_at};
-use crate::dem::run::{BREAKAGES_HEAD, breakage_rows, vtk_text};
+use crate::dem::run::{BREAKAGES_HEAD, breakage_rows};
 use crate::dem::scene::{Scene, StepError};
 use crate::dem::vec::{add, norm, scale};
+use crate::dem::vtk::{Collection, write_snapshot};
 use crate::exact::{rational_string, rational_to_f64};
 use crate::fs::write_atomically;
 use crate::geometry::ConvexPolyhedron;
@@ -508,12 +509,14 @@ fn run_stage(
             if f.scene.crushing.is_some() {
                 write_atomically(&breakages, BREAKAGES_HEAD).map_err(io(&breakages))?;
             }
-            let vtk = dir.join("vtk").join("start.vtk");
-            write_atomically(&vtk, &vtk_text(&f.scene, name)).map_err(io(&vtk))?;
+            write_snapshot(dir, "start", &f.scene, name, &mut Collection::default())
+                .map_err(|(p, e)| OedometerError::Io(p, e))?;
             f
         }
     };
     let mut scene = file.scene.clone();
+    let mut snapshots = Collection::scan(&dir.join("vtk"), scene.step)
+        .map_err(|e| OedometerError::Io(dir.join("vtk"), e))?;
     let every = file.output_every.max(1);
     let ck_every = file.checkpoint_every.max(1);
     let write_ck = |scene: &Scene, path: &Path| write_json(path, &checkpoint_json(&file, scene));
@@ -541,8 +544,8 @@ fn run_stage(
             append(&csv, &driver.row(&scene))?;
         }
         if let Some(snap) = driver.snapshot(scene.step) {
-            let vtk = dir.join("vtk").join(format!("{snap}.vtk"));
-            write_atomically(&vtk, &vtk_text(&scene, name)).map_err(io(&vtk))?;
+            write_snapshot(dir, snap, &scene, name, &mut snapshots)
+                .map_err(|(p, e)| OedometerError::Io(p, e))?;
             if !done {
                 // (the last snapshot's checkpoint is final.json)
                 write_ck(&scene, &dir.join(format!("{snap}.json")))?;
