@@ -650,7 +650,7 @@ fn contact_cases_pick_each_category_once_and_evaluate() {
         c.args(extra);
         c.output().unwrap()
     };
-    let o = run(&[
+    let selection = [
         "--smallest",
         "1",
         "--most-faces",
@@ -661,7 +661,8 @@ fn contact_cases_pick_each_category_once_and_evaluate() {
         "9",
         "--prefix",
         "t",
-    ]);
+    ];
+    let o = run(&selection);
     assert_eq!(
         o.status.code(),
         Some(0),
@@ -723,23 +724,7 @@ fn contact_cases_pick_each_category_once_and_evaluate() {
         "{volumes:?}"
     );
     // The same bytes again; bad input names the file and exits 2, writing nothing.
-    assert_eq!(
-        run(&[
-            "--smallest",
-            "1",
-            "--most-faces",
-            "1",
-            "--ill-conditioned",
-            "1",
-            "--pieces",
-            "9",
-            "--prefix",
-            "t"
-        ])
-        .status
-        .code(),
-        Some(0)
-    );
+    assert_eq!(run(&selection).status.code(), Some(0));
     assert_eq!(std::fs::read_to_string(&cases).unwrap(), text);
     let bad = dir.join("bad.json");
     std::fs::write(

@@ -181,7 +181,35 @@ fn content(values: &str) -> &str {
     }
 }
 
-const VTU_TAIL: &str = "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+/// The rest of a `.vtu` file after its head: the piece of `counts` = (points, cells), its
+/// points, its cell arrays (type, name, values) and its cell data (`attributes`: the active
+/// arrays), and the closing tags.
+fn piece(
+    out: &mut String,
+    (points, cells): (usize, usize),
+    coordinates: &str,
+    topology: &[(&str, &str, &str)],
+    attributes: &str,
+    arrays: &[Array],
+) {
+    let _ = write!(
+        out,
+        "    <Piece NumberOfPoints=\"{points}\" NumberOfCells=\"{cells}\">\n      <Points>\n        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">{}</DataArray>\n      </Points>\n      <Cells>\n",
+        content(coordinates)
+    );
+    for (kind, name, values) in topology {
+        let _ = writeln!(
+            out,
+            "        <DataArray type=\"{kind}\" Name=\"{name}\" format=\"ascii\">{}</DataArray>",
+            content(values)
+        );
+    }
+    let _ = writeln!(out, "      </Cells>\n      <CellData {attributes}>");
+    for a in arrays {
+        a.xml(out);
+    }
+    out.push_str("      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
+}
 
 /// Body i's parent (the body it was cut from) and generation (0: an original body).
 fn lineage(scene: &Scene) -> Vec<(i64, i32)> {
@@ -322,21 +350,20 @@ pub fn vtu_bodies(scene: &Scene, title: &str) -> String {
             materials.join(", ")
         ),
     );
-    let _ = writeln!(
-        out,
-        "    <Piece NumberOfPoints=\"{np}\" NumberOfCells=\"{nc}\">\n      <Points>\n        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">{}</DataArray>\n      </Points>\n      <Cells>\n        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">{}</DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">{}</DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">{}</DataArray>\n        <DataArray type=\"Int64\" Name=\"faces\" format=\"ascii\">{}</DataArray>\n        <DataArray type=\"Int64\" Name=\"faceoffsets\" format=\"ascii\">{}</DataArray>\n      </Cells>\n      <CellData Scalars=\"body_id\" Vectors=\"velocity\" Tensors=\"stress\">",
-        content(&points),
-        content(&conn),
-        content(&offsets),
-        content(&types),
-        content(&faces),
-        content(&face_offsets)
+    piece(
+        &mut out,
+        (np, nc),
+        &points,
+        &[
+            ("Int64", "connectivity", &conn),
+            ("Int64", "offsets", &offsets),
+            ("UInt8", "types", &types),
+            ("Int64", "faces", &faces),
+            ("Int64", "faceoffsets", &face_offsets),
+        ],
+        "Scalars=\"body_id\" Vectors=\"velocity\" Tensors=\"stress\"",
+        &arrays,
     );
-    for a in &arrays {
-        a.xml(&mut out);
-    }
-    out.push_str("      </CellData>\n");
-    out.push_str(VTU_TAIL);
     out
 }
 
@@ -382,20 +409,18 @@ pub fn vtu_contacts(scene: &Scene, title: &str) -> String {
         scene,
         &format!("polyoracle {}: contact network", title.replace("--", "- -")),
     );
-    let _ = writeln!(
-        out,
-        "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{n}\">\n      <Points>\n        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">{}</DataArray>\n      </Points>\n      <Cells>\n        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">{}</DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">{}</DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">{}</DataArray>\n      </Cells>\n      <CellData Scalars=\"normal_force\" Vectors=\"normal\">",
-        2 * n,
-        content(&points),
-        content(&conn),
-        content(&offsets),
-        content(&types)
+    piece(
+        &mut out,
+        (2 * n, n),
+        &points,
+        &[
+            ("Int64", "connectivity", &conn),
+            ("Int64", "offsets", &offsets),
+            ("UInt8", "types", &types),
+        ],
+        "Scalars=\"normal_force\" Vectors=\"normal\"",
+        &arrays,
     );
-    for a in &arrays {
-        a.xml(&mut out);
-    }
-    out.push_str("      </CellData>\n");
-    out.push_str(VTU_TAIL);
     out
 }
 
