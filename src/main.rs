@@ -468,7 +468,8 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
-    /// Evaluate the embedded example cases and print a summary (the README's first command).
+    /// Evaluate the embedded example cases and print a summary (a first look at the golden
+    /// data: docs/golden-data.md).
     #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     Demo {
         /// Also write the full results here.
