@@ -263,7 +263,8 @@ enum Command {
         stop_after: Option<u64>,
     },
     /// Turn a checkpoint into a new scene file whose bodies are the exact world shapes at that
-    /// state (with their velocities): the same packing for another run or another engine.
+    /// state (with their velocities; the pieces of crushed grains in place of their parents):
+    /// the same packing for another run or another engine.
     #[command(allow_negative_numbers = true, after_long_help = EXIT_STATUS)]
     SceneAt {
         /// A checkpoint (checkpoint.json or final.json of a run).
@@ -1125,6 +1126,15 @@ fn run(cli: Cli) -> Result<ExitCode, (u8, String)> {
                 started.elapsed().as_secs_f64(),
                 output_dir.display()
             );
+            if end.step < steps {
+                say!(
+                    "stopped after step {} as asked (checkpoint.json kept); continue with: polyoracle run {} -o {} --resume",
+                    end.step,
+                    scene.display(),
+                    output_dir.display()
+                );
+                return Ok(ExitCode::from(3));
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Oedometer {

@@ -164,7 +164,18 @@ fn run(scene: &std::path::Path, out: &std::path::Path, exact_only: bool, extra: 
         c.env_remove(polyoracle::geometry::lazy::EXACT_ONLY_VAR);
     }
     let o = c.output().unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Stopped by --stop-after: exit status 3, the checkpoint kept.
+    let code = if extra.contains(&"--stop-after") {
+        3
+    } else {
+        0
+    };
+    assert_eq!(
+        o.status.code(),
+        Some(code),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 /// The switch that turns the certified path off reproduces every output byte: the packed box

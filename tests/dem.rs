@@ -93,7 +93,18 @@ fn reruns_and_resumption_are_bit_identical() {
             .args(extra)
             .output()
             .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        // Stopped by --stop-after: exit status 3, the checkpoint kept.
+        let code = if extra.contains(&"--stop-after") {
+            3
+        } else {
+            0
+        };
+        assert_eq!(
+            o.status.code(),
+            Some(code),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
     };
     go("one", &[]);
     go("two", &[]);
@@ -467,7 +478,17 @@ fn a_grain_crushed_between_plates_breaks_conserving_mass() {
             .args(extra)
             .output()
             .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let code = if extra.contains(&"--stop-after") {
+            3
+        } else {
+            0
+        };
+        assert_eq!(
+            o.status.code(),
+            Some(code),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
     };
     run("one", &[]);
     run("cut", &["--stop-after", &(b.step + 20).to_string()]);
@@ -487,6 +508,42 @@ fn a_grain_crushed_between_plates_breaks_conserving_mass() {
             .count()
             >= 2
     );
+    // The state after the breakage as a new scene: the pieces are bodies, the parent is gone,
+    // and every shape is the exact world shape of the run's body.
+    let at = dir.join("at.json");
+    let o = bin()
+        .args(["scene-at"])
+        .arg(dir.join("one/final.json"))
+        .arg("-o")
+        .arg(&at)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let end = polyoracle::dem::file::restore_checkpoint(
+        &serde_json::from_str(&std::fs::read_to_string(dir.join("one/final.json")).unwrap())
+            .unwrap(),
+    )
+    .unwrap()
+    .scene;
+    let new = parse_scene(&serde_json::from_str(&std::fs::read_to_string(&at).unwrap()).unwrap())
+        .unwrap()
+        .scene;
+    let active: Vec<&polyoracle::dem::body::Body> =
+        end.bodies.iter().filter(|b| b.active).collect();
+    assert_eq!(new.bodies.len(), active.len());
+    assert!(active.len() > 3, "no pieces among the bodies");
+    for (n, b) in new.bodies.iter().zip(&active) {
+        assert_eq!(n.name, b.name);
+        assert_eq!(n.material, b.material);
+        assert_eq!(n.motion, b.motion);
+        assert_eq!(
+            n.world_shape().vertices(),
+            b.world_shape().vertices(),
+            "{}",
+            n.name
+        );
+    }
+    assert!(new.bodies.iter().any(|b| b.name.contains('.')));
 }
 
 /// YADE's SplitPolyTauMax inside the engine (normal test, no shear strength), with YADE's gap:

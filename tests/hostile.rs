@@ -249,7 +249,12 @@ fn hostile_checkpoints_are_refused_with_their_field() {
         .args(["run", s(&f), "--quiet", "--stop-after", "30", "-o", s(&out)])
         .output()
         .unwrap();
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_eq!(
+        r.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
     let ckpt = out.join("checkpoint.json");
     let good: Value = serde_json::from_str(&std::fs::read_to_string(&ckpt).unwrap()).unwrap();
     assert!(

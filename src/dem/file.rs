@@ -741,21 +741,32 @@ pub fn checkpoint_json(file: &SceneFile, scene: &Scene) -> Value {
 }
 
 /// The scene of `file` at the state of `scene`, as a new scene file running `steps` steps: every
-/// body's shape becomes its exact world-frame vertices at that state (no offset), with its
-/// velocity and angular velocity; everything else is copied. (A new scene, not a resumption: the
-/// body frames are derived again from the world shapes, so the continuation agrees with the
-/// original run only up to rounding.) Used to give other engines the same packing.
+/// active body's shape becomes its exact world-frame vertices at that state (no offset), with its
+/// velocity and angular velocity; everything else is copied. The parents of crushed grains are
+/// left out and their pieces follow the scene's bodies, in their order, as free bodies of their
+/// parent's material named `PARENT.K`. (A new scene, not a resumption: the body frames are
+/// derived again from the world shapes, so the continuation agrees with the original run only
+/// up to rounding.) Used to give other engines the same packing.
 pub fn scene_at(file: &SceneFile, scene: &Scene, steps: u64) -> Value {
     let mut doc = file.source.clone();
     doc["name"] = json!(format!("{}-at-{}", file.name, scene.step));
     doc["steps"] = json!(steps);
-    if let Some(bodies) = doc.get_mut("bodies").and_then(Value::as_array_mut) {
-        for (b, body) in bodies.iter_mut().zip(&scene.bodies) {
-            b["shape"] = json!({"vertices": exact_vertices(body.world_shape().vertices())});
-            b["velocity"] = json!(body.state.vel);
-            b["angular_velocity"] = json!(body.state.angvel);
-        }
+    let source: Vec<Value> = doc
+        .get("bodies")
+        .and_then(Value::as_array)
+        .cloned()
+        .unwrap_or_default();
+    let mut bodies = Vec::with_capacity(scene.bodies.len());
+    for (i, body) in scene.bodies.iter().enumerate().filter(|(_, b)| b.active) {
+        let mut b = source.get(i).cloned().unwrap_or_else(
+            || json!({"name": body.name, "material": scene.materials[body.material].name}),
+        );
+        b["shape"] = json!({"vertices": exact_vertices(body.world_shape().vertices())});
+        b["velocity"] = json!(body.state.vel);
+        b["angular_velocity"] = json!(body.state.angvel);
+        bodies.push(b);
     }
+    doc["bodies"] = Value::Array(bodies);
     doc
 }
 
