@@ -164,12 +164,7 @@ fn run(scene: &std::path::Path, out: &std::path::Path, exact_only: bool, extra: 
         c.env_remove(polyoracle::geometry::lazy::EXACT_ONLY_VAR);
     }
     let o = c.output().unwrap();
-    // Stopped by --stop-after: exit status 3, the checkpoint kept.
-    let code = if extra.contains(&"--stop-after") {
-        3
-    } else {
-        0
-    };
+    let code = common::run_exit_status(extra);
     assert_eq!(
         o.status.code(),
         Some(code),

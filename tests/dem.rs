@@ -93,12 +93,7 @@ fn reruns_and_resumption_are_bit_identical() {
             .args(extra)
             .output()
             .unwrap();
-        // Stopped by --stop-after: exit status 3, the checkpoint kept.
-        let code = if extra.contains(&"--stop-after") {
-            3
-        } else {
-            0
-        };
+        let code = common::run_exit_status(extra);
         assert_eq!(
             o.status.code(),
             Some(code),
@@ -478,11 +473,7 @@ fn a_grain_crushed_between_plates_breaks_conserving_mass() {
             .args(extra)
             .output()
             .unwrap();
-        let code = if extra.contains(&"--stop-after") {
-            3
-        } else {
-            0
-        };
+        let code = common::run_exit_status(extra);
         assert_eq!(
             o.status.code(),
             Some(code),

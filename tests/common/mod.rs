@@ -121,3 +121,13 @@ pub fn canonical_rational(v: &Value) -> Result<rug::Rational, String> {
     }
     Ok(r)
 }
+
+/// The exit status `polyoracle run` gives with these extra arguments: 3 when `--stop-after`
+/// stops it (its checkpoint kept), else 0.
+pub fn run_exit_status(extra: &[&str]) -> i32 {
+    if extra.contains(&"--stop-after") {
+        3
+    } else {
+        0
+    }
+}
