@@ -8,7 +8,7 @@ A file's schema comes from its "format" tag (FORMATS), or, for the formats witho
 name (BY_NAME). A JSON file with no schema is an error, unless NOT_POLYORACLE lists it with the
 reason. Every error is printed as `FILE: JSON-PATH: message`; exit status 1 on any failure.
 With --expect-invalid every file must be rejected (planted errors): a file that passes is the
-failure, and the first error of each file is printed.
+failure; FILE.expect beside a file may name the JSON path and the text of the error required.
 """
 
 import argparse
@@ -138,26 +138,38 @@ def json_path(error):
 
 
 def check_file(args):
+    """(relative path, schema, [(JSON path, message)]) of one file."""
     path, rel = args
     try:
         with open(path) as f:
             doc = json.load(f)
     except (OSError, ValueError) as e:
-        return rel, None, ["$: not JSON: %s" % e]
+        return rel, None, [("$", "not JSON: %s" % e)]
     try:
         key, pointer = schema_of(rel, doc)
         v = validator(key, pointer)
     except KeyError as e:
-        return rel, None, ["$: %s" % e.args[0]]
+        return rel, None, [("$", e.args[0])]
     errors = []
     for e in v.iter_errors(doc):
         # The deepest cause of an anyOf/oneOf is the most telling.
         best = jsonschema.exceptions.best_match([e])
-        errors.append("%s: %s" % (json_path(best), best.message[:300]))
-        if len(errors) >= 10:
-            errors.append("(more errors not shown)")
+        errors.append((json_path(best), best.message[:300]))
+        if len(errors) >= 50:
             break
     return rel, key + (("#" + pointer) if pointer else ""), errors
+
+
+def planted_caught(path, errors):
+    """With --expect-invalid: FILE.expect, if present, holds "JSON-PATH<TAB>TEXT": some error must
+    be at that path with that text in its message."""
+    try:
+        with open(path + ".expect") as f:
+            where, what = f.read().rstrip("\n").split("\t")
+    except FileNotFoundError:
+        return bool(errors), errors[:1]
+    hits = [e for e in errors if e[0] == where and what in e[1]]
+    return bool(hits), hits[:1] or [(where, "no error with %r (errors: %s)" % (what, errors[:3]))]
 
 
 def main():
@@ -188,18 +200,23 @@ def main():
     failed = 0
     by_schema = {}
     with ProcessPoolExecutor(max_workers=max(1, a.jobs)) as pool:
-        for rel, key, errors in pool.map(check_file, jobs):
+        for (path, _), (rel, key, errors) in zip(jobs, pool.map(check_file, jobs)):
             by_schema[key or "(none)"] = by_schema.get(key or "(none)", 0) + 1
             if a.expect_invalid:
-                if errors:
-                    print("rejected as expected: %s: %s" % (rel, errors[0]))
+                caught, shown = planted_caught(path, errors)
+                if caught:
+                    print("rejected as planted: %s: %s: %s" % (rel, shown[0][0], shown[0][1]))
                 else:
-                    print("%s: the planted error was NOT caught (schema %s)" % (rel, key), file=sys.stderr)
                     failed += 1
+                    shown = shown or [("$", "no error at all")]
+                    print("%s: the planted error was not caught (schema %s): %s: %s"
+                          % (rel, key, shown[0][0], shown[0][1]), file=sys.stderr)
             elif errors:
                 failed += 1
-                for e in errors:
-                    print("%s: %s" % (rel, e), file=sys.stderr)
+                for e in errors[:10]:
+                    print("%s: %s: %s" % (rel, e[0], e[1]), file=sys.stderr)
+                if len(errors) > 10:
+                    print("%s: (more errors not shown)" % rel, file=sys.stderr)
     if a.repo:
         for rel, why in skipped:
             print("not a polyoracle format: %s (%s)" % (rel, why))
