@@ -15,6 +15,7 @@ import argparse
 import fnmatch
 import json
 import os
+import signal
 import subprocess
 import sys
 from concurrent.futures import ProcessPoolExecutor
@@ -172,6 +173,11 @@ def planted_caught(path, errors):
     return bool(hits), hits[:1] or [(where, "no error with %r (errors: %s)" % (what, errors[:3]))]
 
 
+def quiet_interrupt():
+    """Workers end on Ctrl-C without a traceback (the main process reports it)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("files", nargs="*")
@@ -199,7 +205,7 @@ def main():
     jobs.sort(key=lambda j: -os.path.getsize(j[0]))
     failed = 0
     by_schema = {}
-    with ProcessPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+    with ProcessPoolExecutor(max_workers=max(1, a.jobs), initializer=quiet_interrupt) as pool:
         for (path, _), (rel, key, errors) in zip(jobs, pool.map(check_file, jobs)):
             by_schema[key or "(none)"] = by_schema.get(key or "(none)", 0) + 1
             if a.expect_invalid:
@@ -228,4 +234,8 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        os._exit(130)
