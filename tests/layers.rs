@@ -76,7 +76,9 @@ fn imports_flow_down_the_layers() {
             .unwrap()
             .trim_end_matches(".rs")
             .to_string();
-        if top == "main" || top == "lib" {
+        // The crate root and the binary (src/main.rs and its modules in src/cli/, which use the
+        // library as `polyoracle::`) stand above every layer.
+        if top == "main" || top == "lib" || top == "cli" {
             continue;
         }
         let own = *rank
