@@ -19,11 +19,11 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
+import common  # noqa: E402  (same directory)
 import export_state  # noqa: E402  (same directory)
 import scenes  # noqa: E402  (same directory; importing it runs nothing)
 
 from yade import *  # noqa: F401,F403,E402
-from yade import polyhedra_utils  # noqa: E402
 from yade.minieigenHP import Vector3  # noqa: E402
 
 FRAME_TOLERANCE = 1e-12
@@ -32,19 +32,10 @@ FRAME_TOLERANCE = 1e-12
 def build(sc):
     """Materials, bodies and engines as scripts/yade/scenes.py's run_scene makes them."""
     O.reset()
-    mats = []
-    for m in sc["materials"]:
-        pm = PolyhedraMat()
-        pm.young = m["k_n"]
-        pm.poisson = m["k_s"] / m["k_n"]
-        pm.frictionAngle = m["friction"]
-        pm.density = m["density"]
-        O.materials.append(pm)
-        mats.append(pm)
+    mats = common.materials(sc["materials"])
     worst = 0.0
     for i, bd in enumerate(sc["bodies"]):
-        b = polyhedra_utils.polyhedra(mats[bd["material"]], v=[list(p) for p in bd["vertices"]],
-                                      fixed=bd["fixed"], seed=1 + i, color=scenes.GREY)
+        b = common.polyhedron(mats[bd["material"]], bd["vertices"], bd["fixed"], 1 + i)
         b.state.vel = Vector3(*bd["velocity"])
         O.bodies.append(b)
         # The export's frame convention: world = pos + ori * v gives back the given vertices.
@@ -55,14 +46,7 @@ def build(sc):
             worst = max(worst, d / size)
     if worst > FRAME_TOLERANCE:
         raise RuntimeError("pos + ori * v is %g (relative) from the given vertices" % worst)
-    O.engines = [
-        ForceResetter(),
-        InsertionSortCollider([Bo1_Polyhedra_Aabb()]),
-        InteractionLoop([Ig2_Polyhedra_Polyhedra_PolyhedraGeom()],
-                        [Ip2_PolyhedraMat_PolyhedraMat_PolyhedraPhys()],
-                        [Law2_PolyhedraGeom_PolyhedraPhys_Volumetric()]),
-        NewtonIntegrator(damping=sc["damping"], gravity=tuple(sc["gravity"])),
-    ]
+    O.engines = common.engines(sc["damping"], tuple(sc["gravity"]))
     O.dt = sc["dt"]
     return worst
 
@@ -101,13 +85,4 @@ def main(argv):
 
 
 if __name__ == "__main__" or __name__ == "yade":
-    rc = 1
-    try:
-        rc = main(sys.argv)
-    except scenes.isolate.InputError as e:
-        sys.stderr.write("audit_demo.py: %s\n" % e)
-        rc = 2
-    finally:
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(rc)
+    common.entry(main, "audit_demo.py", scenes.isolate.InputError)

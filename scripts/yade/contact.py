@@ -50,10 +50,12 @@ from fractions import Fraction
 # imported as a module (tests, experiments) rather than run.
 _IMPORTED = __name__ == "contact"
 
-import yade.config  # noqa: E402
+# The directory of this file; under the `yade` launcher __file__ is the launcher's, argv[0] ours.
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
+import common  # noqa: E402  (same directory)
+
 import yade.log  # noqa: E402
 from yade import *  # noqa: F401,F403 -- O, PolyhedraMat, the engines (the launcher defines them too)
-from yade import libVersions, polyhedra_utils  # noqa: E402
 from yade.minieigenHP import Quaternion, Vector3  # noqa: E402
 
 # What the launcher's -f2 does: log errors only. Otherwise every new contact logs "Unhandled
@@ -70,9 +72,6 @@ STEPS = 2
 NO_INTERACTION = {"interaction": False, "real": False, "active": False}
 # A blocked body whose quaternion moves by more than this is an error, not re-normalisation.
 MAX_ORIENTATION_DRIFT = 1e-12
-# polyhedra_utils.polyhedra seeds Python's random module (for a random colour) from os.urandom
-# unless given a seed and a colour: give both, so that no entropy enters the process.
-GREY = [0.5, 0.5, 0.5]
 
 
 class CaseError(Exception):
@@ -228,22 +227,15 @@ def run_case(cid, va, vb, kn, stage):
     mat.young = 2.0 * kn  # set the attribute: m.dict()['young'] would show a stale value
     O.materials.append(mat)
     stage("building grain a")
-    a = polyhedra_utils.polyhedra(mat, v=[list(p) for p in va], fixed=True, seed=1, color=GREY)
+    a = common.polyhedron(mat, va, True, 1)
     stage("building grain b")
-    b = polyhedra_utils.polyhedra(mat, v=[list(p) for p in vb], fixed=True, seed=2, color=GREY)
+    b = common.polyhedron(mat, vb, True, 2)
     ia, ib = O.bodies.append(a), O.bodies.append(b)
     grains = {"a": grain_info(a, va), "b": grain_info(b, vb)}
     broken = [m for m in (broken_grain(a, "a"), broken_grain(b, "b")) if m]
     if broken:  # stepping would feed NaN bounds to the collider
         return not_evaluated(cid, kn, "; ".join(broken), grains)
-    O.engines = [
-        ForceResetter(),
-        InsertionSortCollider([Bo1_Polyhedra_Aabb()]),
-        InteractionLoop([Ig2_Polyhedra_Polyhedra_PolyhedraGeom()],
-                        [Ip2_PolyhedraMat_PolyhedraMat_PolyhedraPhys()],
-                        [Law2_PolyhedraGeom_PolyhedraPhys_Volumetric()]),
-        NewtonIntegrator(damping=0, gravity=(0, 0, 0)),
-    ]
+    O.engines = common.engines(0, (0, 0, 0))
     O.dt = 1e-6  # irrelevant: nothing moves
     bodies = (a, b)
     pose = [(Vector3(x.state.pos), Quaternion(x.state.ori)) for x in bodies]
@@ -416,13 +408,6 @@ def run_all(src, scratch):
 # ---------------------------------------------------------------------------------------------
 
 
-def render(doc):
-    """One case per line, so that diffs show which cases changed."""
-    lines = [json.dumps(c, ensure_ascii=True, allow_nan=False, separators=(",", ":")) for c in doc["cases"]]
-    head = json.dumps({k: v for k, v in doc.items() if k != "cases"}, ensure_ascii=True, allow_nan=False)
-    return head[:-1] + ',\n "cases": [\n  ' + ",\n  ".join(lines) + "\n ]}\n"
-
-
 def main(argv):
     if len(argv) != 3:
         sys.stderr.write("usage: yade -n -x -j1 -f2 %s CASES.json OUT.json\n" % argv[0])
@@ -435,37 +420,11 @@ def main(argv):
         results = run_all(src, scratch)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
-    vers = libVersions.getAllVersionsCpp()
-    result = {"format": FORMAT,
-              "yade_version": yade.config.version,
-              "cgal_version": vers.get("cgal", [None, None])[1],
-              "real_type": "%s (%d bits)" % (yade.config.highPrecisionName, yade.config.highPrecisionBits),
-              "steps": STEPS,
-              "cases": results}
-    text = render(result)
-    json.loads(text)  # self-check: valid JSON
-    tmp = "%s.tmp.%d" % (out, os.getpid())
-    with open(tmp, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, out)
+    common.write_rendered(out, {"format": FORMAT, **common.versions(), "steps": STEPS, "cases": results}, "cases")
     bad = sum(1 for c in results if "yade_error" in c)
     sys.stderr.write("contact.py: %d case(s) written to %s (%d not evaluated by YADE)\n" % (len(results), out, bad))
     return 0
 
 
-def entry():
-    try:
-        rc = main(sys.argv)
-    except CaseError as e:
-        sys.stderr.write("contact.py: %s\n" % e)
-        rc = 2
-    except BaseException:  # noqa: B902 -- report anything else and fail
-        traceback.print_exc()
-        rc = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(rc)  # the yade launcher would otherwise carry on (or exit 0) after an error
-
-
 if not _IMPORTED:
-    entry()
+    common.entry(main, "contact.py", CaseError)

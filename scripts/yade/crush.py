@@ -1,6 +1,6 @@
 # Run a polyoracle crushing scene (format polyoracle-scene/1 with a `crushing` object, e.g.
 # scripts/crushing/make_scene.py's single grain between plates) in YADE, with its
-# PolyhedraSplitter: the YADE half of the simulated crushing test (issue 6, item 7).
+# PolyhedraSplitter: the YADE half of the simulated crushing test.
 #
 #     scripts/crushing/run        # the normal way (both engines, plots, pictures)
 #     PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py OMP_NUM_THREADS=1 \
@@ -36,25 +36,17 @@ import math
 import os
 import sys
 import time
-import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
+import common  # noqa: E402  (same directory)
 import scenes  # noqa: E402  (same directory; imports YADE)
-from scenes import O, Vector3, libVersions, polyhedra_utils, yade  # noqa: E402
-from scenes import (ForceResetter, InsertionSortCollider, Bo1_Polyhedra_Aabb,  # noqa: E402
-                    InteractionLoop, Ig2_Polyhedra_Polyhedra_PolyhedraGeom,
-                    Ip2_PolyhedraMat_PolyhedraMat_PolyhedraPhys,
-                    Law2_PolyhedraGeom_PolyhedraPhys_Volumetric, NewtonIntegrator,
-                    PolyhedraMat, PolyhedraSplitter, PyRunner)
+from scenes import O, PolyhedraSplitter, PyRunner, Vector3, libVersions, yade  # noqa: E402
 
 FORMAT = "polyoracle-yade-crush/1"
 HEAD = "step,time,plate_z,fx,fy,fz,bodies,volume\n"
 SCENE_KEYS = {"format", "name", "dt", "steps", "gravity", "damping", "output", "materials", "bodies",
               "crushing", "precision_bits"}
 BODY_KEYS = {"name", "material", "shape", "motion", "velocity"}
-CRUSH_KEYS = {"every", "interval", "criterion", "f0", "r0", "alpha", "min_volume", "gap"}
-# YADE's SPLITTER_GAP on each side of a cut: polyoracle's default gap for yade_von_mises.
-YADE_GAP = scenes.Fraction(1, 50000000)
 
 
 def read(path):
@@ -78,17 +70,7 @@ def read(path):
     c = doc.get("crushing")
     if not isinstance(c, dict):
         raise r.err("crushing", "expected an object (this script runs crushing scenes)")
-    extra = set(c) - CRUSH_KEYS
-    if extra:
-        raise r.err("crushing." + ", ".join(sorted(extra)), "unknown key")
-    if c.get("criterion") != "yade_von_mises":
-        raise r.err("crushing.criterion", "only \"yade_von_mises\" is mapped to YADE (PolyhedraSplitter)")
-    if r.exact(c.get("r0", "1/1000"), "crushing.r0") != scenes.Fraction(1, 1000):
-        raise r.err("crushing.r0", "YADE's strength has r0 = 1 mm")
-    if r.exact(c.get("alpha", 1), "crushing.alpha") != 1:
-        raise r.err("crushing.alpha", "YADE's strength has alpha = 1")
-    if r.exact(c.get("gap", "1/50000000"), "crushing.gap") != YADE_GAP:
-        raise r.err("crushing.gap", "YADE leaves a 2e-8 m gap at each cut")
+    scenes.check_yade_crushing(r, c)
     f0 = r.number(c.get("f0"), "crushing.f0", 500e6)
     if "every" in c:
         check = c["every"]
@@ -96,13 +78,7 @@ def read(path):
         check = max(1, math.floor(r.number(c.get("interval"), "crushing.interval", 1e-3) / dt + 0.5))  # Rust round()
     if not isinstance(check, int) or check <= 0:
         raise r.err("crushing.every", "expected a positive integer")
-    mats = []
-    for i, m in enumerate(doc.get("materials") or []):
-        f = "materials[%d]." % i
-        mats.append({"name": m.get("name"), "density": r.number(m.get("density"), f + "density"),
-                     "k_n": r.number(m.get("k_n"), f + "k_n"), "k_s": r.number(m.get("k_s"), f + "k_s", 0.0),
-                     "friction": r.number(m.get("friction"), f + "friction", 0.0),
-                     "crushable": bool(m.get("crushable", False))})
+    mats = [scenes.crushable_material(r, m, i) for i, m in enumerate(doc.get("materials") or [])]
     bodies = []
     for i, b in enumerate(doc.get("bodies") or []):
         f = "bodies[%d]." % i
@@ -132,21 +108,10 @@ def read(path):
 
 def run(sc):
     O.reset()
-    mats = []
-    for m in sc["materials"]:
-        pm = PolyhedraMat()
-        pm.young = m["k_n"]
-        pm.poisson = m["k_s"] / m["k_n"]
-        pm.frictionAngle = m["friction"]
-        pm.density = m["density"]
-        pm.IsSplitable = m["crushable"]
-        pm.strength = sc["f0"] / 1e6
-        O.materials.append(pm)
-        mats.append(pm)
+    mats = common.materials(sc["materials"], sc["f0"] / 1e6)
     ids = []
     for i, bd in enumerate(sc["bodies"]):
-        b = polyhedra_utils.polyhedra(mats[bd["material"]], v=[list(p) for p in bd["vertices"]],
-                                      fixed=bd["motion"] != "free", seed=1 + i, color=scenes.GREY)
+        b = common.polyhedron(mats[bd["material"]], bd["vertices"], bd["motion"] != "free", 1 + i)
         b.state.vel = Vector3(*bd["velocity"])
         ids.append(O.bodies.append(b))
     plate = ids[sc["driven"]]
@@ -176,17 +141,10 @@ def run(sc):
                                   "pieces": sorted([now[p]] + [now[j] for j in kids]),
                                   "new_ids": kids})
 
-    O.engines = [
-        ForceResetter(),
-        InsertionSortCollider([Bo1_Polyhedra_Aabb()]),
-        InteractionLoop([Ig2_Polyhedra_Polyhedra_PolyhedraGeom()],
-                        [Ip2_PolyhedraMat_PolyhedraMat_PolyhedraPhys()],
-                        [Law2_PolyhedraGeom_PolyhedraPhys_Volumetric()]),
+    O.engines = common.engines(sc["damping"], tuple(sc["gravity"]), before_newton=[
         PyRunner(iterPeriod=sc["check"], firstIterRun=sc["check"] - 1, command="crush_before()"),
         PolyhedraSplitter(iterPeriod=sc["check"], firstIterRun=sc["check"] - 1),
-        PyRunner(iterPeriod=sc["check"], firstIterRun=sc["check"] - 1, command="crush_after()"),
-        NewtonIntegrator(damping=sc["damping"], gravity=tuple(sc["gravity"])),
-    ]
+        PyRunner(iterPeriod=sc["check"], firstIterRun=sc["check"] - 1, command="crush_after()")])
     import builtins
     builtins.crush_before, builtins.crush_after = before, after
     O.dt = sc["dt"]
@@ -231,14 +189,4 @@ def main(argv):
 
 
 if __name__ == "__main__" or __name__ == "yade":
-    try:
-        rc = main(sys.argv)
-    except scenes.isolate.InputError as e:
-        sys.stderr.write("crush.py: %s\n" % e)
-        rc = 2
-    except BaseException:  # noqa: B902
-        traceback.print_exc()
-        rc = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(rc)
+    common.entry(main, "crush.py", scenes.isolate.InputError)

@@ -45,14 +45,13 @@ import json
 import math
 import os
 import random
-import shutil
 import sys
-import traceback
 
 _IMPORTED = __name__ == "generator"
 
 # The directory of this file; under the `yade` launcher __file__ is the launcher's, argv[0] ours.
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
+import common  # noqa: E402  (same directory)
 import isolate  # noqa: E402  (same directory)
 
 import yade.config  # noqa: E402
@@ -73,7 +72,6 @@ SEED_BASE = 1
 # The sieve size of step 3 must be the target within this (relative): the scaled cell is the
 # same cell, so only rounding separates them.
 SIEVE_REL_TOL = 1e-9
-GREY = [0.5, 0.5, 0.5]
 FRAME_RANGE = 3
 
 
@@ -140,12 +138,12 @@ def make(item, stage):
     O.materials.append(mat)
     seed = item["seed"]
     stage("generating the unit grain")
-    unit = polyhedra_utils.polyhedra(mat, size=Vector3(1, 1, 1), seed=seed, color=GREY)
+    unit = polyhedra_utils.polyhedra(mat, size=Vector3(1, 1, 1), seed=seed, color=common.GREY)
     v1 = world_vertices(unit)
     s0 = sieve_size(v1)
     t = item["target"] / s0
     stage("generating the graded grain")
-    b = polyhedra_utils.polyhedra(mat, size=Vector3(t, t, t), seed=seed, color=GREY)
+    b = polyhedra_utils.polyhedra(mat, size=Vector3(t, t, t), seed=seed, color=common.GREY)
     sh = b.shape
     v = world_vertices(b)
     s = sieve_size(v)
@@ -160,13 +158,6 @@ def make(item, stage):
             "faces": len(sh.GetSurfaces()), "vertices": v}
 
 
-def render(doc):
-    """One grain per line."""
-    lines = [json.dumps(g, ensure_ascii=True, allow_nan=False, separators=(",", ":")) for g in doc["grains"]]
-    head = json.dumps({k: v for k, v in doc.items() if k != "grains"}, ensure_ascii=True, allow_nan=False)
-    return head[:-1] + ',\n "grains": [\n  ' + ",\n  ".join(lines) + "\n ]}\n"
-
-
 def median(xs):
     xs = sorted(xs)
     n = len(xs)
@@ -178,14 +169,8 @@ def main(argv):
         sys.stderr.write("usage: %s OUT.json (YADE's python; see the header)\n" % argv[0])
         return 2
     out = argv[1]
-    scratch = out + ".grains.d"
-    shutil.rmtree(scratch, ignore_errors=True)
-    os.mkdir(scratch)
-    try:
-        items = [{"index": i, "seed": SEED_BASE + i, "target": d} for i, d in enumerate(targets())]
-        _, outcomes = isolate.run(lambda: (items, None), make, scratch)
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+    items = [{"index": i, "seed": SEED_BASE + i, "target": d} for i, d in enumerate(targets())]
+    _, outcomes = isolate.run_in(out + ".grains.d", lambda: (items, None), make)
     grains, bad = [], []
     for item, o in outcomes:
         if "crash" in o:
@@ -213,12 +198,7 @@ def main(argv):
         doc["grains"].append({"index": g["index"], "vertices": g["vertices"], "seed": g["seed"],
                               "size": g["size"], "target_sieve_size": g["target_sieve_size"],
                               "sieve_size": g["sieve_size"], "volume": g["volume"], "faces": g["faces"]})
-    text = render(doc)
-    json.loads(text)
-    tmp = "%s.tmp.%d" % (out, os.getpid())
-    with open(tmp, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, out)
+    common.write_rendered(out, doc, "grains")
     # Sanity print: what YADE's `size` means, and the grains.
     ratio = [g["unit_sieve_size"] for g in grains]
     ext = [max(g["unit_extent"]) for g in grains]
@@ -241,19 +221,5 @@ def main(argv):
     return 0
 
 
-def entry():
-    try:
-        rc = main(sys.argv)
-    except isolate.InputError as e:
-        sys.stderr.write("generator.py: %s\n" % e)
-        rc = 2
-    except BaseException:  # noqa: B902
-        traceback.print_exc()
-        rc = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(rc)
-
-
 if not _IMPORTED:
-    entry()
+    common.entry(main, "generator.py", isolate.InputError)

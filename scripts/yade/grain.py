@@ -47,9 +47,7 @@
 import json
 import math
 import os
-import shutil
 import sys
-import traceback
 
 # `from yade import *` rebinds __name__ (to "yade"): remember first whether this file was
 # imported as a module (tests, experiments) rather than run.
@@ -57,12 +55,12 @@ _IMPORTED = __name__ == "grain"
 
 # The directory of this file; under the `yade` launcher __file__ is the launcher's, argv[0] ours.
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
+import common  # noqa: E402  (same directory)
 import isolate  # noqa: E402  (same directory)
 
-import yade.config  # noqa: E402
 import yade.log  # noqa: E402
 from yade import *  # noqa: F401,F403,E402 -- O, PolyhedraMat (the launcher defines them too)
-from yade import libVersions, polyhedra_utils  # noqa: E402
+from yade import polyhedra_utils  # noqa: E402
 
 # What the launcher's -f2 does: log errors only.
 yade.log.setLevel("Default", 2)
@@ -72,9 +70,6 @@ RESULTS_FORMAT = "polyoracle-results/1"
 # Unit density: mass = volume, inertia = the unit-density inertia of golden/exact (YADE's
 # PolyhedraMat default is 1000 kg/m^3).
 DENSITY = 1.0
-# polyhedra_utils.polyhedra seeds Python's random module (for a random colour) from os.urandom
-# unless given a seed and a colour: give both, so that no entropy enters the process.
-GREY = [0.5, 0.5, 0.5]
 # Range of equivalent-sphere diameters (m) of the scale probe (scale_probe below): from a ballast
 # grain down to a coarse sand grain.
 PROBE_DEQ_MAX = 0.05
@@ -145,7 +140,7 @@ def run_grain(item, stage):
     mat.density = DENSITY
     O.materials.append(mat)
     stage("building the body")
-    b = polyhedra_utils.polyhedra(mat, v=[list(p) for p in given], fixed=True, seed=1, color=GREY)
+    b = polyhedra_utils.polyhedra(mat, v=[list(p) for p in given], fixed=True, seed=1, color=common.GREY)
     O.bodies.append(b)
     stage("reading the body")
     sh, st = b.shape, b.state
@@ -195,7 +190,7 @@ def scale_probe(mat, given, volume, stage):
         s = 2.0 ** -k
         if deq * s <= PROBE_DEQ_MAX:
             stage("building the grain scaled by 2^-%d" % k)
-            b = polyhedra_utils.polyhedra(mat, v=[[x * s for x in p] for p in given], fixed=True, seed=1, color=GREY)
+            b = polyhedra_utils.polyhedra(mat, v=[[x * s for x in p] for p in given], fixed=True, seed=1, color=common.GREY)
             inertia = sorted(float(x) for x in b.state.inertia)
             out.append({"log2_scale": -k, "volume": f(b.shape.GetVolume()), "centroid": vec(b.state.pos),
                         "moments": [f(x) for x in inertia], "vertices_yade": len(b.shape.v),
@@ -205,25 +200,12 @@ def scale_probe(mat, given, volume, stage):
     return out
 
 
-def render(doc):
-    """One grain per line, so that diffs show which grains changed."""
-    lines = [json.dumps(g, ensure_ascii=True, allow_nan=False, separators=(",", ":")) for g in doc["grains"]]
-    head = json.dumps({k: v for k, v in doc.items() if k != "grains"}, ensure_ascii=True, allow_nan=False)
-    return head[:-1] + ',\n "grains": [\n  ' + ",\n  ".join(lines) + "\n ]}\n"
-
-
 def main(argv):
     if len(argv) != 3:
         sys.stderr.write("usage: %s RESULTS.json OUT.json (YADE's python; see the header)\n" % argv[0])
         return 2
     src, out = argv[1], argv[2]
-    scratch = out + ".grains.d"
-    shutil.rmtree(scratch, ignore_errors=True)
-    os.mkdir(scratch)
-    try:
-        info, outcomes = isolate.run(lambda: read_grains(src), run_grain, scratch)
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+    info, outcomes = isolate.run_in(out + ".grains.d", lambda: read_grains(src), run_grain)
     if info["other_ops"]:
         sys.stderr.write("grain.py: %d result(s) of other ops skipped\n" % info["other_ops"])
     grains = []
@@ -233,19 +215,8 @@ def main(argv):
         else:
             sys.stderr.write("grain.py: grain %s: YADE crashed (%s)\n" % (item["id"], o["crash"]))
             grains.append({"id": item["id"], "yade_error": "YADE crashed (%s)" % o["crash"]})
-    vers = libVersions.getAllVersionsCpp()
-    doc = {"format": FORMAT,
-           "yade_version": yade.config.version,
-           "cgal_version": vers.get("cgal", [None, None])[1],
-           "real_type": "%s (%d bits)" % (yade.config.highPrecisionName, yade.config.highPrecisionBits),
-           "density": DENSITY,
-           "grains": grains}
-    text = render(doc)
-    json.loads(text)  # self-check: valid JSON
-    tmp = "%s.tmp.%d" % (out, os.getpid())
-    with open(tmp, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, out)
+    doc = {"format": FORMAT, **common.versions(), "density": DENSITY, "grains": grains}
+    common.write_rendered(out, doc, "grains")
     bad = sum(1 for g in grains if "yade_error" in g)
     changed = sum(1 for g in grains if "vertices_yade" in g and g["vertices_yade"] != g["vertices_given"])
     sys.stderr.write("grain.py: %d grain(s) written to %s (%d not evaluated by YADE, %d with a "
@@ -253,19 +224,5 @@ def main(argv):
     return 0
 
 
-def entry():
-    try:
-        rc = main(sys.argv)
-    except isolate.InputError as e:
-        sys.stderr.write("grain.py: %s\n" % e)
-        rc = 2
-    except BaseException:  # noqa: B902 -- report anything else and fail
-        traceback.print_exc()
-        rc = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(rc)  # the yade launcher would otherwise carry on (or exit 0) after an error
-
-
 if not _IMPORTED:
-    entry()
+    common.entry(main, "grain.py", isolate.InputError)

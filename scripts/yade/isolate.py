@@ -21,6 +21,7 @@
 import gc
 import json
 import os
+import shutil
 import signal
 import sys
 import traceback
@@ -137,3 +138,13 @@ def run(prepare, work, scratch):
             how = "exit status %d" % os.WEXITSTATUS(status)
         outcomes.append((item, {"crash": "%s while %s" % (how, last.get("stage", "starting"))}))
     return index["info"], outcomes
+
+
+def run_in(scratch, prepare, work):
+    """run(prepare, work, scratch) in a fresh directory `scratch`, removed afterwards."""
+    shutil.rmtree(scratch, ignore_errors=True)
+    os.mkdir(scratch)
+    try:
+        return run(prepare, work, scratch)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)

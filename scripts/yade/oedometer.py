@@ -83,16 +83,11 @@ import math
 import os
 import sys
 import time
-import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
+import common  # noqa: E402  (same directory)
 import scenes  # noqa: E402  (same directory; imports YADE)
-from scenes import O, Vector3, libVersions, polyhedra_utils, yade  # noqa: E402
-from scenes import (ForceResetter, InsertionSortCollider, Bo1_Polyhedra_Aabb,  # noqa: E402
-                    InteractionLoop, Ig2_Polyhedra_Polyhedra_PolyhedraGeom,
-                    Ip2_PolyhedraMat_PolyhedraMat_PolyhedraPhys,
-                    Law2_PolyhedraGeom_PolyhedraPhys_Volumetric, NewtonIntegrator,
-                    PolyhedraMat, PolyhedraSplitter, PyRunner)
+from scenes import O, PolyhedraSplitter, PyRunner, Vector3, libVersions, yade  # noqa: E402
 
 FORMAT = "polyoracle-yade-oedometer/1"
 LOAD_FORMAT = "polyoracle-oedometer-load/1"
@@ -102,10 +97,8 @@ SCENE_KEYS = {"format", "name", "dt", "steps", "gravity", "damping", "output", "
 # Records of earlier stages that this script does not need.
 IGNORED_KEYS = {"placement"}
 BODY_KEYS = {"name", "material", "shape", "motion", "velocity", "angular_velocity", "blocked", "force"}
-CRUSH_KEYS = {"every", "interval", "criterion", "f0", "r0", "alpha", "min_volume", "gap"}
 OEDO_KEYS = {"format", "plate", "peak_force", "load_time", "unload_time", "shape", "output_every"}
 # YADE's SPLITTER_GAP on each side of a cut: polyoracle's default gap for yade_von_mises.
-YADE_GAP = scenes.Fraction(1, 50000000)
 # The paper's removal threshold, polyoracle's default min_volume (m^3).
 DEFAULT_MIN_VOLUME = "1/1000000"
 # Wall-time interval (s) between rewrites of OUT_PREFIX.partial.csv.
@@ -182,17 +175,7 @@ def read(path):
     c = doc.get("crushing")
     if not isinstance(c, dict):
         raise r.err("crushing", "expected an object")
-    extra = set(c) - CRUSH_KEYS
-    if extra:
-        raise r.err("crushing." + ", ".join(sorted(extra)), "unknown key")
-    if c.get("criterion") != "yade_von_mises":
-        raise r.err("crushing.criterion", "only \"yade_von_mises\" is mapped to YADE (PolyhedraSplitter)")
-    if r.exact(c.get("r0", "1/1000"), "crushing.r0") != scenes.Fraction(1, 1000):
-        raise r.err("crushing.r0", "YADE's strength has r0 = 1 mm")
-    if r.exact(c.get("alpha", 1), "crushing.alpha") != 1:
-        raise r.err("crushing.alpha", "YADE's strength has alpha = 1")
-    if r.exact(c.get("gap", "1/50000000"), "crushing.gap") != YADE_GAP:
-        raise r.err("crushing.gap", "YADE leaves a 2e-8 m gap at each cut")
+    scenes.check_yade_crushing(r, c)
     f0 = float(r.exact(c.get("f0", 500000000), "crushing.f0"))  # exact in the scene; YADE takes a double
     if "every" in c:
         check = c["every"]
@@ -208,10 +191,7 @@ def read(path):
     mats = []
     for i, m in enumerate(doc.get("materials") or []):
         f = "materials[%d]." % i
-        mat = {"name": m.get("name"), "density": r.number(m.get("density"), f + "density"),
-               "k_n": r.number(m.get("k_n"), f + "k_n"), "k_s": r.number(m.get("k_s"), f + "k_s", 0.0),
-               "friction": r.number(m.get("friction"), f + "friction", 0.0),
-               "crushable": bool(m.get("crushable", False))}
+        mat = scenes.crushable_material(r, m, i)
         if not (mat["density"] > 0 and mat["k_n"] > 0 and mat["k_s"] >= 0):
             raise r.err(f + "density", "density and k_n must be positive, k_s >= 0")
         if mat["k_s"] == 0 and mat["friction"] > 0:
@@ -262,33 +242,10 @@ def read(path):
 
 def run(sc, partial_path):
     O.reset()
-    mats = []
-    for m in sc["materials"]:
-        pm = PolyhedraMat()
-        # Set the attributes (m.dict() would show stale values).
-        pm.young = m["k_n"]
-        pm.poisson = m["k_s"] / m["k_n"]
-        pm.frictionAngle = m["friction"]
-        pm.density = m["density"]
-        pm.IsSplitable = m["crushable"]
-        pm.strength = sc["f0"] / 1e6
-        O.materials.append(pm)
-        mats.append(pm)
+    mats = common.materials(sc["materials"], sc["f0"] / 1e6)
     ids, names = [], {}
     for i, bd in enumerate(sc["bodies"]):
-        b = polyhedra_utils.polyhedra(mats[bd["material"]], v=[list(p) for p in bd["vertices"]],
-                                      fixed=bd["fixed"], seed=1 + i, color=scenes.GREY)
-        V = b.shape.GetVolume()
-        if not (math.isfinite(V) and V > 0 and all(math.isfinite(x) for x in b.state.pos)):
-            raise RuntimeError("scene %s: YADE made body %s unusable (volume %r)" % (sc["name"], bd["name"], V))
-        b.state.vel = Vector3(*bd["velocity"])
-        w = Vector3(*bd["angular_velocity"])
-        if w != Vector3(0, 0, 0):
-            # The world angular momentum ori * (I (ori^-1 w)): the state of the aspherical scheme.
-            wb = b.state.ori.conjugate() * w
-            lb = Vector3(b.state.inertia[0] * wb[0], b.state.inertia[1] * wb[1], b.state.inertia[2] * wb[2])
-            b.state.angVel = w
-            b.state.angMom = b.state.ori * lb
+        b = common.scene_body(mats[bd["material"]], bd, i, sc["name"])
         if not bd["fixed"] and bd["blocked"]:
             b.state.blockedDOFs = bd["blocked"]
         bid = O.bodies.append(b)
@@ -360,18 +317,12 @@ def run(sc, partial_path):
     import builtins
     builtins.oedo_load, builtins.oedo_before, builtins.oedo_after = load, before, after
     check = sc["check"]
-    O.engines = [
-        ForceResetter(),
-        PyRunner(iterPeriod=1, initRun=True, command="oedo_load()"),
-        InsertionSortCollider([Bo1_Polyhedra_Aabb()]),
-        InteractionLoop([Ig2_Polyhedra_Polyhedra_PolyhedraGeom()],
-                        [Ip2_PolyhedraMat_PolyhedraMat_PolyhedraPhys()],
-                        [Law2_PolyhedraGeom_PolyhedraPhys_Volumetric()]),
-        PyRunner(iterPeriod=check, firstIterRun=check - 1, command="oedo_before()"),
-        PolyhedraSplitter(iterPeriod=check, firstIterRun=check - 1),
-        PyRunner(iterPeriod=check, firstIterRun=check - 1, command="oedo_after()"),
-        NewtonIntegrator(damping=sc["damping"], gravity=tuple(sc["gravity"])),
-    ]
+    O.engines = common.engines(
+        sc["damping"], tuple(sc["gravity"]),
+        after_reset=[PyRunner(iterPeriod=1, initRun=True, command="oedo_load()")],
+        before_newton=[PyRunner(iterPeriod=check, firstIterRun=check - 1, command="oedo_before()"),
+                       PolyhedraSplitter(iterPeriod=check, firstIterRun=check - 1),
+                       PyRunner(iterPeriod=check, firstIterRun=check - 1, command="oedo_after()")])
     O.dt = dt
     pstate = O.bodies[plate].state
     z0 = pstate.pos[2]
@@ -469,14 +420,4 @@ def main(argv):
 
 
 if __name__ == "__main__" or __name__ == "yade":
-    try:
-        rc = main(sys.argv)
-    except scenes.isolate.InputError as e:
-        sys.stderr.write("oedometer.py: %s\n" % e)
-        rc = 2
-    except BaseException:  # noqa: B902
-        traceback.print_exc()
-        rc = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(rc)
+    common.entry(main, "oedometer.py", scenes.isolate.InputError)

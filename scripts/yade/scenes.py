@@ -1,5 +1,5 @@
 # Run polyoracle scene files (format polyoracle-scene/1) in YADE's Polyhedra module, the engine
-# our DEM is compared with (issue 5, item 9).
+# our DEM is compared with.
 #
 #     scripts/yade/run      # the normal way: pinned, reproducible; writes golden/yade/scenes/
 #     yade -n -x -j1 -f2 scripts/yade/scenes.py OUT.json SCENE.json...   # launcher: another heap layout
@@ -57,10 +57,8 @@ import json
 import math
 import os
 import re
-import shutil
 import sys
 import time
-import traceback
 from decimal import Decimal
 from fractions import Fraction
 
@@ -70,6 +68,7 @@ _IMPORTED = __name__ == "scenes"
 
 # The directory of this file; under the `yade` launcher __file__ is the launcher's, argv[0] ours.
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
+import common  # noqa: E402  (same directory)
 import isolate  # noqa: E402  (same directory)
 
 import yade.config  # noqa: E402
@@ -90,9 +89,7 @@ DEFAULT_EVERY = 100
 # Law2_PolyhedraGeom_PolyhedraPhys_Volumetric applies no force unless the equivalent penetration
 # depth exceeds this (hard-coded in YADE).
 LAW2_DEPTH_MIN = 1e-18
-# polyhedra_utils.polyhedra seeds Python's random module (for a random colour) from os.urandom
-# unless given a seed and a colour: give both, so that no entropy enters the process.
-GREY = [0.5, 0.5, 0.5]
+GREY = common.GREY
 # Contact rows at every step up to this many free bodies; beyond, at the output steps and on the
 # first step of each contact only (the header, "contact_rows").
 EVERY_STEP_MAX_FREE = 4
@@ -151,6 +148,38 @@ class Reader:
         if exact:
             return [self.exact(c, "%s[%d]" % (field, k)) for k, c in enumerate(v)]
         return [self.number(c, "%s[%d]" % (field, k)) for k, c in enumerate(v)]
+
+
+# The `crushing` keys of a scene, and YADE's SPLITTER_GAP on each side of a cut (polyoracle's
+# default gap for yade_von_mises).
+CRUSH_KEYS = {"every", "interval", "criterion", "f0", "r0", "alpha", "min_volume", "gap"}
+YADE_GAP = Fraction(1, 50000000)
+
+
+def check_yade_crushing(r, c):
+    """The `crushing` object `c` is what YADE's PolyhedraSplitter does: criterion yade_von_mises,
+    r0 = 1 mm, alpha = 1 and YADE's gap (crush.py, oedometer.py)."""
+    extra = set(c) - CRUSH_KEYS
+    if extra:
+        raise r.err("crushing." + ", ".join(sorted(extra)), "unknown key")
+    if c.get("criterion") != "yade_von_mises":
+        raise r.err("crushing.criterion", "only \"yade_von_mises\" is mapped to YADE (PolyhedraSplitter)")
+    if r.exact(c.get("r0", "1/1000"), "crushing.r0") != Fraction(1, 1000):
+        raise r.err("crushing.r0", "YADE's strength has r0 = 1 mm")
+    if r.exact(c.get("alpha", 1), "crushing.alpha") != 1:
+        raise r.err("crushing.alpha", "YADE's strength has alpha = 1")
+    if r.exact(c.get("gap", "1/50000000"), "crushing.gap") != YADE_GAP:
+        raise r.err("crushing.gap", "YADE leaves a 2e-8 m gap at each cut")
+
+
+def crushable_material(r, m, i):
+    """Material i of a crushing scene: density, k_n, k_s (default 0), friction (default 0) and
+    crushable (default false)."""
+    f = "materials[%d]." % i
+    return {"name": m.get("name"), "density": r.number(m.get("density"), f + "density"),
+            "k_n": r.number(m.get("k_n"), f + "k_n"), "k_s": r.number(m.get("k_s"), f + "k_s", 0.0),
+            "friction": r.number(m.get("friction"), f + "friction", 0.0),
+            "crushable": bool(m.get("crushable", False))}
 
 
 def shape_vertices(r, shape, field):
@@ -355,46 +384,19 @@ def contact_row(step, pair, sign, new, i):
 
 def run_scene(sc, stage):
     O.reset()
-    mats = []
-    for m in sc["materials"]:
-        pm = PolyhedraMat()
-        # Set the attributes (m.dict() would show stale values).
-        pm.young = m["k_n"]
-        pm.poisson = m["k_s"] / m["k_n"]
-        pm.frictionAngle = m["friction"]
-        pm.density = m["density"]
-        O.materials.append(pm)
-        mats.append(pm)
+    mats = common.materials(sc["materials"])
     bodies, info = [], []
     for i, bd in enumerate(sc["bodies"]):
         stage("building body %s" % bd["name"])
-        b = polyhedra_utils.polyhedra(mats[bd["material"]], v=[list(p) for p in bd["vertices"]],
-                                      fixed=bd["fixed"], seed=1 + i, color=GREY)
+        b = common.scene_body(mats[bd["material"]], bd, i, sc["name"])
         V = b.shape.GetVolume()
-        if not (math.isfinite(V) and V > 0 and all(math.isfinite(x) for x in b.state.pos)):
-            raise RuntimeError("scene %s: YADE made body %s unusable (volume %r)" % (sc["name"], bd["name"], V))
-        b.state.vel = Vector3(*bd["velocity"])
-        w = Vector3(*bd["angular_velocity"])
-        if w != Vector3(0, 0, 0):
-            # The world angular momentum ori * (I (ori^-1 w)): the state of the aspherical scheme.
-            wb = b.state.ori.conjugate() * w
-            lb = Vector3(b.state.inertia[0] * wb[0], b.state.inertia[1] * wb[1], b.state.inertia[2] * wb[2])
-            b.state.angVel = w
-            b.state.angMom = b.state.ori * lb
         O.bodies.append(b)
         bodies.append(b)
         info.append({"name": bd["name"], "volume": fval(V), "mass": fval(b.state.mass),
                      "inertia": vec(b.state.inertia), "position": vec(b.state.pos),
                      "orientation": quat(b.state.ori), "fixed": bd["fixed"],
                      "vertices_given": len(bd["vertices"]), "vertices_yade": len(b.shape.v)})
-    O.engines = [
-        ForceResetter(),
-        InsertionSortCollider([Bo1_Polyhedra_Aabb()]),
-        InteractionLoop([Ig2_Polyhedra_Polyhedra_PolyhedraGeom()],
-                        [Ip2_PolyhedraMat_PolyhedraMat_PolyhedraPhys()],
-                        [Law2_PolyhedraGeom_PolyhedraPhys_Volumetric()]),
-        NewtonIntegrator(damping=sc["damping"], gravity=tuple(sc["gravity"])),
-    ]
+    O.engines = common.engines(sc["damping"], tuple(sc["gravity"]))
     O.dt = sc["dt"]
     rows = [BODIES_HEAD, body_rows(0, bodies)]
     crows = [CONTACTS_HEAD]
@@ -430,18 +432,7 @@ def run_scene(sc, stage):
 # ---------------------------------------------------------------------------------------------
 
 
-def write_atomically(path, text):
-    tmp = "%s.tmp.%d" % (path, os.getpid())
-    with open(tmp, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
-
-
-def render(doc):
-    """One scene per line, so that diffs show which scenes changed."""
-    lines = [json.dumps(s, ensure_ascii=True, allow_nan=False, separators=(",", ":")) for s in doc["scenes"]]
-    head = json.dumps({k: v for k, v in doc.items() if k != "scenes"}, ensure_ascii=True, allow_nan=False)
-    return head[:-1] + ',\n "scenes": [\n  ' + ",\n  ".join(lines) + "\n ]}\n"
+write_atomically = common.write_atomically
 
 
 def main(argv):
@@ -450,13 +441,7 @@ def main(argv):
         return 2
     out, srcs = argv[1], argv[2:]
     outdir = os.path.dirname(out) or "."
-    scratch = out + ".scenes.d"
-    shutil.rmtree(scratch, ignore_errors=True)
-    os.mkdir(scratch)
-    try:
-        _, outcomes = isolate.run(lambda: read_scenes(srcs), run_scene, scratch)
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+    _, outcomes = isolate.run_in(out + ".scenes.d", lambda: read_scenes(srcs), run_scene)
     scenes = []
     for item, o in outcomes:
         if "result" not in o:
@@ -470,33 +455,12 @@ def main(argv):
         scenes.append(res["info"])
         sys.stderr.write("scenes.py: %s: %d steps in %.2f s of YADE stepping\n"
                          % (res["name"], item["steps"], res["seconds"]))
-    vers = libVersions.getAllVersionsCpp()
-    doc = {"format": FORMAT,
-           "yade_version": yade.config.version,
-           "cgal_version": vers.get("cgal", [None, None])[1],
-           "real_type": "%s (%d bits)" % (yade.config.highPrecisionName, yade.config.highPrecisionBits),
-           "scenes": scenes}
-    text = render(doc)
-    json.loads(text)  # self-check: valid JSON
-    write_atomically(out, text)
+    doc = {"format": FORMAT, **common.versions(), "scenes": scenes}
+    common.write_rendered(out, doc, "scenes")
     bad = sum(1 for s in scenes if "yade_error" in s)
     sys.stderr.write("scenes.py: %d scene(s) written to %s (%d crashed)\n" % (len(scenes), outdir, bad))
     return 1 if bad else 0
 
 
-def entry():
-    try:
-        rc = main(sys.argv)
-    except isolate.InputError as e:
-        sys.stderr.write("scenes.py: %s\n" % e)
-        rc = 2
-    except BaseException:  # noqa: B902 -- report anything else and fail
-        traceback.print_exc()
-        rc = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(rc)  # the yade launcher would otherwise carry on (or exit 0) after an error
-
-
 if not _IMPORTED:
-    entry()
+    common.entry(main, "scenes.py", isolate.InputError)

@@ -43,21 +43,19 @@
 import json
 import math
 import os
-import shutil
 import sys
-import traceback
 from fractions import Fraction
 
 _IMPORTED = __name__ == "split"
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
+import common  # noqa: E402  (same directory)
 import isolate  # noqa: E402  (same directory)
 
 import numpy  # noqa: E402
-import yade.config  # noqa: E402
 import yade.log  # noqa: E402
 from yade import *  # noqa: F401,F403,E402 -- O, PolyhedraMat, engines, Vector3
-from yade import libVersions, polyhedra_utils, utils  # noqa: E402
+from yade import polyhedra_utils, utils  # noqa: E402
 from yade.minieigenHP import Vector3  # noqa: E402
 
 yade.log.setLevel("Default", 2)
@@ -65,7 +63,6 @@ yade.log.setLevel("Default", 2)
 FORMAT = "polyoracle-yade-split/1"
 CASES_FORMAT = "polyoracle-cases/1"
 RESULTS_FORMAT = "polyoracle-results/1"
-GREY = [0.5, 0.5, 0.5]
 YADE_GAP = Fraction(1, 50000000)  # 2 x SPLITTER_GAP (Polyhedra_support.cpp), our default
 DEFAULTS = {"f0": Fraction(500000000), "r0": Fraction(1, 1000), "alpha": Fraction(1)}
 
@@ -157,7 +154,7 @@ def run_case(item, stage):
     O.materials.append(mat)
     O.materials.append(aux)
     verts = item["vertices"]
-    g = polyhedra_utils.polyhedra(mat, v=verts, fixed=True, seed=1, color=GREY)
+    g = polyhedra_utils.polyhedra(mat, v=verts, fixed=True, seed=1, color=common.GREY)
     gid = O.bodies.append(g)
     volume, pos = g.shape.GetVolume(), g.state.pos
     lo = [min(v[k] for v in verts) for k in range(3)]
@@ -172,7 +169,7 @@ def run_case(item, stage):
         made = None
         for shift in ((0.25, 0.15, 0.1), (-0.2, 0.25, -0.15), (0.1, -0.2, 0.25), (0.05, 0.05, 0.05)):
             t = polyhedra_utils.polyhedra(aux, v=[[v[i] + shift[i] * size for i in range(3)] for v in verts],
-                                          fixed=True, seed=1, color=GREY)
+                                          fixed=True, seed=1, color=common.GREY)
             tid = O.bodies.append(t)
             try:
                 made = utils.createInteraction(gid, tid)
@@ -223,24 +220,12 @@ def run_case(item, stage):
             "new_bodies": len(new), "pieces": pieces}
 
 
-def render(doc):
-    lines = [json.dumps(c, ensure_ascii=True, allow_nan=False, separators=(",", ":")) for c in doc["cases"]]
-    head = json.dumps({k: v for k, v in doc.items() if k != "cases"}, ensure_ascii=True, allow_nan=False)
-    return head[:-1] + ',\n "cases": [\n  ' + ",\n  ".join(lines) + "\n ]}\n"
-
-
 def main(argv):
     if len(argv) != 4:
         sys.stderr.write("usage: %s CASES.json EXACT.json OUT.json (YADE's python; see the header)\n" % argv[0])
         return 2
     cases_path, exact_path, out = argv[1], argv[2], argv[3]
-    scratch = out + ".split.d"
-    shutil.rmtree(scratch, ignore_errors=True)
-    os.mkdir(scratch)
-    try:
-        info, outcomes = isolate.run(lambda: read_cases(cases_path, exact_path), run_case, scratch)
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+    info, outcomes = isolate.run_in(out + ".split.d", lambda: read_cases(cases_path, exact_path), run_case)
     done = []
     for item, o in outcomes:
         if "result" in o:
@@ -249,39 +234,14 @@ def main(argv):
             sys.stderr.write("split.py: case %s: YADE crashed (%s)\n" % (item["id"], o["crash"]))
             done.append({"id": item["id"], "criterion": item["criterion"], "engine": item["engine"],
                          "yade_error": "YADE crashed (%s)" % o["crash"]})
-    vers = libVersions.getAllVersionsCpp()
-    doc = {"format": FORMAT,
-           "yade_version": yade.config.version,
-           "cgal_version": vers.get("cgal", [None, None])[1],
-           "real_type": "%s (%d bits)" % (yade.config.highPrecisionName, yade.config.highPrecisionBits),
-           "splitter_gap": 1e-8,
-           "skipped": info["skipped"],
+    doc = {"format": FORMAT, **common.versions(), "splitter_gap": 1e-8, "skipped": info["skipped"],
            "cases": done}
-    text = render(doc)
-    json.loads(text)
-    tmp = "%s.tmp.%d" % (out, os.getpid())
-    with open(tmp, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, out)
+    common.write_rendered(out, doc, "cases")
     nsplit = sum(1 for c in done if c.get("split"))
     sys.stderr.write("split.py: %d case(s) written to %s (%d split, %d skipped, %d not evaluated)\n"
                      % (len(done), out, nsplit, len(info["skipped"]), sum(1 for c in done if "yade_error" in c)))
     return 0
 
 
-def entry():
-    try:
-        rc = main(sys.argv)
-    except isolate.InputError as e:
-        sys.stderr.write("split.py: %s\n" % e)
-        rc = 2
-    except BaseException:  # noqa: B902
-        traceback.print_exc()
-        rc = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(rc)
-
-
 if not _IMPORTED:
-    entry()
+    common.entry(main, "split.py", isolate.InputError)

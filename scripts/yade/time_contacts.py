@@ -8,12 +8,15 @@
 # grains moved 100 grain sizes apart (no interaction: the engines' fixed cost). Prints
 # `ID<TAB>seconds per contact` on stdout. Timing only: nothing here feeds a golden file.
 import json
+import os
 import sys
 import time
 from fractions import Fraction
 
-from yade import *  # noqa: F401,F403
-from yade import polyhedra_utils
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
+import common  # noqa: E402  (same directory)
+
+from yade import *  # noqa: F401,F403,E402
 
 args = [a for a in sys.argv[1:] if not a.startswith("-")]
 cases_path, repeats = args[0], int(args[1])
@@ -28,17 +31,10 @@ def scene(va, vb, shift):
     mat = PolyhedraMat()
     mat.young = 2e8
     O.materials.append(mat)
-    O.bodies.append(polyhedra_utils.polyhedra(mat, v=va, fixed=True, seed=1, color=[0.5] * 3))
+    O.bodies.append(common.polyhedron(mat, va, True, 1))
     vb = [[p[0] + shift, p[1], p[2]] for p in vb]
-    O.bodies.append(polyhedra_utils.polyhedra(mat, v=vb, fixed=True, seed=2, color=[0.5] * 3))
-    O.engines = [
-        ForceResetter(),
-        InsertionSortCollider([Bo1_Polyhedra_Aabb()]),
-        InteractionLoop([Ig2_Polyhedra_Polyhedra_PolyhedraGeom()],
-                        [Ip2_PolyhedraMat_PolyhedraMat_PolyhedraPhys()],
-                        [Law2_PolyhedraGeom_PolyhedraPhys_Volumetric()]),
-        NewtonIntegrator(damping=0, gravity=(0, 0, 0)),
-    ]
+    O.bodies.append(common.polyhedron(mat, vb, True, 2))
+    O.engines = common.engines(0, (0, 0, 0))
     O.dt = 1e-6
     O.step()
 
