@@ -5,7 +5,8 @@ grain section of golden/yade/REPORT.md, and the checks of tests/yade_grain.rs.
     python3 scripts/yade/grain_report.py [--exact PATH] [--yade PATH]   # print the section and
                                                                         # the failed checks
 Used by report.py (the section), compare_grain.py (the checks, for `scripts/yade/run --check`
-under another heap layout). Standard library only; the output depends only on the two files.
+under another heap layout). The standard library, and polyoracle's Python package (python/, with
+numpy) for the results file; the output depends only on the two files.
 
 Metrics, per grain (ours: the exact values rounded to f64; d_eq = (6 V / pi)^(1/3) from our V;
 I_3 our largest principal moment):
@@ -23,6 +24,9 @@ import json
 import math
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402  (same directory)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXACT_FORMAT = "polyoracle-results/1"
@@ -53,19 +57,12 @@ MAX_FACE_COUNT_CHANGES = 0
 WORST = 5
 
 
-def fail(msg):
-    sys.stderr.write("grain_report.py: %s\n" % msg)
-    sys.exit(1)
+fail = common.failer("grain_report.py")
+quantile = common.quantile
 
 
 def load(path, fmt, key):
-    if not os.path.exists(path):
-        fail("%s is missing" % path)
-    with open(path) as fh:
-        doc = json.load(fh)
-    if doc.get("format") != fmt:
-        fail("%s: format is %r, expected %r" % (path, doc.get("format"), fmt))
-    return doc, doc[key]
+    return common.load(path, fmt, key, fail)
 
 
 def sub(a, b):
@@ -87,12 +84,6 @@ def norm(a):
 def line_angle(a, b):
     """Angle between two lines (rad), accurate also for tiny angles."""
     return math.atan2(norm(cross(a, b)), abs(dot(a, b)))
-
-
-def quantile(sorted_vals, q):
-    """Nearest-rank quantile of a sorted list (deterministic, no interpolation)."""
-    k = max(1, math.ceil(q * len(sorted_vals)))
-    return sorted_vals[k - 1]
 
 
 def g3(x):

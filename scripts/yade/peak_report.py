@@ -10,7 +10,8 @@ layout.
                                         # checks only (scripts/yade/run --check, when NEW's bytes
                                         # differ from the checked-in file); exit 1 on a failure
 
-Used by report.py (the section). Standard library only; the output depends only on the files.
+Used by report.py (the section). The standard library, and polyoracle's Python package (python/,
+with numpy) for the results file; the output depends only on the files.
 
 The cases are those of golden/cases/paper_peak.json (ids `paper-peak-CATEGORY-NNN`), run by
 scripts/yade/contact.py exactly as the contact golden cases: two fixed bodies, two steps, step 1
@@ -39,6 +40,7 @@ import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402  (same directory)
 import report  # noqa: E402  (same directory: the per-case metrics and the missing reasons)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -71,15 +73,7 @@ METRICS = (("vol", "relative volume error"), ("point", "contact point / size"),
 
 
 def load(path, fmt, key):
-    if not os.path.exists(path):
-        sys.stderr.write("peak_report.py: %s is missing\n" % path)
-        sys.exit(2)
-    with open(path) as fh:
-        doc = json.load(fh)
-    if doc.get("format") != fmt:
-        sys.stderr.write("peak_report.py: %s: format is %r, expected %r\n" % (path, doc.get("format"), fmt))
-        sys.exit(2)
-    return doc, doc[key]
+    return common.load(path, fmt, key, common.failer("peak_report.py", 2))
 
 
 def category(cid):
@@ -104,7 +98,7 @@ def errors(ex, y, k):
 
 
 def median(vals):
-    return report.quantile(sorted(vals), 0.5) if vals else None
+    return common.quantile(sorted(vals), 0.5) if vals else None
 
 
 def analyse(exact_path, yade_path):

@@ -11,7 +11,8 @@ peak_report.py on the contacts of the paper's oedometric test at peak load
                                    [--split-yade PATH] [--peak-exact PATH] [--peak-yade PATH]
                                    [--out PATH]
 
-Standard library only. The output depends only on the two input files (no timestamps, no
+The standard library, and polyoracle's Python package (python/, with numpy) for the results and
+case files. The output depends only on the two input files (no timestamps, no
 machine names). The definitions, error models and reasons are those of tests/yade_contact.rs,
 which checks step 2; golden/yade/README.md explains them.
 """
@@ -24,6 +25,7 @@ import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402  (same directory)
 import grain_report  # noqa: E402  (same directory)
 import split_report  # noqa: E402  (same directory)
 
@@ -61,19 +63,12 @@ MAX_NOT_EVALUATED = 0
 WORST = 10
 
 
-def fail(msg):
-    sys.stderr.write("report.py: %s\n" % msg)
-    sys.exit(1)
+fail = common.failer("report.py")
+quantile = common.quantile
 
 
 def load(path, fmt, key):
-    if not os.path.exists(path):
-        fail("%s is missing" % path)
-    with open(path) as fh:
-        doc = json.load(fh)
-    if doc.get("format") != fmt:
-        fail("%s: format is %r, expected %r" % (path, doc.get("format"), fmt))
-    return doc, doc[key]
+    return common.load(path, fmt, key, fail)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -258,12 +253,6 @@ def step2_verdict(ex, y):
 
 # ---------------------------------------------------------------------------------------------
 # statistics and formatting
-
-
-def quantile(sorted_vals, q):
-    """Nearest-rank quantile of a sorted list (deterministic, no interpolation)."""
-    k = max(1, math.ceil(q * len(sorted_vals)))
-    return sorted_vals[k - 1]
 
 
 def g3(x):

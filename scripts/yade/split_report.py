@@ -9,7 +9,8 @@ exact arithmetic.
                                                             # under another heap layout); exit 1 on
                                                             # a failure
 
-Used by report.py (the section). Standard library only; the output depends only on the files.
+Used by report.py (the section). The standard library, and polyoracle's Python package (python/,
+with numpy) for the case and results files; the output depends only on the files.
 Definitions (those of tests/yade_split.rs):
   - decision: YADE split iff it made new bodies; ours is `split` of golden/exact;
   - the planes are determined by the stress when the principal directions they use are simple:
@@ -33,6 +34,9 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402  (same directory)
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 YADE_FORMAT = "polyoracle-yade-split/1"
 # The tolerances of tests/yade_split.rs.
@@ -42,20 +46,11 @@ GAP_FACTOR = 10.0
 NEAR = 1e-12
 
 
-def fail(msg):
-    sys.stderr.write("split_report.py: %s\n" % msg)
-    sys.exit(2)
+fail = common.failer("split_report.py", 2)
 
 
 def load(path, fmt, key):
-    try:
-        with open(path) as fh:
-            doc = json.load(fh)
-    except (OSError, ValueError) as e:
-        fail("%s: %s" % (path, e))
-    if doc.get("format") != fmt:
-        fail("%s: format %r, expected %s" % (path, doc.get("format"), fmt))
-    return doc, doc[key]
+    return common.load(path, fmt, key, fail)
 
 
 def dist(a, b):
@@ -67,9 +62,7 @@ def g3(x):
 
 
 def quantile(v, q):
-    v = sorted(v)
-    k = max(1, math.ceil(q * len(v)))
-    return v[k - 1]
+    return common.quantile(sorted(v), q)
 
 
 def primitive(pl):
