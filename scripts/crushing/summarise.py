@@ -13,33 +13,44 @@ piece volumes; the peak load). --verify checks a fresh YADE run against the chec
 their bytes differ (another heap layout): what is stable across heap layouts, with the bounds and
 reasons given at verify() below (same breakage count, each within one check interval, the load
 curve before the first breakage and the peak to 1e-4, the pieces to 1e-2, an envelope after).
-Standard library only.
+The standard library and polyoracle's Python package (python/, with numpy) for the CSV files.
 """
-import csv
 import json
 import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "python"))
+import polyoracle  # noqa: E402
 
 PLATE = 1  # the driven plate's index in scripts/crushing/make_scene.py's scenes
 RUNS = ["crush_paper", "crush_vm", "crush_vm_friction"]
 
 
+def columns(path, *names):
+    """Columns of a CSV file as Python lists (int or float)."""
+    table = polyoracle.load(path)
+    return [table[n].tolist() if n != "piece_volumes" else [v.tolist() for v in table[n]] for n in names]
+
+
+def plate_curve(steps, z, fz):
+    """(step, displacement_mm, force_kN) per row."""
+    return [(s, (z[0] - zz) * 1e3, f / 1e3) for s, zz, f in zip(steps, z, fz)]
+
+
 def ours(run):
-    rows = [r for r in csv.DictReader(open(os.path.join(run, "bodies.csv"))) if int(r["body"]) == PLATE]
-    z0 = float(rows[0]["z"])
-    curve = [(int(r["step"]), (z0 - float(r["z"])) * 1e3, float(r["fz"]) / 1e3) for r in rows]
+    bodies = polyoracle.load(os.path.join(run, "bodies.csv")).where(body=PLATE)
+    curve = plate_curve(bodies["step"].tolist(), bodies["z"].tolist(), bodies["fz"].tolist())
     breaks = []
-    for r in csv.DictReader(open(os.path.join(run, "breakages.csv"))):
-        breaks.append({"step": int(r["step"]), "parent_volume_cm3": float(r["parent_volume"]) * 1e6,
-                       "piece_volumes_cm3": sorted(float(v) * 1e6 for v in r["piece_volumes"].split()),
-                       "sigma_e_MPa": float(r["sigma_e"]) / 1e6, "f_t_MPa": float(r["f_t"]) / 1e6})
+    for step, parent, pieces, sigma_e, f_t in zip(*columns(os.path.join(run, "breakages.csv"), "step",
+                                                           "parent_volume", "piece_volumes", "sigma_e", "f_t")):
+        breaks.append({"step": step, "parent_volume_cm3": parent * 1e6,
+                       "piece_volumes_cm3": sorted(v * 1e6 for v in pieces),
+                       "sigma_e_MPa": sigma_e / 1e6, "f_t_MPa": f_t / 1e6})
     return curve, breaks
 
 
 def yade(prefix):
-    rows = list(csv.DictReader(open(prefix + ".csv")))
-    z0 = float(rows[0]["plate_z"])
-    curve = [(int(r["step"]), (z0 - float(r["plate_z"])) * 1e3, float(r["fz"]) / 1e3) for r in rows]
+    curve = plate_curve(*columns(prefix + ".csv", "step", "plate_z", "fz"))
     info = json.load(open(prefix + ".json"))
     breaks = [{"step": b["step"], "parent_volume_cm3": b["parent_volume"] * 1e6,
                "piece_volumes_cm3": sorted(v * 1e6 for v in b["pieces"])} for b in info["breakages"]]

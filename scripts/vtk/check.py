@@ -19,13 +19,16 @@ For each run directory:
 Exits 1 naming the file and the field on the first failure; prints what it checked.
 """
 
-import csv
 import os
 import sys
 import xml.etree.ElementTree as ET
 
 import meshio
 import numpy as np
+
+# polyoracle's Python package (python/) reads the CSV files.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "python"))
+import polyoracle  # noqa: E402
 
 BODY_ARRAYS = {
     "body_id": 1, "material": 1, "motion": 1, "volume": 1, "mass": 1, "velocity": 3,
@@ -56,10 +59,11 @@ def field_values(path):
 
 
 def rows_by_step(path):
+    """The rows of a CSV file (dicts of text) by step."""
+    table = polyoracle.load(path)
     by = {}
-    with open(path, newline="") as f:
-        for r in csv.DictReader(f):
-            by.setdefault(int(r["step"]), []).append(r)
+    for step, r in zip(table["step"].tolist(), table.rows()):
+        by.setdefault(step, []).append(r)
     return by
 
 
@@ -183,10 +187,8 @@ def check_run(run):
         fail(f"{vtk}: no snapshots")
     bodies_csv = rows_by_step(os.path.join(run, "bodies.csv"))
     contacts_csv = rows_by_step(os.path.join(run, "contacts.csv"))
-    breaks = []
-    with open(os.path.join(run, "breakages.csv"), newline="") as f:
-        for r in csv.DictReader(f):
-            breaks.append((int(r["body"]), [int(p) for p in r["pieces"].split()]))
+    table = polyoracle.load(os.path.join(run, "breakages.csv"))
+    breaks = [(body, pieces.tolist()) for body, pieces in zip(table["body"].tolist(), table["pieces"])]
     for s in stems:
         if not os.path.exists(os.path.join(vtk, s + "_contacts.vtu")):
             fail(f"{vtk}: {s}.vtu has no {s}_contacts.vtu")

@@ -15,12 +15,12 @@ scene files, the YADE files and our engine's output (no timestamps, no machine n
 from the checked-in one: another heap layout) and exit 1 if any fails (scripts/yade/run --check).
 The report itself is always made from --yade.
 
-Standard library only. Our engine is `target/release/polyoracle` (build it first:
-`cargo build --release`); golden/yade/README.md ("Scenes") explains what is compared.
+The standard library, and polyoracle's Python package (python/, with numpy) for the CSV files.
+Our engine is `target/release/polyoracle` (build it first: `cargo build --release`);
+golden/yade/README.md ("Scenes") explains what is compared.
 """
 
 import argparse
-import csv
 import json
 import math
 import os
@@ -30,6 +30,9 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+import polyoracle  # noqa: E402
+
 FORMAT = "polyoracle-yade-scenes/1"
 
 # Tolerances, per scene and check (the same constants, with the measurements and reasons, are in
@@ -167,12 +170,14 @@ INT_COLUMNS = {"step", "body", "a", "b", "new", "contacts"}
 
 
 def read_csv(path):
+    """The rows of a CSV file (ours or YADE's, read with polyoracle's package) as dicts: int for
+    INT_COLUMNS, else float."""
     try:
-        with open(path, newline="") as fh:
-            return [{k: (int(v) if k in INT_COLUMNS else float(v)) for k, v in row.items()}
-                    for row in csv.DictReader(fh)]
+        table = polyoracle.load(path)
     except OSError as e:
         fail("%s cannot be read (%s); scripts/yade/run writes the YADE files" % (path, e))
+    cols = [[int(v) for v in table.text(k)] if k in INT_COLUMNS else table[k].tolist() for k in table.columns]
+    return [dict(zip(table.columns, row)) for row in zip(*cols)]
 
 
 # ---------------------------------------------------------------------------------------------
