@@ -67,6 +67,12 @@ def write_rendered(path, doc, key):
     write_atomically(path, text)
 
 
+def write_run(prefix, csv, info):
+    """PREFIX.csv and PREFIX.json (`info`, indented) of a stepped run, each written atomically."""
+    write_atomically(prefix + ".csv", csv)
+    write_atomically(prefix + ".json", json.dumps(info, indent=1, ensure_ascii=True, allow_nan=False) + "\n")
+
+
 def versions():
     """The header fields naming YADE, its CGAL and its real type."""
     import yade.config
@@ -151,6 +157,20 @@ def failer(name, status=1):
     return fail
 
 
+def report_io(name, status=1):
+    """fail(msg) and load(path, fmt, key) for the report script `name`."""
+    fail = failer(name, status)
+    return fail, lambda path, fmt, key: load(path, fmt, key, fail)
+
+
+def header_differences(old, new, keys, fmt):
+    """What differs between the headers of two YADE outputs (the `keys`), and a wrong format."""
+    bad = ["header %s: %r vs %r" % (k, old.get(k), new.get(k)) for k in keys if old.get(k) != new.get(k)]
+    if new.get("format") != fmt:
+        bad.append("format is %r" % new.get("format"))
+    return bad
+
+
 def load(path, fmt, key, fail):
     """(doc, doc[key]) of the JSON file `path` of format `fmt`, as plain Python (numbers as int
     for integer text, else float); `fail` on a missing or unreadable file or another format.
@@ -171,6 +191,22 @@ def load(path, fmt, key, fail):
     if not isinstance(doc, dict) or doc.get("format") != fmt:
         fail("%s: format is %r, expected %r" % (path, doc.get("format") if isinstance(doc, dict) else None, fmt))
     return doc, doc[key]
+
+
+def sub(a, b):
+    return [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+
+
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def norm(a):
+    return math.sqrt(dot(a, a))
 
 
 def quantile(sorted_vals, q):

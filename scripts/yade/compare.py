@@ -21,6 +21,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402  (same directory)
 import report  # noqa: E402  (same directory)
 
 FORMAT = "polyoracle-yade-contact/1"
@@ -30,13 +31,10 @@ def main(argv):
     if len(argv) != 4:
         sys.stderr.write(__doc__)
         return 2
-    old, new, exact = (json.load(open(p)) for p in argv[1:])
-    bad = []
-    for k in ("format", "yade_version", "cgal_version", "real_type", "steps"):
-        if old.get(k) != new.get(k):
-            bad.append("header %s: %r vs %r" % (k, old.get(k), new.get(k)))
-    if new.get("format") != FORMAT:
-        bad.append("format is %r" % new.get("format"))
+    old, new = (json.load(open(p)) for p in argv[1:3])
+    exact, _ = report.load(argv[3], report.EXACT_FORMAT, "results")
+    bad = common.header_differences(old, new, ("format", "yade_version", "cgal_version", "real_type", "steps"),
+                                    FORMAT)
     ids = [c["id"] for c in new["cases"]]
     if [c["id"] for c in old["cases"]] != ids:
         bad.append("case ids differ (or their order)")

@@ -26,6 +26,7 @@ import sys
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402  (same directory)
 import grain_report  # noqa: E402  (same directory)
 
 GRAIN_FORMAT = "polyoracle-yade-grain/1"
@@ -37,12 +38,8 @@ SIEVE_TOL = 1e-9
 
 
 def check_grain(old, new, exact):
-    bad = []
-    for k in ("format", "yade_version", "cgal_version", "real_type", "density"):
-        if old.get(k) != new.get(k):
-            bad.append("header %s: %r vs %r" % (k, old.get(k), new.get(k)))
-    if new.get("format") != GRAIN_FORMAT:
-        bad.append("format is %r" % new.get("format"))
+    bad = common.header_differences(old, new, ("format", "yade_version", "cgal_version", "real_type", "density"),
+                                    GRAIN_FORMAT)
     ids = [g["id"] for g in new["grains"]]
     if [g["id"] for g in old["grains"]] != ids:
         bad.append("grain ids differ (or their order)")
@@ -91,7 +88,8 @@ def check_generator(old, new):
 
 def main(argv):
     if len(argv) == 5 and argv[1] == "grain":
-        old, new, exact = (json.load(open(p)) for p in argv[2:])
+        old, new = (json.load(open(p)) for p in argv[2:4])
+        exact, _ = grain_report.load(argv[4], grain_report.EXACT_FORMAT, "results")
         summary, bad = check_grain(old, new, exact)
         what = "the checks of tests/yade_grain.rs"
     elif len(argv) == 4 and argv[1] == "generator":

@@ -31,7 +31,6 @@
 #     or the comparison must end before pieces get that small (the report says which).
 # Standard library only, besides YADE.
 
-import json
 import math
 import os
 import sys
@@ -50,18 +49,8 @@ BODY_KEYS = {"name", "material", "shape", "motion", "velocity"}
 
 
 def read(path):
-    r = scenes.Reader(path)
-    try:
-        with open(path) as fh:
-            doc = json.load(fh)
-    except (OSError, ValueError) as e:
-        raise scenes.isolate.InputError("scene %s: %s" % (path, e))
-    if not isinstance(doc, dict) or doc.get("format") != scenes.SCENE_FORMAT:
-        raise r.err("format", "expected %r" % scenes.SCENE_FORMAT)
-    r.where = "%s (%s)" % (doc.get("name"), path)
-    extra = set(doc) - SCENE_KEYS
-    if extra:
-        raise r.err(", ".join(sorted(extra)), "not mapped to YADE")
+    r, doc = scenes.open_scene(path)
+    r.only(doc, SCENE_KEYS)
     dt = r.number(doc.get("dt"), "dt")
     steps = doc.get("steps")
     if not (dt > 0 and isinstance(steps, int) and steps >= 0):
@@ -82,12 +71,8 @@ def read(path):
     bodies = []
     for i, b in enumerate(doc.get("bodies") or []):
         f = "bodies[%d]." % i
-        extra = set(b) - BODY_KEYS
-        if extra:
-            raise r.err(f + ", ".join(sorted(extra)), "not mapped to YADE")
-        mi = next((k for k, m in enumerate(mats) if m["name"] == b.get("material")), None)
-        if mi is None:
-            raise r.err(f + "material", "no material %r" % (b.get("material"),))
+        r.only(b, BODY_KEYS, f)
+        mi = r.material(b, f, mats)
         motion = b.get("motion", "free")
         if motion not in ("free", "fixed", "prescribed"):
             raise r.err(f + "motion", "%r is not mapped to YADE" % (motion,))
@@ -180,9 +165,7 @@ def main(argv):
     prefix, src = argv[1], argv[2]
     sc = read(src)
     csv, info, seconds = run(sc)
-    scenes.write_atomically(prefix + ".csv", csv)
-    text = json.dumps(info, indent=1, ensure_ascii=True, allow_nan=False) + "\n"
-    scenes.write_atomically(prefix + ".json", text)
+    common.write_run(prefix, csv, info)
     sys.stderr.write("crush.py: %s: %d steps in %.1f s of YADE stepping, %d breakage(s)\n"
                      % (sc["name"], sc["steps"], seconds, len(info["breakages"])))
     return 0

@@ -27,6 +27,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402  (same directory)
+from common import cross, dot, norm, quantile, sub  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXACT_FORMAT = "polyoracle-results/1"
@@ -57,28 +58,7 @@ MAX_FACE_COUNT_CHANGES = 0
 WORST = 5
 
 
-fail = common.failer("grain_report.py")
-quantile = common.quantile
-
-
-def load(path, fmt, key):
-    return common.load(path, fmt, key, fail)
-
-
-def sub(a, b):
-    return [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-
-
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-
-
-def norm(a):
-    return math.sqrt(dot(a, a))
+fail, load = common.report_io("grain_report.py")
 
 
 def line_angle(a, b):

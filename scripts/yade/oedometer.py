@@ -78,7 +78,6 @@
 #     (scripts/yade/run, "Reproducibility"); a long granular run still diverges from any other.
 # Standard library only, besides YADE.
 
-import json
 import math
 import os
 import sys
@@ -126,18 +125,8 @@ def rotation_angle(q):
 
 
 def read(path):
-    r = scenes.Reader(path)
-    try:
-        with open(path) as fh:
-            doc = json.load(fh)
-    except (OSError, ValueError) as e:
-        raise scenes.isolate.InputError("scene %s: %s" % (path, e))
-    if not isinstance(doc, dict) or doc.get("format") != scenes.SCENE_FORMAT:
-        raise r.err("format", "expected %r" % scenes.SCENE_FORMAT)
-    r.where = "%s (%s)" % (doc.get("name"), path)
-    extra = set(doc) - SCENE_KEYS - IGNORED_KEYS
-    if extra:
-        raise r.err(", ".join(sorted(extra)), "not mapped to YADE")
+    r, doc = scenes.open_scene(path)
+    r.only(doc, SCENE_KEYS | IGNORED_KEYS)
     if isinstance(doc.get("dt"), dict):
         raise r.err("dt", "expected a number (write the dt the load stage's steps were computed with)")
     dt = r.number(doc.get("dt"), "dt")
@@ -152,9 +141,7 @@ def read(path):
     od = doc.get("oedometer")
     if not isinstance(od, dict):
         raise r.err("oedometer", "expected an object (this script runs oedometer load stages)")
-    extra = set(od) - OEDO_KEYS
-    if extra:
-        raise r.err("oedometer." + ", ".join(sorted(extra)), "unknown key")
+    r.only(od, OEDO_KEYS, "oedometer.", "unknown key")
     if od.get("format") != LOAD_FORMAT:
         raise r.err("oedometer.format", "expected %r" % LOAD_FORMAT)
     if od.get("shape") != "haversine":
@@ -202,12 +189,8 @@ def read(path):
     bodies = []
     for i, b in enumerate(doc.get("bodies") or []):
         f = "bodies[%d]." % i
-        extra = set(b) - BODY_KEYS
-        if extra:
-            raise r.err(f + ", ".join(sorted(extra)), "not mapped to YADE")
-        mi = next((k for k, m in enumerate(mats) if m["name"] == b.get("material")), None)
-        if mi is None:
-            raise r.err(f + "material", "no material %r" % (b.get("material"),))
+        r.only(b, BODY_KEYS, f)
+        mi = r.material(b, f, mats)
         motion = b.get("motion", "free")
         if motion not in ("free", "fixed"):
             raise r.err(f + "motion", "%r is not mapped to YADE here (free or fixed)" % (motion,))
@@ -407,9 +390,7 @@ def main(argv):
     sc = read(src)
     partial = prefix + ".partial.csv"
     csv, info, seconds = run(sc, partial)
-    scenes.write_atomically(prefix + ".csv", csv)
-    text = json.dumps(info, indent=1, ensure_ascii=True, allow_nan=False) + "\n"
-    scenes.write_atomically(prefix + ".json", text)
+    common.write_run(prefix, csv, info)
     if os.path.exists(partial):
         os.remove(partial)
     sys.stderr.write("oedometer.py: %s: %d steps in %.1f s of YADE stepping (%.3g s/step), %d breakage(s), "

@@ -72,8 +72,7 @@ METRICS = (("vol", "relative volume error"), ("point", "contact point / size"),
            ("angle", "normal angle (rad)"), ("force", "relative normal force error"))
 
 
-def load(path, fmt, key):
-    return common.load(path, fmt, key, common.failer("peak_report.py", 2))
+_, load = common.report_io("peak_report.py", 2)
 
 
 def category(cid):

@@ -26,6 +26,7 @@ import sys
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402  (same directory)
+from common import cross, dot, norm, quantile, sub  # noqa: E402
 import grain_report  # noqa: E402  (same directory)
 import split_report  # noqa: E402  (same directory)
 
@@ -63,32 +64,11 @@ MAX_NOT_EVALUATED = 0
 WORST = 10
 
 
-fail = common.failer("report.py")
-quantile = common.quantile
-
-
-def load(path, fmt, key):
-    return common.load(path, fmt, key, fail)
+fail, load = common.report_io("report.py")
 
 
 # ---------------------------------------------------------------------------------------------
 # vector helpers
-
-
-def sub(a, b):
-    return [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-
-
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-
-
-def norm(a):
-    return math.sqrt(dot(a, a))
 
 
 def angle(a, b):

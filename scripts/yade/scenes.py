@@ -89,7 +89,6 @@ DEFAULT_EVERY = 100
 # Law2_PolyhedraGeom_PolyhedraPhys_Volumetric applies no force unless the equivalent penetration
 # depth exceeds this (hard-coded in YADE).
 LAW2_DEPTH_MIN = 1e-18
-GREY = common.GREY
 # Contact rows at every step up to this many free bodies; beyond, at the output steps and on the
 # first step of each contact only (the header, "contact_rows").
 EVERY_STEP_MAX_FREE = 4
@@ -113,6 +112,19 @@ class Reader:
 
     def err(self, field, msg):
         return isolate.InputError("scene %s: field %s: %s" % (self.where, field, msg))
+
+    def only(self, obj, keys, prefix="", why="not mapped to YADE"):
+        """An error for the fields of `obj` other than `keys`."""
+        extra = set(obj) - keys
+        if extra:
+            raise self.err(prefix + ", ".join(sorted(extra)), why)
+
+    def material(self, b, prefix, materials):
+        """The index in `materials` of body `b`'s material."""
+        mi = next((k for k, m in enumerate(materials) if m["name"] == b.get("material")), None)
+        if mi is None:
+            raise self.err(prefix + "material", "no material %r" % (b.get("material"),))
+        return mi
 
     def exact(self, v, field):
         """The exact value of an input number: a JSON number is its nearest f64, "p/q" exact."""
@@ -159,9 +171,7 @@ YADE_GAP = Fraction(1, 50000000)
 def check_yade_crushing(r, c):
     """The `crushing` object `c` is what YADE's PolyhedraSplitter does: criterion yade_von_mises,
     r0 = 1 mm, alpha = 1 and YADE's gap (crush.py, oedometer.py)."""
-    extra = set(c) - CRUSH_KEYS
-    if extra:
-        raise r.err("crushing." + ", ".join(sorted(extra)), "unknown key")
+    r.only(c, CRUSH_KEYS, "crushing.", "unknown key")
     if c.get("criterion") != "yade_von_mises":
         raise r.err("crushing.criterion", "only \"yade_von_mises\" is mapped to YADE (PolyhedraSplitter)")
     if r.exact(c.get("r0", "1/1000"), "crushing.r0") != Fraction(1, 1000):
@@ -211,8 +221,9 @@ def shape_vertices(r, shape, field):
     return [[float(p[k] + off[k]) for k in range(3)] for p in pts]
 
 
-def read_scene(path):
-    """A validated scene: plain JSON values for the child that runs it."""
+def open_scene(path):
+    """(Reader, parsed JSON) of the scene file `path` (crush.py, oedometer.py): its format checked,
+    errors named by the scene's name and path."""
     r = Reader(path)
     try:
         with open(path) as fh:
@@ -221,13 +232,19 @@ def read_scene(path):
         raise isolate.InputError("scene %s: %s" % (path, e))
     if not isinstance(doc, dict) or doc.get("format") != SCENE_FORMAT:
         raise r.err("format", "expected %r" % SCENE_FORMAT)
+    r.where = "%s (%s)" % (doc.get("name"), path)
+    return r, doc
+
+
+def read_scene(path):
+    """A validated scene: plain JSON values for the child that runs it."""
+    r, doc = open_scene(path)
+    r.where = path
     name = doc.get("name")
     if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_-]+", name):
         raise r.err("name", "expected a name of letters, digits, '_' and '-' (it names the output files)")
     r.where = "%s (%s)" % (name, path)
-    extra = set(doc) - SCENE_KEYS
-    if extra:
-        raise r.err(", ".join(sorted(extra)), "not mapped to YADE")
+    r.only(doc, SCENE_KEYS)
     dt = r.number(doc.get("dt"), "dt")
     if not dt > 0:
         raise r.err("dt", "must be positive")
@@ -267,12 +284,8 @@ def read_scene(path):
         f = "bodies[%d]." % i
         if not isinstance(b, dict):
             raise r.err("bodies[%d]" % i, "expected an object")
-        extra = set(b) - BODY_KEYS
-        if extra:
-            raise r.err(f + ", ".join(sorted(extra)), "not mapped to YADE")
-        mi = next((k for k, m in enumerate(materials) if m["name"] == b.get("material")), None)
-        if mi is None:
-            raise r.err(f + "material", "no material %r" % (b.get("material"),))
+        r.only(b, BODY_KEYS, f)
+        mi = r.material(b, f, materials)
         motion = b.get("motion", "free")
         if motion not in ("free", "fixed"):
             raise r.err(f + "motion", "%r is not mapped to YADE (free or fixed)" % (motion,))

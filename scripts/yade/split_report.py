@@ -46,11 +46,7 @@ GAP_FACTOR = 10.0
 NEAR = 1e-12
 
 
-fail = common.failer("split_report.py", 2)
-
-
-def load(path, fmt, key):
-    return common.load(path, fmt, key, fail)
+fail, load = common.report_io("split_report.py", 2)
 
 
 def dist(a, b):
