@@ -41,7 +41,6 @@
 # place in a box (which favours small grains), and needs the box filled to get 200 grains.
 # Standard library only, besides YADE.
 
-import json
 import math
 import os
 import random

@@ -20,7 +20,6 @@ I_3 our largest principal moment):
 """
 
 import argparse
-import json
 import math
 import os
 import sys

@@ -33,7 +33,6 @@ force error with the same orientation. Checked, with the same bounds as tests/ya
 """
 
 import argparse
-import json
 import math
 import os
 import sys

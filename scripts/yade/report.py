@@ -18,7 +18,6 @@ which checks step 2; golden/yade/README.md explains them.
 """
 
 import argparse
-import json
 import math
 import os
 import sys

@@ -29,7 +29,6 @@ Definitions (those of tests/yade_split.rs):
 """
 
 import argparse
-import json
 import math
 import os
 import sys
