@@ -357,9 +357,9 @@ def run_all(src, scratch):
 
     Every case runs in its own forked child, so that a crash of YADE (it has some, see
     golden/yade/README.md) costs only its case. YADE's results depend on heap addresses
-    (README, "Reproducibility"), so every child should start from the same heap: the case file is
-    read and split in a separate child, and the per-case children are forked by a "zygote" that
-    does nothing but wait between forks. Each child reads only its own case. So a case's result
+    (golden/yade/README.md, "Reproducibility"), so every child should start from the same heap:
+    the case file is read and split in a separate child, and the per-case children are forked by
+    a "zygote" that does nothing but wait between forks. Each child reads only its own case. So a case's result
     depends on the case, not on the other cases in the file or its position there (checked by
     reversing and shuffling a file of 123 cases: all results bit-identical). Children talk
     through files in `scratch`, read after they have ended."""
