@@ -2814,7 +2814,7 @@ def gen_grain():
 
 
 # ----------------------------------------------------------------------------------------------
-# split: the crushing criterion of a loaded grain (src/geometry/split.rs, golden/README.md op
+# split: the crushing criterion of a loaded grain (src/geometry/split/, golden/README.md op
 # `split`). Every case states "expect: split", "expect: intact" or "expect: degenerate", and
 # --check re-derives it exactly from the emitted text: the exact hull, volume and centroid; the
 # exact stress sigma = (1/V) sym(sum l F^T); its eigenvalues either from a certificate (claimed

@@ -42,7 +42,7 @@ const MPFR_RESIDUE: f64 = 6.223015277861142e-61;
 /// two found (an exact zero in `split-triaxial-3-rotated`'s e_I and in `split-triaxial-2-rotated`'s
 /// n_1 = e_I + e_III, left by MPFR Jacobi as residues of about 1e-77) were fixed by exact null
 /// vectors for rational eigenvalues and exact zero components for irrational ones
-/// (`src/geometry/split.rs`). The mechanism stays for a documented exception: an entry is allowed
+/// (`src/geometry/split/`). The mechanism stays for a documented exception: an entry is allowed
 /// only in that form (the oracle's value exactly 0 and ours below [`MPFR_RESIDUE`]; for a plane,
 /// ours equal to the oracle's but for such a normal component), and must still occur.
 const KNOWN_DEVIATIONS: &[(&str, &str)] = &[];
