@@ -18,12 +18,12 @@
 //! exact; the gap is computed in f64 from the covariance's correctly rounded midpoint (nalgebra's
 //! symmetric eigen-solver), a deterministic value that decides nothing of the golden outputs.
 
-use super::AuditError;
 use super::state::{EngineContact, State, exact_json, id_text, vertices_json};
+use super::{AuditError, exact_contact};
 use crate::exact::{Precision, rational_to_f64};
+use crate::geometry::ContactOutcome;
 use crate::geometry::broad_phase::{Aabb, candidate_pairs};
 use crate::geometry::contact::{NormalStatus, Overlap};
-use crate::geometry::{ContactOutcome, contact};
 use rug::Rational;
 use serde_json::{Map, Value, json};
 use std::cmp::Ordering;
@@ -133,13 +133,7 @@ pub fn contact_cases(
     let total = pairs.len() as u64;
     for (done, &(i, j)) in pairs.iter().enumerate() {
         let (a, b) = (&state.bodies[i], &state.bodies[j]);
-        let c = contact(&a.shape, &b.shape, None, precision).map_err(|e| {
-            AuditError::Internal(format!(
-                "contact of bodies {} and {}: {e}",
-                id_text(&a.id),
-                id_text(&b.id)
-            ))
-        })?;
+        let c = exact_contact(a, b, precision)?;
         counts.pairs += 1;
         if let ContactOutcome::Overlap(o) = &c.outcome {
             counts.overlaps += 1;
