@@ -22,7 +22,7 @@ const LAYERS: [(&str, u32); 9] = [
 
 /// Inside `src/dem/`: modules that may not be imported by the listed leaves.
 const DEM_LEAVES: [&str; 6] = ["vec", "params", "body", "law", "integrator", "crush"];
-const DEM_STEPPING: [&str; 3] = ["scene", "file", "run"];
+const DEM_STEPPING: [&str; 4] = ["scene", "file", "stage", "run"];
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for e in std::fs::read_dir(dir).unwrap() {

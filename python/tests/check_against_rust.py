@@ -271,8 +271,10 @@ def check_series_csv(check, series, ck):
     check.equal("series.csv contacts", int(last["contacts"][0]), len(ck.contacts))
     check.bits("series.csv removed_mass", last["removed_mass"], [ck.value("removed_mass")])
     e = ck.energy
-    for k in ("contact_work", "gravity_work", "external_work", "damping_work", "friction", "removed_kinetic"):
-        check.bits("series.csv %s" % k, last[k], [e[k]])
+    for col, k in (("contact_work", "contact_work"), ("gravity_work", "gravity_work"),
+                   ("external_work", "external_work"), ("damping_work", "damping_work"),
+                   ("friction_work", "friction"), ("removed_kinetic", "removed_kinetic")):
+        check.bits("series.csv %s" % col, last[col], [e[k]])
 
 
 def check_contacts_csv(check, contacts, ck):

@@ -13,5 +13,6 @@ pub mod law;
 pub mod params;
 pub mod run;
 pub mod scene;
+pub mod stage;
 pub mod vec;
 pub mod vtk;

@@ -25,10 +25,9 @@
 //!   certified overlaps per precision level, and pairs left to the exact path (health counters:
 //!   they change with the filters, never the other outputs).
 
-use super::file::{SceneFile, checkpoint_json, restore_checkpoint};
-use super::scene::{Scene, StepError};
-use super::vtk::{Collection, write_snapshot};
-use crate::exact::rational_to_f64;
+use super::file::{SceneFile, restore_checkpoint};
+use super::scene::Scene;
+use super::stage::{Driver, Stage};
 use crate::fs::write_atomically;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -58,10 +57,7 @@ impl std::fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
-const SERIES_HEAD: &str = "step,time,kinetic,gravity_potential,contact_work,gravity_work,external_work,damping_work,friction,balance,contacts,max_volume,sum_normal_force,bodies,breakages,removed_mass,removed_kinetic\n";
-/// Columns of `breakages.csv` (also in the oedometer's load stages).
-pub const BREAKAGES_HEAD: &str =
-    "step,time,body,pieces,sigma_e,f_t,parent_volume,piece_volumes,removed_volume,removed_mass\n";
+const SERIES_HEAD: &str = "step,time,kinetic,gravity_potential,contact_work,gravity_work,external_work,damping_work,friction_work,balance,contacts,max_volume,sum_normal_force,bodies,breakages,removed_mass,removed_kinetic\n";
 const BODIES_HEAD: &str = "step,time,body,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz,fx,fy,fz\n";
 const CONTACTS_HEAD: &str = "step,time,a,b,volume,px,py,pz,nx,ny,nz,f_n,fsx,fsy,fsz\n";
 
@@ -100,31 +96,6 @@ fn series_row(scene: &Scene) -> String {
         scene.removed_mass,
         e.removed_kinetic
     )
-}
-
-/// The rows of `breakages.csv` for the scene's breakages from index `from` on.
-pub fn breakage_rows(scene: &Scene, from: usize) -> String {
-    let mut s = String::new();
-    for b in &scene.breakages[from..] {
-        let pieces: Vec<String> = b.pieces.iter().map(|p| p.to_string()).collect();
-        let volume = |i: usize| format!("{:e}", rational_to_f64(&scene.bodies[i].volume));
-        let volumes: Vec<String> = b.pieces.iter().map(|&p| volume(p)).collect();
-        let _ = writeln!(
-            s,
-            "{},{:e},{},{},{:e},{:e},{},{},{:e},{:e}",
-            b.step,
-            b.step as f64 * scene.params.dt,
-            b.body,
-            pieces.join(" "),
-            b.sigma_e,
-            b.f_t,
-            volume(b.body),
-            volumes.join(" "),
-            b.removed_volume,
-            b.removed_mass
-        );
-    }
-    s
 }
 
 fn bodies_rows(scene: &Scene) -> String {
@@ -184,15 +155,6 @@ fn contacts_rows(scene: &Scene) -> String {
     s
 }
 
-fn append(path: &Path, text: &str) -> Result<(), RunError> {
-    crate::fs::append_to(path, text).map_err(|e| RunError::Io(path.into(), e))
-}
-
-/// Keeps the header and the complete rows whose first column (step) is <= `step`.
-fn truncate_csv(path: &Path, head: &str, step: u64) -> Result<(), RunError> {
-    crate::fs::truncate_rows(path, head, step).map_err(|e| RunError::Io(path.into(), e))
-}
-
 /// How a run treats its output directory.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Start {
@@ -236,6 +198,28 @@ fn remove_run_outputs(out: &Path) -> std::io::Result<()> {
     Ok(())
 }
 
+/// The driver of a plain run: nothing changes with time; the series, bodies and contacts rows
+/// (and a snapshot) every `output_every` steps and at the end.
+struct Plain {
+    steps: u64,
+}
+
+impl Driver for Plain {
+    fn done(&self, scene: &Scene) -> bool {
+        scene.step >= self.steps
+    }
+    fn tables(&self) -> Vec<(&'static str, &'static str)> {
+        vec![
+            ("series.csv", SERIES_HEAD),
+            ("bodies.csv", BODIES_HEAD),
+            ("contacts.csv", CONTACTS_HEAD),
+        ]
+    }
+    fn rows(&self, scene: &Scene) -> Vec<String> {
+        vec![series_row(scene), bodies_rows(scene), contacts_rows(scene)]
+    }
+}
+
 /// Runs `file` into `out` (or resumes from `out/checkpoint.json`, [`Start`]), calling
 /// `progress(step, steps, time)` after every step. `stop_after`: stop at that step as if
 /// interrupted (after writing a checkpoint there; no `final.json`), for testing resumption.
@@ -266,74 +250,33 @@ pub fn run(
             (None, _) => {}
         }
     }
-    std::fs::create_dir_all(out.join("vtk")).map_err(io(out))?;
-    let (series, bodies, contacts, breakages) = (
-        out.join("series.csv"),
-        out.join("bodies.csv"),
-        out.join("contacts.csv"),
-        out.join("breakages.csv"),
-    );
-    let ckpt = out.join("checkpoint.json");
     let mut file = file;
     if resume {
+        let ckpt = out.join("checkpoint.json");
         let text = std::fs::read_to_string(&ckpt).map_err(io(&ckpt))?;
         let doc: serde_json::Value = crate::fs::parse_json(&text)
             .map_err(|e| RunError::Input(format!("{}: {e}", ckpt.display())))?;
         file = restore_checkpoint(&doc)
             .map_err(|e| RunError::Input(format!("{}: {e}", ckpt.display())))?;
-        let step = file.scene.step;
-        truncate_csv(&series, SERIES_HEAD, step)?;
-        truncate_csv(&bodies, BODIES_HEAD, step)?;
-        truncate_csv(&contacts, CONTACTS_HEAD, step)?;
-        truncate_csv(&breakages, BREAKAGES_HEAD, step)?;
-    } else {
-        for (p, h) in [
-            (&series, SERIES_HEAD),
-            (&bodies, BODIES_HEAD),
-            (&contacts, CONTACTS_HEAD),
-            (&breakages, BREAKAGES_HEAD),
-        ] {
-            write_atomically(p, h).map_err(io(p))?;
-        }
-        let scene = &file.scene;
-        append(&series, &series_row(scene))?;
-        append(&bodies, &bodies_rows(scene))?;
     }
-    let steps = file.steps;
-    let mut scene = file.scene.clone();
-    let mut snapshots = Collection::scan(&out.join("vtk"), scene.step).map_err(io(out))?;
-    let write_ckpt = |scene: &Scene, path: &Path| -> Result<(), RunError> {
-        let text = serde_json::to_string(&checkpoint_json(&file, scene)).expect("JSON") + "\n";
-        write_atomically(path, &text).map_err(|e| RunError::Io(path.into(), e))
+    let driver = Plain { steps: file.steps };
+    let stage = Stage {
+        label: format!("scene {}", file.name),
+        title: &file.name,
+        dir: out,
+        file: &file,
+        driver: &driver,
+        breakages: true,
+        output_snapshots: true,
+        snapshot_checkpoints: false,
+        keep_checkpoint: true,
+        stop_at: stop_after,
     };
-    while scene.step < steps {
-        let before = scene.breakages.len();
-        scene.advance().map_err(|e| match e {
-            StepError::NonFinite(_) => RunError::NonFinite(format!("scene {}: {e}", file.name)),
-            StepError::Contact(_) => RunError::Step(format!("scene {}: {e}", file.name)),
-        })?;
-        if scene.breakages.len() > before {
-            append(&breakages, &breakage_rows(&scene, before))?;
-        }
-        if scene.step % file.output_every == 0 || scene.step == steps {
-            append(&series, &series_row(&scene))?;
-            append(&bodies, &bodies_rows(&scene))?;
-            append(&contacts, &contacts_rows(&scene))?;
-            let stem = format!("{}_{:08}", file.name, scene.step);
-            write_snapshot(out, &stem, &scene, &file.name, &mut snapshots)
-                .map_err(|(p, e)| RunError::Io(p, e))?;
-        }
-        let stop = stop_after == Some(scene.step);
-        if scene.step % file.checkpoint_every == 0 || scene.step == steps || stop {
-            write_ckpt(&scene, &ckpt)?;
-        }
-        progress(scene.step, steps, scene.time);
-        if stop {
-            write_filter_counts(&scene, out)?;
-            return Ok(scene);
-        }
-    }
-    write_ckpt(&scene, &out.join("final.json"))?;
+    let mut scene = file.scene.clone();
+    stage.open(&scene, resume)?;
+    stage.run(&mut scene, &mut |s: &Scene| {
+        progress(s.step, file.steps, s.time)
+    })?;
     write_filter_counts(&scene, out)?;
     Ok(scene)
 }

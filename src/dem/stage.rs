@@ -1,0 +1,219 @@
+//! The step loop every run shares: `polyoracle run` is a stage whose driver changes nothing
+//! ([`super::run`]), the oedometer's preparation and load stages are stages whose drivers set
+//! gravity, friction or the plate's load before each step (`crate::scenario::oedometer`).
+//!
+//! A stage lives in one directory: its CSV tables (the driver's, and `breakages.csv` when the
+//! stage records breakages), VTK snapshots with their `.pvd` collections, `checkpoint.json`
+//! every `checkpoint_every` steps and `final.json` at the end, all written atomically or
+//! appended row by row. Opened from a checkpoint, the tables are cut back to its step and the
+//! breakages rewritten from it, so the stage goes on to the same bytes as an uninterrupted one.
+
+use super::file::{SceneFile, checkpoint_json};
+use super::run::RunError;
+use super::scene::{Scene, StepError};
+use super::vtk::{Collection, write_snapshot};
+use crate::exact::rational_to_f64;
+use crate::fs::write_atomically;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Columns of `breakages.csv`.
+pub const BREAKAGES_HEAD: &str =
+    "step,time,body,pieces,sigma_e,f_t,parent_volume,piece_volumes,removed_volume,removed_mass\n";
+
+/// What a stage does around its steps and what it records.
+pub trait Driver {
+    /// Sets what changes with time before the step from `scene.step` to `scene.step + 1`.
+    fn before(&self, _scene: &mut Scene) {}
+    /// Is the stage over? Asked before every step and after it.
+    fn done(&self, scene: &Scene) -> bool;
+    /// The stage's CSV tables besides `breakages.csv`: file name and header (ending in a newline).
+    fn tables(&self) -> Vec<(&'static str, &'static str)>;
+    /// The rows of every table, in the order of [`Driver::tables`], for the scene's state.
+    fn rows(&self, scene: &Scene) -> Vec<String>;
+    /// A named snapshot after this step (the rows are written too), if any.
+    fn snapshot(&self, _step: u64) -> Option<&'static str> {
+        None
+    }
+}
+
+/// One stage: where it runs and what it keeps.
+pub struct Stage<'a> {
+    /// Names the stage in error messages ("scene NAME", "stage NAME").
+    pub label: String,
+    /// The title of its VTK snapshots.
+    pub title: &'a str,
+    /// The stage's directory.
+    pub dir: &'a Path,
+    /// The scene file the checkpoints are written for.
+    pub file: &'a SceneFile,
+    /// The stage's driver.
+    pub driver: &'a dyn Driver,
+    /// Whether `breakages.csv` is kept.
+    pub breakages: bool,
+    /// Whether every output step (every `output_every` steps and the last) gets a snapshot,
+    /// `NAME_STEP` (else only the driver's named ones).
+    pub output_snapshots: bool,
+    /// Whether each snapshot (but the last) also gets a checkpoint, `NAME.json`.
+    pub snapshot_checkpoints: bool,
+    /// Whether `checkpoint.json` stays at the end (it is then the same state as `final.json`).
+    pub keep_checkpoint: bool,
+    /// Stop before the step from this step on (after writing a checkpoint), as if interrupted.
+    pub stop_at: Option<u64>,
+}
+
+/// How a stage's loop ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ended {
+    /// The driver said done; `final.json` is written.
+    Finished,
+    /// Stopped at [`Stage::stop_at`]; `checkpoint.json` is written.
+    Stopped,
+}
+
+fn io(p: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
+    move |e| RunError::Io(p.to_path_buf(), e)
+}
+
+fn append(path: &Path, text: &str) -> Result<(), RunError> {
+    crate::fs::append_to(path, text).map_err(io(path))
+}
+
+/// The rows of `breakages.csv` for the scene's breakages from index `from` on: step, time, the
+/// parent, its pieces (space-separated), sigma_e, f_t, the parent's and the pieces' volumes
+/// (correctly rounded from the exact volumes), removed volume and mass.
+pub fn breakage_rows(scene: &Scene, from: usize) -> String {
+    let mut s = String::new();
+    for b in &scene.breakages[from..] {
+        let pieces: Vec<String> = b.pieces.iter().map(|p| p.to_string()).collect();
+        let volume = |i: usize| format!("{:e}", rational_to_f64(&scene.bodies[i].volume));
+        let volumes: Vec<String> = b.pieces.iter().map(|&p| volume(p)).collect();
+        let _ = writeln!(
+            s,
+            "{},{:e},{},{},{:e},{:e},{},{},{:e},{:e}",
+            b.step,
+            b.step as f64 * scene.params.dt,
+            b.body,
+            pieces.join(" "),
+            b.sigma_e,
+            b.f_t,
+            volume(b.body),
+            volumes.join(" "),
+            b.removed_volume,
+            b.removed_mass
+        );
+    }
+    s
+}
+
+impl Stage<'_> {
+    fn write_checkpoint(&self, scene: &Scene, path: &Path) -> Result<(), RunError> {
+        let text = serde_json::to_string(&checkpoint_json(self.file, scene)).expect("JSON") + "\n";
+        write_atomically(path, &text).map_err(io(path))
+    }
+
+    /// Opens the tables for `scene`: from a checkpoint (`resumed`), every table cut back to its
+    /// step and `breakages.csv` rewritten from it; else fresh tables with their headers and the
+    /// rows of the starting state.
+    pub fn open(&self, scene: &Scene, resumed: bool) -> Result<(), RunError> {
+        std::fs::create_dir_all(self.dir.join("vtk")).map_err(io(self.dir))?;
+        let breakages = self.dir.join("breakages.csv");
+        if resumed {
+            for (name, head) in self.driver.tables() {
+                let p = self.dir.join(name);
+                crate::fs::truncate_rows(&p, head, scene.step).map_err(io(&p))?;
+            }
+            if self.breakages {
+                // Every breakage so far, from the checkpoint (also for a stage begun before
+                // the file existed).
+                let rows = BREAKAGES_HEAD.to_string() + &breakage_rows(scene, 0);
+                write_atomically(&breakages, &rows).map_err(io(&breakages))?;
+            }
+        } else {
+            for ((name, head), row) in self
+                .driver
+                .tables()
+                .into_iter()
+                .zip(self.driver.rows(scene))
+            {
+                let p = self.dir.join(name);
+                write_atomically(&p, head).map_err(io(&p))?;
+                append(&p, &row)?;
+            }
+            if self.breakages {
+                write_atomically(&breakages, BREAKAGES_HEAD).map_err(io(&breakages))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Steps `scene` until the driver says done (or [`Stage::stop_at`]), writing rows,
+    /// snapshots and checkpoints; `progress` after every step. Call [`Stage::open`] first.
+    pub fn run(
+        &self,
+        scene: &mut Scene,
+        progress: &mut dyn FnMut(&Scene),
+    ) -> Result<Ended, RunError> {
+        let (dir, driver) = (self.dir, self.driver);
+        let tables: Vec<_> = driver
+            .tables()
+            .into_iter()
+            .map(|(name, _)| dir.join(name))
+            .collect();
+        let (breakages, ckpt) = (dir.join("breakages.csv"), dir.join("checkpoint.json"));
+        let mut snapshots = Collection::scan(&dir.join("vtk"), scene.step).map_err(io(dir))?;
+        let every = self.file.output_every.max(1);
+        let ck_every = self.file.checkpoint_every.max(1);
+        loop {
+            if driver.done(scene) {
+                break;
+            }
+            if self.stop_at == Some(scene.step) {
+                self.write_checkpoint(scene, &ckpt)?;
+                return Ok(Ended::Stopped);
+            }
+            driver.before(scene);
+            let broken = scene.breakages.len();
+            scene.advance().map_err(|e| match e {
+                StepError::NonFinite(_) => RunError::NonFinite(format!("{}: {e}", self.label)),
+                StepError::Contact(_) => RunError::Step(format!("{}: {e}", self.label)),
+            })?;
+            if self.breakages && scene.breakages.len() > broken {
+                append(&breakages, &breakage_rows(scene, broken))?;
+            }
+            let done = driver.done(scene);
+            let named = driver.snapshot(scene.step);
+            let due = scene.step % every == 0 || done || named.is_some();
+            if due {
+                for (p, row) in tables.iter().zip(driver.rows(scene)) {
+                    append(p, &row)?;
+                }
+            }
+            let snap = match named {
+                Some(n) => Some(n.to_string()),
+                None => (self.output_snapshots && due)
+                    .then(|| format!("{}_{:08}", self.file.name, scene.step)),
+            };
+            if let Some(snap) = snap {
+                write_snapshot(dir, &snap, scene, self.title, &mut snapshots)
+                    .map_err(|(p, e)| RunError::Io(p, e))?;
+                if self.snapshot_checkpoints && !done {
+                    // (the last snapshot's checkpoint is final.json)
+                    self.write_checkpoint(scene, &dir.join(format!("{snap}.json")))?;
+                }
+            }
+            if (scene.step % ck_every == 0 && !done) || (done && self.keep_checkpoint) {
+                self.write_checkpoint(scene, &ckpt)?;
+            }
+            progress(scene);
+            if done {
+                break;
+            }
+        }
+        self.write_checkpoint(scene, &dir.join("final.json"))?;
+        if !self.keep_checkpoint {
+            let _ = std::fs::remove_file(&ckpt);
+        }
+        Ok(Ended::Finished)
+    }
+}
