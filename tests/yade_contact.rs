@@ -48,10 +48,12 @@ const UNDETERMINED_NORMALS: [&str; 3] = [
     "contact-large-tetra-apex-1e-6",
 ];
 /// At least this many overlaps agree in volume, contact point and (where determined) normal and
-/// force; at least this many normals and normal forces are compared. Measured: 176 agree of 221
-/// overlaps (28 are YADE's cutoffs and the named cases account for the rest), 139 normals and
-/// 71 normal forces compared (the checked-in file: these are its counts, not margins).
-const MIN_AGREEING: usize = 176;
+/// force; at least this many normals and normal forces are compared. Measured: 175 agree of 221
+/// overlaps (29 are YADE's cutoffs and the named cases account for the rest), 139 normals and
+/// 71 normal forces compared (the checked-in file: these are its counts, not margins; the run
+/// checked in before it had 176 agreeing, 28 cutoffs: YADE's containment cutoff drops a
+/// coincident pair or not depending on its heap layout, golden/yade/README.md).
+const MIN_AGREEING: usize = 175;
 const MIN_NORMALS_COMPARED: usize = 139;
 const MIN_FORCES_COMPARED: usize = 71;
 /// Smallest angle tolerance (rad), for models that come out below the rounding of the angle.
