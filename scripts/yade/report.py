@@ -308,7 +308,7 @@ def step_section(k, pairs, out):
     w("")
     w("Our normal status there: %s (the others are fallbacks along c_B - c_A, not a fitted "
       "plane). Opposite orientation (n_yade . n < 0) among `ok` normals: %d, of which %d are "
-      "explained by YADE's convention (see README). The force row covers the cases that give "
+      "explained by YADE's convention (golden/yade/README.md). The force row covers the cases that give "
       "`k_n` (%d)." % (", ".join("`%s` %d" % kv for kv in sorted(nstat.items())) or "none",
                        sum(1 for m in ok if m["flipped"]), sum(1 for m in ok if m["flip_explained"]),
                        sum(1 for _, _, m in both if "force" in m)))
@@ -479,7 +479,7 @@ def main():
       "table above shows it: where the origin is inside P_I, step 1 is as good as step 2. In a "
       "simulation this is one step of a contact's life, but it is the step that decides whether "
       "a contact starts. Which vertex is used depends on the vertex order of CGAL's hull, which "
-      "depends on heap addresses (README, \"Reproducibility\").")
+      "depends on heap addresses (golden/yade/README.md, \"Reproducibility\").")
     w("")
     out.extend(grain_report.section(args.grain_exact, args.grain_yade))
     out.extend(split_report.section(args.split_cases, args.split_exact, args.split_yade))
