@@ -6,8 +6,8 @@ use super::drivers::{LOAD_HEAD_WITHOUT_STAVES, Load, cos_cr, crushable_volume, s
 use super::prepare::{Prep, materials_json};
 use super::stage::{Budget, run_stage, series_head};
 use super::{
-    OedometerError, Options, Progress, Res, is_grain, mass_of, read_rows, root_of, steps_for,
-    variant_name, write_json,
+    OedometerError, Options, Progress, Res, is_grain, mass_of, read_rows, restore, root_of,
+    steps_for, variant_name, write_json,
 };
 use crate::dem::file::parse_scene;
 use crate::dem::scene::Scene;
@@ -122,6 +122,12 @@ fn load_variant(
         dt: prep.dt,
     };
     let (_, end) = run_stage(&name, &dir, &doc, &driver, budget, progress)?;
+    // The state at the peak load (the last state itself when the stage ends there).
+    let peak = if dir.join("peak.json").exists() {
+        Some(restore(&dir.join("peak.json"))?.scene)
+    } else {
+        (end.step == driver.peak_step).then(|| end.clone())
+    };
     // The record: from the CSV rows (every output step) and the final state.
     let rows = read_rows(&dir.join("series.csv"))?;
     let col = |k: &str| -> Vec<f64> {
@@ -160,7 +166,27 @@ fn load_variant(
                  "removed": rational_to_f64(&removed_mass),
                  "removed_volume": rational_to_f64(&removed_volume),
                  "removed_by_breakages": end.breakages.iter().map(|b| b.removed_volume).fold(0.0, |a, b| a + b)},
+        "energy": {"at_peak": peak.map(|p| energy_balance(&start.scene, &p)),
+                   "at_end": energy_balance(&start.scene, &end)},
     }))
+}
+
+/// The energy balance of a load stage from its start to `now` (J): what the plate's load and
+/// gravity put in, against the kinetic energy gained, the kinetic energy carried away by
+/// removed fragments, the energy dissipated by the Coulomb cap and by the damping, and the rest
+/// of the contact forces' work (`contact_rest`: what the overlaps and the shear springs hold,
+/// with the volumetric normal law's own path dependence; it is not a potential); the residual is
+/// the input less all of these (the integrator's balance, [`crate::dem::integrator`]).
+fn energy_balance(start: &Scene, now: &Scene) -> Value {
+    let e = &now.energy;
+    let kinetic = now.kinetic_energy() - start.kinetic_energy();
+    let (friction, damping) = (e.friction, -e.damping_work);
+    let contact_rest = -e.contact_work - e.friction;
+    let residual = e.external_work + e.gravity_work
+        - (kinetic + e.removed_kinetic + friction + damping + contact_rest);
+    json!({"step": now.step, "plate_work": e.external_work, "gravity_work": e.gravity_work,
+           "kinetic_gain": kinetic, "removed_kinetic": e.removed_kinetic, "friction": friction,
+           "damping": damping, "contact_rest": contact_rest, "residual": residual})
 }
 
 /// After a breakage, the time its transient is left out of the quasi-static measure "between
@@ -256,9 +282,10 @@ pub(super) fn load_variants(
         let mut variants = Vec::new();
         for &f0 in &cfg.f0 {
             let t = std::time::Instant::now();
-            let v = load_variant(cfg, out, prep, top, f0, budget, progress)?;
+            // (the wall time is kept also when the stage stops early)
+            let v = load_variant(cfg, out, prep, top, f0, budget, progress);
             record_time(timing, f0, t, &budget.2)?;
-            variants.push(v);
+            variants.push(v?);
         }
         return Ok(variants);
     }
@@ -287,7 +314,8 @@ pub(super) fn load_variants(
                     let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
                     let (tm, counts) = &mut *g;
                     counts.add(&own.2);
-                    let r = r.and_then(|v| record_time(tm, f0, t, counts).map(|()| v));
+                    let recorded = record_time(tm, f0, t, counts);
+                    let r = r.and_then(|v| recorded.map(|()| v));
                     let failed = r.is_err();
                     *results[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(r);
                     if failed {
