@@ -106,7 +106,27 @@ fn reruns_and_resumption_are_bit_identical() {
     go("cut", &["--stop-after", "100"]);
     assert!(!dir.join("cut/final.json").exists());
     go("cut", &["--resume"]);
+    // A stop at the last step is no stop: the run ends as usual, final.json and exit status 0.
+    let o = bin()
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--quiet",
+            "--stop-after",
+            "160",
+            "-o",
+        ])
+        .arg(dir.join("end"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let read = |p: &str| std::fs::read_to_string(dir.join(p)).unwrap();
+    assert_eq!(read("end/final.json"), read("one/final.json"));
     let contacts = read("one/contacts.csv");
     assert!(
         contacts.lines().count() > 5,
