@@ -105,12 +105,7 @@ fn our_engine_audits_clean_and_deterministically() {
     let dir = scratch("clean");
     let state = write_state(&dir, s);
     let o = audit(&state, &dir.join("r1"), &[]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_exit(&o, 0);
     let r = report(&dir.join("r1"));
     assert_eq!(r["verdict"]["pass"], true);
     let c = &r["counts"];
@@ -183,12 +178,7 @@ fn a_volume_off_by_one_percent_is_caught_and_reproduced() {
         &dir.join("r2"),
         &["--thresholds", t.to_str().unwrap()],
     );
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_exit(&o, 0);
 }
 
 #[test]
@@ -613,12 +603,7 @@ fn a_crushed_parent_is_left_out_of_our_state() {
     let dir = scratch("crushed-parent");
     let state = write_state(&dir, &s);
     let o = audit(&state, &dir.join("r"), &[]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_exit(&o, 0);
     let r = report(&dir.join("r"));
     assert_eq!(
         (
@@ -663,12 +648,7 @@ fn contact_cases_pick_each_category_once_and_evaluate() {
         "t",
     ];
     let o = run(&selection);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_exit(&o, 0);
     let text = std::fs::read_to_string(&cases).unwrap();
     let f: Value = serde_json::from_str(&text).unwrap();
     assert_eq!(f["format"], "polyoracle-cases/1");
@@ -705,12 +685,7 @@ fn contact_cases_pick_each_category_once_and_evaluate() {
         .args(["eval", cases.to_str().unwrap(), "-o", out.to_str().unwrap()])
         .output()
         .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_exit(&o, 0);
     let r: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let volumes: Vec<f64> = r["results"]
         .as_array()
@@ -760,12 +735,7 @@ fn the_paper_peak_cases_are_regenerated_from_the_committed_peak() {
         .arg(&state)
         .output()
         .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_exit(&o, 0);
     let cases = dir.join("paper_peak.json");
     let o = bin()
         .args(["contact-cases", "--prefix", "paper-peak", "--quiet", "-o"])
@@ -773,12 +743,7 @@ fn the_paper_peak_cases_are_regenerated_from_the_committed_peak() {
         .arg(&state)
         .output()
         .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_exit(&o, 0);
     let fresh = std::fs::read(&cases).unwrap();
     let committed = std::fs::read(golden.join("cases/paper_peak.json")).unwrap();
     assert!(

@@ -119,12 +119,7 @@ fn reruns_and_resumption_are_bit_identical() {
         .arg(dir.join("end"))
         .output()
         .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_exit(&o, 0);
     let read = |p: &str| std::fs::read_to_string(dir.join(p)).unwrap();
     assert_eq!(read("end/final.json"), read("one/final.json"));
     let contacts = read("one/contacts.csv");

@@ -249,12 +249,7 @@ fn hostile_checkpoints_are_refused_with_their_field() {
         .args(["run", s(&f), "--quiet", "--stop-after", "30", "-o", s(&out)])
         .output()
         .unwrap();
-    assert_eq!(
-        r.status.code(),
-        Some(3),
-        "{}",
-        String::from_utf8_lossy(&r.stderr)
-    );
+    common::assert_exit(&r, 3);
     let ckpt = out.join("checkpoint.json");
     let good: Value = serde_json::from_str(&std::fs::read_to_string(&ckpt).unwrap()).unwrap();
     assert!(

@@ -122,8 +122,18 @@ pub fn canonical_rational(v: &Value) -> Result<rug::Rational, String> {
     Ok(r)
 }
 
+/// Asserts a command's exit status, showing its standard error when it differs.
+pub fn assert_exit(o: &std::process::Output, code: i32) {
+    assert_eq!(
+        o.status.code(),
+        Some(code),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
 /// The exit status `polyoracle run` gives with these extra arguments: 3 when `--stop-after`
-/// stops it (its checkpoint kept), else 0.
+/// stops it (its checkpoint kept; the tests stop before the last step), else 0.
 pub fn run_exit_status(extra: &[&str]) -> i32 {
     if extra.contains(&"--stop-after") {
         3
