@@ -2,6 +2,7 @@
 //! "DEM simulation of ballast oedometric test" (2014).
 //!
 //! Layers, imports flowing downward only (see `ARCHITECTURE.md`):
+//! - [`error`]: the located error of every input file (where, which field, what);
 //! - [`fs`]: files written atomically, never over a non-regular file, no temporary file left;
 //! - [`progress`]: progress on standard error (a bar on a terminal, plain lines in a log);
 //! - [`exact`]: rationals, exact points and planes, sign predicates, rounding to f64, MPFR precision;
@@ -20,6 +21,7 @@
 
 pub mod audit;
 pub mod dem;
+pub mod error;
 pub mod exact;
 pub mod fs;
 pub mod geometry;

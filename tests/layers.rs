@@ -8,7 +8,8 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Layer ranks, bottom first (a module may use its own rank and those below).
-const LAYERS: [(&str, u32); 9] = [
+const LAYERS: [(&str, u32); 10] = [
+    ("error", 0),
     ("fs", 0),
     ("progress", 0),
     ("exact", 1),

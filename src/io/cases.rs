@@ -2,6 +2,7 @@
 //!
 //! Every problem is reported as an [`InputError`] naming the case and the field; nothing panics.
 
+use crate::error::{InputError, Place};
 use crate::exact::num::{NumberError, parse_json_number, parse_rational_string};
 use crate::geometry::contact::Candidate;
 use crate::geometry::grain::GrainParams;
@@ -103,39 +104,13 @@ pub struct Case {
     pub op: Op,
 }
 
-/// A problem in an input file: which case, which field, what is wrong.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct InputError {
-    /// The case id (or its position, `#3`, when the id itself is unusable); `None` at file level.
-    pub case: Option<String>,
-    /// The field path, e.g. `points[3][1]`.
-    pub field: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl std::fmt::Display for InputError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match &self.case {
-            Some(c) => write!(f, "case {c}: field {}: {}", self.field, self.message),
-            None => write!(f, "field {}: {}", self.field, self.message),
-        }
-    }
-}
-
-impl std::error::Error for InputError {}
-
 struct Ctx<'a> {
     case: &'a str,
 }
 
 impl Ctx<'_> {
     fn err(&self, field: &str, message: impl Into<String>) -> InputError {
-        InputError {
-            case: Some(self.case.to_string()),
-            field: field.to_string(),
-            message: message.into(),
-        }
+        InputError::new(Place::Case(self.case.to_string()), field, message)
     }
 
     fn number(&self, v: &Value, field: &str) -> Result<Rational, InputError> {
@@ -429,11 +404,7 @@ impl Ctx<'_> {
 
 /// Parses a whole case file. The first problem found is returned.
 pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
-    let file_err = |field: &str, message: String| InputError {
-        case: None,
-        field: field.into(),
-        message,
-    };
+    let file_err = |field: &str, message: String| InputError::new(Place::File, field, message);
     let root: Value = crate::fs::parse_json(text)
         .map_err(|e| file_err("(file)", format!("malformed JSON: {e}")))?;
     match root.get("format").and_then(Value::as_str) {
@@ -460,27 +431,15 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
     for (i, c) in cases.iter().enumerate() {
         let pos = format!("#{i}");
         if !c.is_object() {
-            return Err(InputError {
-                case: Some(pos),
-                field: "(case)".into(),
-                message: "expected an object".into(),
-            });
+            return Err(InputError::new(Place::Case(pos), "(case)", "expected an object"));
         }
         let id = match c.get("id") {
             Some(Value::String(s)) if !s.is_empty() => s.clone(),
             Some(_) => {
-                return Err(InputError {
-                    case: Some(pos),
-                    field: "id".into(),
-                    message: "expected a non-empty string".into(),
-                });
+                return Err(InputError::new(Place::Case(pos), "id", "expected a non-empty string"));
             }
             None => {
-                return Err(InputError {
-                    case: Some(pos),
-                    field: "id".into(),
-                    message: "missing".into(),
-                });
+                return Err(InputError::new(Place::Case(pos), "id", "missing"));
             }
         };
         let ctx = Ctx { case: &id };

@@ -1,6 +1,7 @@
 //! Evaluating cases and writing result files (`polyoracle-results/1`, see `golden/README.md`).
 
-use super::cases::{Case, InputError, Op};
+use super::cases::{Case, Op};
+use crate::error::{InputError, Place};
 use crate::exact::num::rational_string;
 use crate::exact::{Plane, Point, Precision, rational_to_f64};
 use crate::geometry::contact::{
@@ -251,13 +252,12 @@ pub fn evaluate(case: &Case, prec: Precision) -> Result<Value, InputError> {
             (Ok(a), Ok(b)) => (a, b),
             _ => return Ok(Value::Object(status_only(case, "degenerate"))),
         };
-        let c = contact(&a, &b, hint.clone(), prec).map_err(|e| InputError {
-            case: Some(case.id.clone()),
-            field: match e {
-                ContactError::InvalidHint(_) => "hint".into(),
-                ContactError::Internal(_) => "(computation)".into(),
-            },
-            message: e.to_string(),
+        let c = contact(&a, &b, hint.clone(), prec).map_err(|e| {
+            let field = match e {
+                ContactError::InvalidHint(_) => "hint",
+                ContactError::Internal(_) => "(computation)",
+            };
+            InputError::new(Place::Case(case.id.clone()), field, e.to_string())
         })?;
         return Ok(contact_json(case, &c, k_n.as_ref(), prec)
             .unwrap_or_else(|Overflow| overflow_result(case)));
