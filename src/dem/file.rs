@@ -13,6 +13,7 @@ use super::body::{Body, Motion};
 use super::crush::Crushing;
 use super::law::Material;
 use super::scene::{Params, Scene};
+use crate::error::{InputError, Place};
 use crate::exact::num::{parse_json_number, parse_rational_string};
 use crate::exact::{Point, Precision, Rotation};
 use crate::geometry::ConvexPolyhedron;
@@ -43,36 +44,13 @@ pub struct SceneFile {
     pub source: Value,
 }
 
-/// A bad scene or checkpoint: where and what.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SceneError {
-    /// Scene name (or the file, before the name is known).
-    pub scene: String,
-    /// Field path.
-    pub field: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl std::fmt::Display for SceneError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "scene {}: field {}: {}",
-            self.scene, self.field, self.message
-        )
-    }
-}
-
-impl std::error::Error for SceneError {}
-
 struct Ctx {
     scene: String,
 }
 
 impl Ctx {
     /// An error for the first key of the object `v` (at `field`, "" for the top) not in `keys`.
-    fn known(&self, v: &Value, field: &str, keys: &[&str]) -> Result<(), SceneError> {
+    fn known(&self, v: &Value, field: &str, keys: &[&str]) -> Result<(), InputError> {
         let Some(o) = v.as_object() else {
             return Err(self.err(
                 if field.is_empty() { "(top)" } else { field },
@@ -92,21 +70,17 @@ impl Ctx {
         }
     }
     /// The array `key` of `doc`, which must be non-empty.
-    fn non_empty_array<'a>(&self, doc: &'a Value, key: &str) -> Result<&'a Vec<Value>, SceneError> {
+    fn non_empty_array<'a>(&self, doc: &'a Value, key: &str) -> Result<&'a Vec<Value>, InputError> {
         doc.get(key)
             .and_then(Value::as_array)
             .filter(|a| !a.is_empty())
             .ok_or_else(|| self.err(key, "expected a non-empty array"))
     }
 
-    fn err(&self, field: &str, m: impl Into<String>) -> SceneError {
-        SceneError {
-            scene: self.scene.clone(),
-            field: field.into(),
-            message: m.into(),
-        }
+    fn err(&self, field: &str, m: impl Into<String>) -> InputError {
+        InputError::new(Place::Scene(self.scene.clone()), field, m)
     }
-    fn f64_at(&self, v: Option<&Value>, field: &str) -> Result<f64, SceneError> {
+    fn f64_at(&self, v: Option<&Value>, field: &str) -> Result<f64, InputError> {
         let x = v
             .and_then(Value::as_f64)
             .ok_or_else(|| self.err(field, "expected a number"))?;
@@ -115,13 +89,13 @@ impl Ctx {
         }
         Ok(x)
     }
-    fn f64_or(&self, v: Option<&Value>, field: &str, default: f64) -> Result<f64, SceneError> {
+    fn f64_or(&self, v: Option<&Value>, field: &str, default: f64) -> Result<f64, InputError> {
         match v {
             None => Ok(default),
             Some(_) => self.f64_at(v, field),
         }
     }
-    fn vec3(&self, v: Option<&Value>, field: &str) -> Result<[f64; 3], SceneError> {
+    fn vec3(&self, v: Option<&Value>, field: &str) -> Result<[f64; 3], InputError> {
         let a = v
             .and_then(Value::as_array)
             .filter(|a| a.len() == 3)
@@ -132,13 +106,13 @@ impl Ctx {
         }
         Ok(out)
     }
-    fn vec3_or(&self, v: Option<&Value>, field: &str) -> Result<[f64; 3], SceneError> {
+    fn vec3_or(&self, v: Option<&Value>, field: &str) -> Result<[f64; 3], InputError> {
         match v {
             None => Ok([0.0; 3]),
             Some(_) => self.vec3(v, field),
         }
     }
-    fn exact(&self, v: &Value, field: &str) -> Result<Rational, SceneError> {
+    fn exact(&self, v: &Value, field: &str) -> Result<Rational, InputError> {
         match v {
             Value::String(s) => parse_rational_string(s),
             Value::Number(n) => parse_json_number(&n.to_string()),
@@ -146,7 +120,7 @@ impl Ctx {
         }
         .map_err(|e| self.err(field, e.to_string()))
     }
-    fn exact3(&self, v: Option<&Value>, field: &str) -> Result<[Rational; 3], SceneError> {
+    fn exact3(&self, v: Option<&Value>, field: &str) -> Result<[Rational; 3], InputError> {
         let a = v
             .and_then(Value::as_array)
             .filter(|a| a.len() == 3)
@@ -159,7 +133,7 @@ impl Ctx {
     }
 }
 
-fn shape(ctx: &Ctx, v: Option<&Value>, field: &str) -> Result<ConvexPolyhedron, SceneError> {
+fn shape(ctx: &Ctx, v: Option<&Value>, field: &str) -> Result<ConvexPolyhedron, InputError> {
     let v = v.ok_or_else(|| ctx.err(field, "missing"))?;
     ctx.known(v, field, &["vertices", "box", "grain", "offset"])?;
     if ["vertices", "box", "grain"]
@@ -290,7 +264,7 @@ pub fn is_file_name(name: &str) -> bool {
 }
 
 /// Reads a scene file's JSON.
-pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
+pub fn parse_scene(doc: &Value) -> Result<SceneFile, InputError> {
     let mut ctx = Ctx {
         scene: "(unnamed)".into(),
     };
@@ -476,7 +450,7 @@ pub fn parse_scene(doc: &Value) -> Result<SceneFile, SceneError> {
     if !(0.0..1.0).contains(&damping) {
         return Err(ctx.err("damping", "expected a value in [0, 1)"));
     }
-    let every = |key: &str, default: u64| -> Result<u64, SceneError> {
+    let every = |key: &str, default: u64| -> Result<u64, InputError> {
         match doc.get("output").and_then(|o| o.get(key)) {
             None => Ok(default),
             Some(v) => v
@@ -541,7 +515,7 @@ fn size_effect(
     c: &Value,
     prefix: &str,
     mut strength: Strength,
-) -> Result<Strength, SceneError> {
+) -> Result<Strength, InputError> {
     if let Some(v) = c.get(format!("{prefix}r0").as_str()) {
         strength.r0 = ctx.exact(v, &format!("crushing.{prefix}r0"))?;
     }
@@ -559,7 +533,7 @@ fn size_effect(
 /// "shear_f0", "shear_r0", "shear_alpha"}` (defaults 500 MPa, 1 mm, 1, 1 cm^3, the criterion's
 /// default gap (0 for "paper", YADE's 2e-8 m for the others), no shear test; lengths and
 /// strengths exact as written).
-fn crushing(ctx: &Ctx, c: &Value, dt: f64) -> Result<Crushing, SceneError> {
+fn crushing(ctx: &Ctx, c: &Value, dt: f64) -> Result<Crushing, InputError> {
     const KNOWN: [&str; 11] = [
         "every",
         "interval",

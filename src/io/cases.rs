@@ -431,12 +431,20 @@ pub fn parse_cases(text: &str) -> Result<Vec<Case>, InputError> {
     for (i, c) in cases.iter().enumerate() {
         let pos = format!("#{i}");
         if !c.is_object() {
-            return Err(InputError::new(Place::Case(pos), "(case)", "expected an object"));
+            return Err(InputError::new(
+                Place::Case(pos),
+                "(case)",
+                "expected an object",
+            ));
         }
         let id = match c.get("id") {
             Some(Value::String(s)) if !s.is_empty() => s.clone(),
             Some(_) => {
-                return Err(InputError::new(Place::Case(pos), "id", "expected a non-empty string"));
+                return Err(InputError::new(
+                    Place::Case(pos),
+                    "id",
+                    "expected a non-empty string",
+                ));
             }
             None => {
                 return Err(InputError::new(Place::Case(pos), "id", "missing"));

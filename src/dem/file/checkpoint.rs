@@ -2,10 +2,11 @@
 //! as its shortest round-trip decimal and read back bit for bit; and `scene_at`, that state as a
 //! new scene file for other engines.
 
-use super::{CHECKPOINT_FORMAT, Ctx, SceneError, SceneFile, parse_scene};
+use super::{CHECKPOINT_FORMAT, Ctx, SceneFile, parse_scene};
 use crate::dem::body::Body;
 use crate::dem::crush::{Breakage, PieceRecord};
 use crate::dem::scene::Scene;
+use crate::error::InputError;
 use crate::exact::Point;
 use crate::geometry::ConvexPolyhedron;
 use crate::geometry::contact::Candidate;
@@ -137,7 +138,7 @@ pub fn scene_at(file: &SceneFile, scene: &Scene, steps: u64) -> Value {
 }
 
 /// Restores a checkpoint: the scene file it came from, with the state at its step.
-pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
+pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, InputError> {
     let ctx = Ctx {
         scene: "(checkpoint)".into(),
     };
@@ -304,7 +305,7 @@ pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, SceneError> {
         }
     }
     let n = s.bodies.len();
-    let pair = |v: &Value, field: &str| -> Result<(usize, usize), SceneError> {
+    let pair = |v: &Value, field: &str| -> Result<(usize, usize), InputError> {
         let p = v.get("pair").and_then(Value::as_array);
         let get = |k: usize| {
             p.and_then(|p| p.get(k))
