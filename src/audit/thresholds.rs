@@ -2,7 +2,7 @@
 //! of a measured contact against them.
 
 use super::measure::{Kind, Measured, QUANTITIES};
-use super::state::StateError;
+use crate::error::{InputError, Place};
 use serde_json::Value;
 
 /// The format tag of a thresholds file.
@@ -40,12 +40,8 @@ impl Default for Thresholds {
 
 /// Reads a thresholds file (`polyoracle-audit-thresholds/1`): every key optional (default as in
 /// [`Thresholds::default`]), `null` disables a check, unknown keys are an error.
-pub fn parse_thresholds(text: &str, at: &str) -> Result<Thresholds, StateError> {
-    let e = |field: &str, m: &str| StateError {
-        at: at.to_string(),
-        field: field.to_string(),
-        message: m.to_string(),
-    };
+pub fn parse_thresholds(text: &str, at: &str) -> Result<Thresholds, InputError> {
+    let e = |field: &str, m: &str| InputError::new(Place::At(at.to_string()), field, m);
     let v: Value =
         crate::fs::parse_json(text).map_err(|x| e("(file)", &format!("malformed JSON: {x}")))?;
     let o = v
@@ -55,7 +51,7 @@ pub fn parse_thresholds(text: &str, at: &str) -> Result<Thresholds, StateError> 
         return Err(e("format", &format!("expected \"{THRESHOLDS_FORMAT}\"")));
     }
     let mut t = Thresholds::default();
-    let limit = |k: &str, x: &Value| -> Result<Option<f64>, StateError> {
+    let limit = |k: &str, x: &Value| -> Result<Option<f64>, InputError> {
         match x {
             Value::Null => Ok(None),
             Value::Number(n) => match n.to_string().parse::<f64>() {
@@ -65,7 +61,7 @@ pub fn parse_thresholds(text: &str, at: &str) -> Result<Thresholds, StateError> 
             _ => Err(e(k, "expected a finite number >= 0 or null")),
         }
     };
-    let count = |k: &str, x: &Value| -> Result<Option<u64>, StateError> {
+    let count = |k: &str, x: &Value| -> Result<Option<u64>, InputError> {
         match x {
             Value::Null => Ok(None),
             Value::Number(n) if n.is_u64() => Ok(n.as_u64()),

@@ -13,7 +13,9 @@
 //! normalised exactly, not in f64). The engine's numbers (volume, point, normal, forces) are
 //! f64 measurements and are read as the f64 nearest to the text.
 //!
-//! Every problem is a [`StateError`] naming the body or contact and the field.
+//! Every problem is an [`InputError`](crate::error::InputError) naming the body or contact (its
+//! place, [`Place::At`](crate::error::Place::At): `body 7`, `contact #12 ...`, `header`) and the
+//! field.
 
 mod read;
 mod write;
@@ -28,25 +30,6 @@ use serde_json::Value;
 
 /// The format tag of a state file.
 pub const STATE_FORMAT: &str = "polyoracle-state/1";
-
-/// A problem in a state file: where (`body 7`, `contact #12`, `header`), which field, what.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct StateError {
-    /// The body (by id), the contact (by position, 0-based, and its pair) or `header`.
-    pub at: String,
-    /// The field path, e.g. `vertices[3][1]`.
-    pub field: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl std::fmt::Display for StateError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}: field {}: {}", self.at, self.field, self.message)
-    }
-}
-
-impl std::error::Error for StateError {}
 
 /// The engine's normal convention for a contact `pair: [a, b]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

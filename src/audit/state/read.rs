@@ -3,8 +3,9 @@
 
 use super::{
     EngineContact, EngineForce, ForcesOn, Header, KnRule, NormalFrom, STATE_FORMAT, State,
-    StateBody, StateError, id_text,
+    StateBody, id_text,
 };
+use crate::error::{InputError, Place};
 use crate::exact::num::{over_common_denominator, parse_json_number, parse_rational_string};
 use crate::exact::{Point, Rotation, rational_to_f64};
 use crate::fs::StrictValue;
@@ -16,18 +17,14 @@ use serde_json::{Map, Value};
 use std::collections::HashMap;
 use std::path::Path;
 
-fn err(at: &str, field: &str, message: impl Into<String>) -> StateError {
-    StateError {
-        at: at.to_string(),
-        field: field.to_string(),
-        message: message.into(),
-    }
+fn err(at: &str, field: &str, message: impl Into<String>) -> InputError {
+    InputError::new(Place::At(at.to_string()), field, message)
 }
 
 // ------------------------------------------------------------------------------------------
 // numbers
 
-fn exact_number(v: &Value, at: &str, field: &str) -> Result<Rational, StateError> {
+fn exact_number(v: &Value, at: &str, field: &str) -> Result<Rational, InputError> {
     let r = match v {
         Value::Number(n) => parse_json_number(&n.to_string()),
         Value::String(s) => parse_rational_string(s),
@@ -40,7 +37,7 @@ fn exact_tuple<const N: usize>(
     v: &Value,
     at: &str,
     field: &str,
-) -> Result<[Rational; N], StateError> {
+) -> Result<[Rational; N], InputError> {
     let a = v
         .as_array()
         .ok_or_else(|| err(at, field, format!("expected an array of {N} numbers")))?;
@@ -59,7 +56,7 @@ fn exact_tuple<const N: usize>(
 }
 
 /// An engine value: the f64 nearest to a JSON number's text or to a `"p/q"` string; finite.
-fn engine_f64(v: &Value, at: &str, field: &str) -> Result<f64, StateError> {
+fn engine_f64(v: &Value, at: &str, field: &str) -> Result<f64, InputError> {
     let x = match v {
         Value::Number(n) => n.to_string().parse::<f64>().ok(),
         Value::String(s) => parse_rational_string(s).ok().map(|q| rational_to_f64(&q)),
@@ -72,7 +69,7 @@ fn engine_f64(v: &Value, at: &str, field: &str) -> Result<f64, StateError> {
     }
 }
 
-fn engine_vec3(v: &Value, at: &str, field: &str) -> Result<[f64; 3], StateError> {
+fn engine_vec3(v: &Value, at: &str, field: &str) -> Result<[f64; 3], InputError> {
     let a = v
         .as_array()
         .ok_or_else(|| err(at, field, "expected [x, y, z]"))?;
@@ -90,7 +87,7 @@ fn engine_vec3(v: &Value, at: &str, field: &str) -> Result<[f64; 3], StateError>
     Ok(out)
 }
 
-fn positive_stiffness(v: &Value, at: &str, field: &str) -> Result<Rational, StateError> {
+fn positive_stiffness(v: &Value, at: &str, field: &str) -> Result<Rational, InputError> {
     let k = exact_number(v, at, field)?;
     if k <= 0 {
         return Err(err(at, field, "must be positive"));
@@ -107,7 +104,7 @@ struct RawBody {
     material: Option<String>,
 }
 
-fn body_id(v: &Value, position: usize) -> Result<Value, StateError> {
+fn body_id(v: &Value, position: usize) -> Result<Value, InputError> {
     let at = format!("body #{position}");
     match v.get("id") {
         None => Err(err(&at, "id", "missing")),
@@ -117,7 +114,7 @@ fn body_id(v: &Value, position: usize) -> Result<Value, StateError> {
     }
 }
 
-fn vertex_list(v: &Value, key: &str, at: &str) -> Result<Vec<Point>, StateError> {
+fn vertex_list(v: &Value, key: &str, at: &str) -> Result<Vec<Point>, InputError> {
     let a = v
         .get(key)
         .and_then(Value::as_array)
@@ -134,7 +131,7 @@ fn vertex_list(v: &Value, key: &str, at: &str) -> Result<Vec<Point>, StateError>
         .collect()
 }
 
-fn parse_body(v: &Value, position: usize) -> Result<RawBody, StateError> {
+fn parse_body(v: &Value, position: usize) -> Result<RawBody, InputError> {
     if !v.is_object() {
         return Err(err(
             &format!("body #{position}"),
@@ -227,7 +224,7 @@ fn parse_contact(
     v: &Value,
     ordinal: usize,
     ids: &HashMap<String, usize>,
-) -> Result<EngineContact, StateError> {
+) -> Result<EngineContact, InputError> {
     let mut at = format!("contact #{ordinal}");
     if !v.is_object() {
         return Err(err(&at, "(contact)", "expected an object"));
@@ -317,12 +314,12 @@ struct Sink<'a> {
     bodies: Option<Vec<RawBody>>,
     ids: HashMap<String, usize>,
     contacts: Option<Vec<EngineContact>>,
-    problem: Option<StateError>,
+    problem: Option<InputError>,
     progress: &'a mut dyn FnMut(usize),
 }
 
 impl Sink<'_> {
-    fn fail<E: de::Error>(&mut self, e: StateError) -> E {
+    fn fail<E: de::Error>(&mut self, e: InputError) -> E {
         self.problem = Some(e);
         E::custom("stopped")
     }
@@ -444,7 +441,7 @@ impl<'de> Visitor<'de> for Contacts<'_, '_> {
     }
 }
 
-fn header_of(h: &Map<String, Value>) -> Result<Header, StateError> {
+fn header_of(h: &Map<String, Value>) -> Result<Header, InputError> {
     let at = "header";
     match h.get("format") {
         Some(Value::String(s)) if s == STATE_FORMAT => {}
@@ -510,7 +507,7 @@ fn header_of(h: &Map<String, Value>) -> Result<Header, StateError> {
     })
 }
 
-fn materials_of(h: &Map<String, Value>) -> Result<HashMap<String, Rational>, StateError> {
+fn materials_of(h: &Map<String, Value>) -> Result<HashMap<String, Rational>, InputError> {
     let mut out = HashMap::new();
     let Some(m) = h.get("materials") else {
         return Ok(out);
@@ -541,7 +538,7 @@ fn materials_of(h: &Map<String, Value>) -> Result<HashMap<String, Rational>, Sta
 
 /// Reads a state file. `progress(n)` is called as contacts stream in (n read so far). The
 /// file is read once, front to back; see the module documentation for what is held in memory.
-pub fn read_state(path: &Path, progress: &mut dyn FnMut(usize)) -> Result<State, StateError> {
+pub fn read_state(path: &Path, progress: &mut dyn FnMut(usize)) -> Result<State, InputError> {
     let file_at = path.display().to_string();
     let f = std::fs::File::open(path)
         .map_err(|e| err(&file_at, "(file)", format!("cannot read: {e}")))?;
