@@ -3,33 +3,11 @@
 //! default comes from: golden/README.md, "Oedometer configuration". A user file holds only the
 //! keys it changes; an unknown key, or a value of the wrong kind, is an error naming its path.
 
+use crate::error::{InputError, Place};
 use serde_json::{Value, json};
 
 /// The format tag.
 pub const CONFIG_FORMAT: &str = "polyoracle-oedometer/1";
-
-/// A bad configuration: the key path and what is wrong.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ConfigError {
-    /// Configuration (preset or file) name.
-    pub config: String,
-    /// Key path, e.g. `fall.unbalanced`.
-    pub field: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl std::fmt::Display for ConfigError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "oedometer config {}: field {}: {}",
-            self.config, self.field, self.message
-        )
-    }
-}
-
-impl std::error::Error for ConfigError {}
 
 /// The paper preset (section 5 of the paper; each value and its source or reason: golden/README.md,
 /// "Oedometer"): every default.
@@ -117,16 +95,11 @@ fn kind(v: &Value) -> &'static str {
 
 /// Merges `over` onto `base`: objects key by key, everything else replaced; a key `base` does not
 /// have, or a value of another kind, is an error naming its path.
-pub fn merge(base: &mut Value, over: &Value, config: &str) -> Result<(), ConfigError> {
-    fn go(base: &mut Value, over: &Value, path: &str, config: &str) -> Result<(), ConfigError> {
-        let err = |m: String| ConfigError {
-            config: config.into(),
-            field: if path.is_empty() {
-                "(top)".into()
-            } else {
-                path.into()
-            },
-            message: m,
+pub fn merge(base: &mut Value, over: &Value, config: &str) -> Result<(), InputError> {
+    fn go(base: &mut Value, over: &Value, path: &str, config: &str) -> Result<(), InputError> {
+        let err = |m: String| {
+            let field = if path.is_empty() { "(top)" } else { path };
+            InputError::new(Place::Config(config.into()), field, m)
         };
         match (base, over) {
             (Value::Object(b), Value::Object(o)) => {
@@ -139,11 +112,11 @@ pub fn merge(base: &mut Value, over: &Value, config: &str) -> Result<(), ConfigE
                     match b.get_mut(k) {
                         Some(slot) => go(slot, v, &p, config)?,
                         None => {
-                            return Err(ConfigError {
-                                config: config.into(),
-                                field: p,
-                                message: "unknown key".into(),
-                            });
+                            return Err(InputError::new(
+                                Place::Config(config.into()),
+                                p,
+                                "unknown key",
+                            ));
                         }
                     }
                 }
@@ -268,26 +241,22 @@ struct Reader<'a> {
 }
 
 impl Reader<'_> {
-    fn err(&self, field: &str, m: impl Into<String>) -> ConfigError {
-        ConfigError {
-            config: self.config.clone(),
-            field: field.into(),
-            message: m.into(),
-        }
+    fn err(&self, field: &str, m: impl Into<String>) -> InputError {
+        InputError::new(Place::Config(self.config.clone()), field, m)
     }
-    fn get(&self, field: &str) -> Result<&Value, ConfigError> {
+    fn get(&self, field: &str) -> Result<&Value, InputError> {
         field
             .split('.')
             .try_fold(self.doc, |v, k| v.get(k))
             .ok_or_else(|| self.err(field, "missing"))
     }
-    fn num(&self, field: &str) -> Result<f64, ConfigError> {
+    fn num(&self, field: &str) -> Result<f64, InputError> {
         self.get(field)?
             .as_f64()
             .filter(|x| x.is_finite())
             .ok_or_else(|| self.err(field, "expected a finite number"))
     }
-    fn positive(&self, field: &str) -> Result<f64, ConfigError> {
+    fn positive(&self, field: &str) -> Result<f64, InputError> {
         let x = self.num(field)?;
         if x > 0.0 {
             Ok(x)
@@ -295,7 +264,7 @@ impl Reader<'_> {
             Err(self.err(field, format!("must be positive, got {x}")))
         }
     }
-    fn non_negative(&self, field: &str) -> Result<f64, ConfigError> {
+    fn non_negative(&self, field: &str) -> Result<f64, InputError> {
         let x = self.num(field)?;
         if x >= 0.0 {
             Ok(x)
@@ -303,16 +272,16 @@ impl Reader<'_> {
             Err(self.err(field, format!("must be >= 0, got {x}")))
         }
     }
-    fn count(&self, field: &str, min: u64) -> Result<u64, ConfigError> {
+    fn count(&self, field: &str, min: u64) -> Result<u64, InputError> {
         self.get(field)?
             .as_u64()
             .filter(|&x| x >= min)
             .ok_or_else(|| self.err(field, format!("expected an integer >= {min}")))
     }
-    fn count_u32(&self, field: &str, min: u64) -> Result<u32, ConfigError> {
+    fn count_u32(&self, field: &str, min: u64) -> Result<u32, InputError> {
         u32::try_from(self.count(field, min)?).map_err(|_| self.err(field, "too large"))
     }
-    fn material(&self, name: &str) -> Result<MaterialConfig, ConfigError> {
+    fn material(&self, name: &str) -> Result<MaterialConfig, InputError> {
         let f = |k: &str| format!("materials.{name}.{k}");
         Ok(MaterialConfig {
             density: self.positive(&f("density"))?,
@@ -330,7 +299,7 @@ impl Reader<'_> {
             },
         })
     }
-    fn settle(&self, p: &str) -> Result<SettleConfig, ConfigError> {
+    fn settle(&self, p: &str) -> Result<SettleConfig, InputError> {
         let s = SettleConfig {
             gravity_factor: self.non_negative(&format!("{p}.gravity_factor"))?,
             unbalanced: self.positive(&format!("{p}.unbalanced"))?,
@@ -358,7 +327,7 @@ impl Config {
 }
 
 /// The typed configuration of a full (merged) document.
-pub fn parse_config(doc: &Value) -> Result<Config, ConfigError> {
+pub fn parse_config(doc: &Value) -> Result<Config, InputError> {
     let name = doc
         .get("name")
         .and_then(Value::as_str)
@@ -501,19 +470,21 @@ pub fn resolve(
     preset_name: &str,
     over: Option<(&str, &Value)>,
     f0: Option<&[f64]>,
-) -> Result<(Value, Config), ConfigError> {
-    let mut doc = preset(preset_name).ok_or_else(|| ConfigError {
-        config: preset_name.into(),
-        field: "--preset".into(),
-        message: format!("expected one of {}", PRESETS.join(", ")),
+) -> Result<(Value, Config), InputError> {
+    let mut doc = preset(preset_name).ok_or_else(|| {
+        InputError::new(
+            Place::Config(preset_name.into()),
+            "--preset",
+            format!("expected one of {}", PRESETS.join(", ")),
+        )
     })?;
     if let Some((file, v)) = over {
         if !v.is_object() {
-            return Err(ConfigError {
-                config: file.into(),
-                field: "(top)".into(),
-                message: "expected a JSON object".into(),
-            });
+            return Err(InputError::new(
+                Place::Config(file.into()),
+                "(top)",
+                "expected a JSON object",
+            ));
         }
         merge(&mut doc, v, file)?;
     }
