@@ -230,8 +230,18 @@ fn law_step(
 /// Why a step failed.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum StepError {
-    /// An internal inconsistency of the exact contact: a bug, reported, not a panic.
-    Contact(String),
+    /// An internal inconsistency of the exact contact: a bug, reported, not a panic. The step,
+    /// the two bodies (by name) and the contact's error, the [`source`](std::error::Error::source).
+    Contact {
+        /// The step that failed.
+        step: u64,
+        /// The first body's name.
+        a: String,
+        /// The second body's name.
+        b: String,
+        /// Why the contact failed.
+        source: ContactError,
+    },
     /// A quantity of the state became non-finite (or an orientation zero): the step, the body
     /// and the quantity. The inputs' numbers are beyond what f64 dynamics carries (a time step
     /// or a force near f64::MAX, a stiffness whose forces overflow); the state is not written.
@@ -241,7 +251,10 @@ pub enum StepError {
 impl std::fmt::Display for StepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            StepError::Contact(m) => f.write_str(m),
+            StepError::Contact { step, a, b, source } => {
+                let (ContactError::InvalidHint(what) | ContactError::Internal(what)) = source;
+                write!(f, "step {step}: contact of {a} and {b}: {what}")
+            }
             StepError::NonFinite(m) => write!(
                 f,
                 "{m} is not finite (the inputs' numbers are beyond f64 dynamics)"
@@ -250,7 +263,14 @@ impl std::fmt::Display for StepError {
     }
 }
 
-impl std::error::Error for StepError {}
+impl std::error::Error for StepError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            StepError::Contact { source, .. } => Some(source),
+            StepError::NonFinite(_) => None,
+        }
+    }
+}
 
 impl Scene {
     /// A scene at step 0.
@@ -444,14 +464,11 @@ impl Scene {
                 }
                 other => other,
             }
-            .map_err(|e| {
-                let what = match e {
-                    ContactError::InvalidHint(m) | ContactError::Internal(m) => m,
-                };
-                StepError::Contact(format!(
-                    "step {}: contact of {} and {}: {what}",
-                    self.step, self.bodies[i].name, self.bodies[j].name
-                ))
+            .map_err(|source| StepError::Contact {
+                step: self.step,
+                a: self.bodies[i].name.clone(),
+                b: self.bodies[j].name.clone(),
+                source,
             })?;
             match c.outcome {
                 ContactOutcome::Separated(p) => {

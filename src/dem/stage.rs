@@ -176,7 +176,7 @@ impl Stage<'_> {
             let broken = scene.breakages.len();
             scene.advance().map_err(|e| match e {
                 StepError::NonFinite(_) => RunError::NonFinite(format!("{}: {e}", self.label)),
-                StepError::Contact(_) => RunError::Step(format!("{}: {e}", self.label)),
+                StepError::Contact { .. } => RunError::Step(format!("{}: {e}", self.label)),
             })?;
             if self.breakages && scene.breakages.len() > broken {
                 append(&breakages, &breakage_rows(scene, broken))?;
