@@ -3,6 +3,7 @@
 //! [`Failure`], an exit status with the one line printed on standard error.
 
 use polyoracle::dem::run::RunError;
+use polyoracle::dem::scene::StepError;
 use polyoracle::io::library::LibraryError;
 use polyoracle::scenario::oedometer::OedometerError;
 use std::fmt::Display;
@@ -176,24 +177,31 @@ impl<T, E: Display> OrFailure<T> for Result<T, E> {
     }
 }
 
+/// The status of a run's error: bad input 2, a non-finite state 4, anything else 1.
+fn run_status(e: &RunError) -> Status {
+    match e {
+        RunError::Input(_) | RunError::Checkpoint(..) => Status::Input,
+        RunError::Step(_, StepError::NonFinite(_)) => Status::NonFinite,
+        RunError::Step(_, StepError::Contact { .. }) | RunError::Io(..) => Status::Failed,
+    }
+}
+
 impl From<RunError> for Failure {
     fn from(e: RunError) -> Failure {
-        let code = match e {
-            RunError::Input(_) => Status::Input,
-            RunError::NonFinite(_) => Status::NonFinite,
-            RunError::Step(_) | RunError::Io(..) => Status::Failed,
-        };
-        Failure::new(code, e.to_string())
+        Failure::new(run_status(&e), e.to_string())
     }
 }
 
 impl From<OedometerError> for Failure {
     fn from(e: OedometerError) -> Failure {
-        let code = match e {
+        let code = match &e {
             OedometerError::Input(_) => Status::Input,
-            OedometerError::NonFinite(_) => Status::NonFinite,
+            OedometerError::Stage(e) => run_status(e),
             OedometerError::Interrupted(_) => Status::Stopped,
-            OedometerError::Failed(_) | OedometerError::Io(..) => Status::Failed,
+            OedometerError::Failed(_)
+            | OedometerError::Scene(_)
+            | OedometerError::Checkpoint(..)
+            | OedometerError::Io(..) => Status::Failed,
         };
         Failure::new(code, e.to_string())
     }

@@ -26,8 +26,9 @@
 //!   they change with the filters, never the other outputs).
 
 use super::file::{SceneFile, restore_checkpoint};
-use super::scene::Scene;
+use super::scene::{Scene, StepError};
 use super::stage::{Driver, Stage};
+use crate::error::InputError;
 use crate::fs::write_atomically;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -35,13 +36,15 @@ use std::path::{Path, PathBuf};
 /// Why a run stopped.
 #[derive(Debug)]
 pub enum RunError {
-    /// Bad scene or checkpoint.
+    /// Bad input: the output directory holds a run already, or the checkpoint to resume from is
+    /// not JSON.
     Input(String),
-    /// A step failed.
-    Step(String),
-    /// A step made the state non-finite ([`StepError::NonFinite`]); the last checkpoint is
-    /// the last good state.
-    NonFinite(String),
+    /// The checkpoint to resume from is refused: the file and why (the
+    /// [`source`](std::error::Error::source)).
+    Checkpoint(PathBuf, InputError),
+    /// A step failed: the run's label (`scene NAME`, `stage fall`) and why (the source). After a
+    /// non-finite state ([`StepError::NonFinite`]) the last checkpoint is the last good state.
+    Step(String, StepError),
     /// Writing failed.
     Io(PathBuf, std::io::Error),
 }
@@ -49,13 +52,24 @@ pub enum RunError {
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            RunError::Input(m) | RunError::Step(m) | RunError::NonFinite(m) => f.write_str(m),
+            RunError::Input(m) => f.write_str(m),
+            RunError::Checkpoint(p, e) => write!(f, "{}: {e}", p.display()),
+            RunError::Step(label, e) => write!(f, "{label}: {e}"),
             RunError::Io(p, e) => write!(f, "{}: {e}", p.display()),
         }
     }
 }
 
-impl std::error::Error for RunError {}
+impl std::error::Error for RunError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            RunError::Input(_) => None,
+            RunError::Checkpoint(_, e) => Some(e),
+            RunError::Step(_, e) => Some(e),
+            RunError::Io(_, e) => Some(e),
+        }
+    }
+}
 
 const SERIES_HEAD: &str = "step,time,kinetic,gravity_potential,contact_work,gravity_work,external_work,damping_work,friction_work,balance,contacts,max_volume,sum_normal_force,bodies,breakages,removed_mass,removed_kinetic\n";
 const BODIES_HEAD: &str = "step,time,body,x,y,z,vx,vy,vz,wx,wy,wz,qw,qx,qy,qz,fx,fy,fz\n";
@@ -256,8 +270,7 @@ pub fn run(
         let text = std::fs::read_to_string(&ckpt).map_err(io(&ckpt))?;
         let doc: serde_json::Value = crate::fs::parse_json(&text)
             .map_err(|e| RunError::Input(format!("{}: {e}", ckpt.display())))?;
-        file = restore_checkpoint(&doc)
-            .map_err(|e| RunError::Input(format!("{}: {e}", ckpt.display())))?;
+        file = restore_checkpoint(&doc).map_err(|e| RunError::Checkpoint(ckpt.clone(), e))?;
     }
     let driver = Plain { steps: file.steps };
     let stage = Stage {

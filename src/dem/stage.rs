@@ -10,7 +10,7 @@
 
 use super::file::{SceneFile, checkpoint_json};
 use super::run::RunError;
-use super::scene::{Scene, StepError};
+use super::scene::Scene;
 use super::vtk::{Collection, write_snapshot};
 use crate::exact::rational_to_f64;
 use crate::fs::write_atomically;
@@ -174,10 +174,9 @@ impl Stage<'_> {
             }
             driver.before(scene);
             let broken = scene.breakages.len();
-            scene.advance().map_err(|e| match e {
-                StepError::NonFinite(_) => RunError::NonFinite(format!("{}: {e}", self.label)),
-                StepError::Contact { .. } => RunError::Step(format!("{}: {e}", self.label)),
-            })?;
+            scene
+                .advance()
+                .map_err(|e| RunError::Step(self.label.clone(), e))?;
             if self.breakages && scene.breakages.len() > broken {
                 append(&breakages, &breakage_rows(scene, broken))?;
             }

@@ -44,7 +44,9 @@ pub use report::report;
 use super::config::Config;
 use crate::dem::body::Motion;
 use crate::dem::file::{SceneFile, parse_scene, restore_checkpoint};
+use crate::dem::run::RunError;
 use crate::dem::scene::Scene;
+use crate::error::InputError;
 use crate::exact::rational_to_f64;
 use crate::fs::write_atomically;
 use crate::geometry::lazy::FilterCounts;
@@ -60,22 +62,29 @@ use std::path::{Path, PathBuf};
 pub enum OedometerError {
     /// Bad input (configuration, or an output directory holding another run).
     Input(String),
-    /// A computation failed (a step, a grain, a picture).
+    /// A computation failed (a grain, a picture).
     Failed(String),
+    /// A scene the pipeline made (or left in its directory) is refused by the scene reader
+    /// (the [`source`](std::error::Error::source)): a failure, not the user's input.
+    Scene(InputError),
+    /// A stage's checkpoint or final state is refused: the file and why (the source).
+    Checkpoint(PathBuf, InputError),
+    /// A stage stopped: a failed step, a non-finite state (the stage's last checkpoint is its
+    /// last good state) or a write (the source).
+    Stage(RunError),
     /// Reading or writing a file failed.
     Io(PathBuf, std::io::Error),
     /// Stopped on request (`--stop-after`) after writing a checkpoint.
     Interrupted(u64),
-    /// A step made the state non-finite; the stage's last checkpoint is its last good state.
-    NonFinite(String),
 }
 
 impl std::fmt::Display for OedometerError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            OedometerError::Input(m) | OedometerError::Failed(m) | OedometerError::NonFinite(m) => {
-                f.write_str(m)
-            }
+            OedometerError::Input(m) | OedometerError::Failed(m) => f.write_str(m),
+            OedometerError::Scene(e) => write!(f, "{e}"),
+            OedometerError::Checkpoint(p, e) => write!(f, "{}: {e}", p.display()),
+            OedometerError::Stage(e) => write!(f, "{e}"),
             OedometerError::Io(p, e) => write!(f, "{}: {e}", p.display()),
             OedometerError::Interrupted(n) => {
                 write!(f, "stopped as asked after {n} steps (checkpoint written)")
@@ -84,7 +93,17 @@ impl std::fmt::Display for OedometerError {
     }
 }
 
-impl std::error::Error for OedometerError {}
+impl std::error::Error for OedometerError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            OedometerError::Input(_) | OedometerError::Failed(_) => None,
+            OedometerError::Interrupted(_) => None,
+            OedometerError::Scene(e) | OedometerError::Checkpoint(_, e) => Some(e),
+            OedometerError::Stage(e) => Some(e),
+            OedometerError::Io(_, e) => Some(e),
+        }
+    }
+}
 
 type Res<T> = Result<T, OedometerError>;
 
@@ -139,7 +158,7 @@ fn write_json(path: &Path, v: &Value) -> Res<()> {
 
 fn restore(path: &Path) -> Res<SceneFile> {
     restore_checkpoint(&read_json(path)?)
-        .map_err(|e| OedometerError::Failed(format!("{}: {e}", path.display())))
+        .map_err(|e| OedometerError::Checkpoint(path.to_path_buf(), e))
 }
 
 /// Steps for a duration (at least 1 when positive).
@@ -243,8 +262,7 @@ pub fn run(
     if opts.prepare_only {
         return Ok(record);
     }
-    let settled_scene =
-        parse_scene(&prep.settled).map_err(|e| OedometerError::Failed(e.to_string()))?;
+    let settled_scene = parse_scene(&prep.settled).map_err(OedometerError::Scene)?;
     let top = top_of(&settled_scene.scene)
         .ok_or_else(|| OedometerError::Failed("no grain in the settled packing".into()))?;
     let variants = load_variants(

@@ -151,7 +151,7 @@ pub(super) fn prepare(
     };
     // dt: the estimate on the placed grains, fixed from here on.
     let dt = parse_scene(&placed)
-        .map_err(|e| OedometerError::Failed(e.to_string()))?
+        .map_err(OedometerError::Scene)?
         .scene
         .params
         .dt;

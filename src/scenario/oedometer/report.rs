@@ -24,8 +24,7 @@ fn finished_variants(cfg: &Config, out: &Path) -> Vec<(f64, String, PathBuf)> {
 
 /// The scenes of a variant's three snapshots: start of loading, peak, after unloading.
 fn snapshots(dir: &Path) -> Res<Vec<(String, Scene)>> {
-    let start = parse_scene(&read_json(&dir.join("stage.json"))?)
-        .map_err(|e| OedometerError::Failed(e.to_string()))?;
+    let start = parse_scene(&read_json(&dir.join("stage.json"))?).map_err(OedometerError::Scene)?;
     Ok(vec![
         ("start of loading".to_string(), start.scene),
         (

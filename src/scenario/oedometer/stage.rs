@@ -5,7 +5,6 @@
 use super::drivers::StageDriver;
 use super::{OedometerError, Progress, Res, io, restore, write_json};
 use crate::dem::file::{SceneFile, parse_scene};
-use crate::dem::run::RunError;
 use crate::dem::scene::Scene;
 use crate::dem::stage::{Driver, Ended, Stage};
 use crate::dem::vtk::{Collection, write_snapshot};
@@ -42,15 +41,6 @@ impl Driver for Steps<'_> {
     }
     fn snapshot(&self, step: u64) -> Option<&'static str> {
         self.0.snapshot(step)
-    }
-}
-
-fn stage_error(e: RunError) -> OedometerError {
-    match e {
-        RunError::Input(m) => OedometerError::Input(m),
-        RunError::Step(m) => OedometerError::Failed(m),
-        RunError::NonFinite(m) => OedometerError::NonFinite(m),
-        RunError::Io(p, e) => OedometerError::Io(p, e),
     }
 }
 
@@ -102,7 +92,7 @@ pub(super) fn run_stage(
             )));
         }
         None => {
-            let f = parse_scene(doc).map_err(|e| OedometerError::Failed(e.to_string()))?;
+            let f = parse_scene(doc).map_err(OedometerError::Scene)?;
             write_json(&dir.join("stage.json"), doc)?;
             (f, false)
         }
@@ -123,7 +113,7 @@ pub(super) fn run_stage(
             .map(|limit| file.scene.step + limit.saturating_sub(budget.1)),
     };
     let mut scene = file.scene.clone();
-    stage.open(&scene, resumed).map_err(stage_error)?;
+    stage.open(&scene, resumed).map_err(OedometerError::Stage)?;
     if !resumed {
         write_snapshot(dir, "start", &scene, name, &mut Collection::default())
             .map_err(|(p, e)| OedometerError::Io(p, e))?;
@@ -138,7 +128,7 @@ pub(super) fn run_stage(
                 time: s.time,
             })
         })
-        .map_err(stage_error);
+        .map_err(OedometerError::Stage);
     budget.1 += scene.step - file.scene.step;
     budget.2.add(&scene.filter_counts);
     match ended? {
