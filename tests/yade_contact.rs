@@ -11,33 +11,28 @@
 //! and where our normal is well determined (status `ok`, no face lying in planes of both grains)
 //! its normal and normal force agree, the normal up to YADE's orientation convention.
 //!
-//! The same classification is in `scripts/yade/report.py` (`step2_verdict`). A missing input
-//! file fails the test: the comparison is never skipped.
+//! The same classification is in `scripts/yade/report.py` (`step2_verdict`). The bounds both
+//! apply are in `golden/yade/tolerances.json` (`contact`, `yade`), with their units and reasons;
+//! the counts and named sets of the checked-in run are pinned here. A missing input file fails
+//! the test: the comparison is never skipped.
 
 use serde_json::Value;
 use std::collections::BTreeMap;
+use std::sync::LazyLock;
 mod common;
+use common::tolerances::value;
 use common::{V3, arr, cross, dot, golden, norm, num, read_json, sub, vec3};
 
 /// Relative volume error allowed, in units of the model eps L A / V (L: largest coordinate of
-/// P_I, A: its surface area; YADE constructs in world coordinates): each vertex YADE constructs
-/// (three planes, a 3x3 solve in double) is off by a few eps L, which moves every face by that
-/// much, a volume error of (a few) eps L A. The constant: measured maximum of error / model 9.6
-/// in the checked-in run (pairs within 100 grain sizes of the origin), 38 under another heap
-/// layout (`contact-rand-160`, the fallback check of `scripts/yade/run --check-other-layout`,
-/// which uses the same constant); allowed 100.
-const VOLUME_K: f64 = 100.0;
+/// P_I, A: its surface area).
+static VOLUME_K: LazyLock<f64> = LazyLock::new(|| value(&["contact", "volume_k"]));
 /// Normal angle allowed (rad), in units of the model eps (sum of shell-curve segment lengths)
-/// L^2 / (lambda_2 - lambda_1): YADE's segment covariance, accumulated in world coordinates,
-/// cancels |x|^2 terms against the curve's spread, an absolute error eps (sum of lengths) L^2
-/// in the matrix, which turns the eigenvector by that over the eigenvalue gap (first-order
-/// perturbation). Measured maximum of angle / model: 1.1 (pairs within 100 grain sizes of the
-/// origin); allowed ten times that.
-const ANGLE_K: f64 = 10.0;
-/// An angle tolerance above this (rad) does not test a normal: the model says YADE's double
-/// precision does not determine it (an eigenvalue gap near the covariance's rounding). Such
-/// normals are not compared, and they must be exactly [`UNDETERMINED_NORMALS`].
-const MAX_ANGLE_TOL: f64 = 1e-2;
+/// L^2 / (lambda_2 - lambda_1).
+static ANGLE_K: LazyLock<f64> = LazyLock::new(|| value(&["contact", "angle_k"]));
+/// An angle tolerance above this (rad) does not test a normal: YADE's double precision does not
+/// determine it. Such normals are not compared, and they must be exactly
+/// [`UNDETERMINED_NORMALS`].
+static MAX_ANGLE_TOL: LazyLock<f64> = LazyLock::new(|| value(&["contact", "max_angle_tol"]));
 /// The overlaps whose normal YADE's double precision does not determine, by the model (its
 /// allowed angle in the checked-in data): contact-large-rand-007 (1.5e4 rad),
 /// contact-large-rand-012 (4.7e3 rad), contact-large-tetra-apex-1e-6 (3.0e4 rad). All three are
@@ -56,13 +51,12 @@ const UNDETERMINED_NORMALS: [&str; 3] = [
 const MIN_AGREEING: usize = 175;
 const MIN_NORMALS_COMPARED: usize = 139;
 const MIN_FORCES_COMPARED: usize = 71;
-/// Smallest angle tolerance (rad), for models that come out below the rounding of the angle.
-const ANGLE_FLOOR: f64 = 1e-14;
-/// Contact point distance / min(V_A, V_B)^(1/3) allowed. Measured maximum: 7.5e-14 (pairs
-/// within 100 grain sizes of the origin).
-const POINT_TOL: f64 = 1e-10;
+/// Smallest angle tolerance (rad).
+static ANGLE_FLOOR: LazyLock<f64> = LazyLock::new(|| value(&["contact", "angle_floor"]));
+/// Contact point distance / min(V_A, V_B)^(1/3) allowed.
+static POINT_TOL: LazyLock<f64> = LazyLock::new(|| value(&["contact", "point_tol"]));
 /// A pair is "far from the origin" when L exceeds this many grain sizes.
-const FAR: f64 = 100.0;
+static FAR: LazyLock<f64> = LazyLock::new(|| value(&["contact", "far"]));
 
 /// Pairs far from the origin that disagree beyond the models, exactly these. YADE is not
 /// translation invariant there: contact-large-rand-005 and -010 (coordinates ~1e3, grain size
@@ -95,11 +89,11 @@ const NEVER_ESTABLISHED: [&str; 15] = [
     "contact-large-rand-002",
 ];
 
-/// YADE gives no geometry to an intersection with V <= 1e-25 (Polyhedra_Ig2.cpp).
-const YADE_V_MIN: f64 = 1e-25;
-/// YADE gives no geometry when V > min(V_A, V_B); an exact V this close (relative) to the smaller
-/// grain volume is a containment, where YADE's rounded V can exceed its rounded grain volume.
-const CONTAINMENT_REL: f64 = 1e-9;
+/// YADE gives no geometry to an intersection with V <= this (m^3).
+static YADE_V_MIN: LazyLock<f64> = LazyLock::new(|| value(&["yade", "v_min"]));
+/// An exact V this close (relative) to the smaller grain volume is a containment, where YADE
+/// gives no geometry.
+static CONTAINMENT_REL: LazyLock<f64> = LazyLock::new(|| value(&["yade", "containment_rel"]));
 
 fn neg(a: V3) -> V3 {
     [-a[0], -a[1], -a[2]]
@@ -284,7 +278,7 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
         let vb = num(&y["grains"]["b"]["volume"], "V_B");
         let v = ex.volume;
         if !flag(s2, "active") {
-            if v <= YADE_V_MIN || v >= (1.0 - CONTAINMENT_REL) * va.min(vb) {
+            if v <= *YADE_V_MIN || v >= (1.0 - *CONTAINMENT_REL) * va.min(vb) {
                 cutoffs += 1;
             } else if !flag(s1, "active") {
                 never_established.push(id.to_string());
@@ -296,7 +290,7 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
             continue;
         }
         let size = va.min(vb).cbrt();
-        let is_far = ex.coord_scale > FAR * size;
+        let is_far = ex.coord_scale > *FAR * size;
         let vy = num(&s2["penetration_volume"], "YADE V");
         let vol_ratio = (vy - v).abs() / v / ex.volume_model;
         let point = norm(sub(
@@ -304,15 +298,15 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
             ex.contact_point,
         )) / size;
         let mut bad = Vec::new();
-        if vol_ratio > VOLUME_K {
+        if vol_ratio > *VOLUME_K {
             bad.push(format!("volume {vy:e} vs {v:e} ({vol_ratio:.3e} x model)"));
         }
-        if point > POINT_TOL {
+        if point > *POINT_TOL {
             bad.push(format!("contact point error {point:.3e} x size"));
         }
         let mut angle_ratio = 0.0;
-        let tol = ANGLE_K * ex.angle_model.max(ANGLE_FLOOR);
-        if ex.normal_ok && !ex.coplanar && tol > MAX_ANGLE_TOL {
+        let tol = *ANGLE_K * ex.angle_model.max(*ANGLE_FLOOR);
+        if ex.normal_ok && !ex.coplanar && tol > *MAX_ANGLE_TOL {
             undetermined.push(id.to_string());
         } else if ex.normal_ok && !ex.coplanar {
             normals_compared += 1;
@@ -334,7 +328,7 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
                 }
             }
             let ang = angle(ny, n);
-            angle_ratio = ang / ex.angle_model.max(ANGLE_FLOOR);
+            angle_ratio = ang / ex.angle_model.max(*ANGLE_FLOOR);
             if ang > tol {
                 bad.push(format!(
                     "normal angle {ang:.3e} rad ({angle_ratio:.3e} x model)"
@@ -344,7 +338,7 @@ fn yade_agrees_with_exact_contacts_on_the_second_step() {
                 forces_compared += 1;
                 let fy = vec3(&s2["normal_force"], "YADE normal force");
                 let e_f = norm(sub(fy, f)) / norm(f);
-                let tol_f = VOLUME_K * ex.volume_model + tol + 4.0 * f64::EPSILON;
+                let tol_f = *VOLUME_K * ex.volume_model + tol + 4.0 * f64::EPSILON;
                 if e_f > tol_f {
                     bad.push(format!(
                         "normal force error {e_f:.3e} (allowed {tol_f:.3e})"

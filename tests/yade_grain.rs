@@ -14,46 +14,38 @@
 //! only for small grains, where it is a known defect).
 //!
 //! The same checks are in `scripts/yade/grain_report.py` (`count_failures`), which
-//! `scripts/yade/run --check` applies to a fresh YADE run. A missing input file fails the test:
-//! the comparison is never skipped.
+//! `scripts/yade/run --check` applies to a fresh YADE run; the tolerances of both are in
+//! `golden/yade/tolerances.json` (`grain`), with the measurements they rest on. A missing input
+//! file fails the test: the comparison is never skipped.
 
 use serde_json::Value;
 use std::collections::BTreeMap;
+use std::sync::LazyLock;
 mod common;
+use common::tolerances::{count as allowed, value};
 use common::{V3, arr, cross, dot, golden, norm, num, read_json, sub, vec3};
 
-/// Relative volume error allowed, |V_yade - V| / V. Measured maximum: 4.6e-16 (60 grains and
-/// 381 scaled copies; the rounding of the vertices and of a sum over a few dozen tetrahedra).
-/// 200x that, so that another summation order (another heap layout) passes, and far below a
-/// real defect (a merged face or a lost vertex changes V by 1e-9 and more).
-const VOLUME_TOL: f64 = 1e-13;
-/// Centroid distance allowed, in equivalent-sphere diameters (6 V / pi)^(1/3). Measured maximum:
-/// 5.9e-17.
-const CENTROID_TOL: f64 = 1e-14;
-/// Principal moment error allowed, |I_k,yade - I_k| / I_3 (I_3 our largest moment). Measured
-/// maximum: 1.2e-15.
-const MOMENT_TOL: f64 = 1e-13;
+/// Relative volume error allowed, |V_yade - V| / V.
+static VOLUME_TOL: LazyLock<f64> = LazyLock::new(|| value(&["grain", "volume_tol"]));
+/// Centroid distance allowed, in equivalent-sphere diameters (6 V / pi)^(1/3).
+static CENTROID_TOL: LazyLock<f64> = LazyLock::new(|| value(&["grain", "centroid_tol"]));
+/// Principal moment error allowed, |I_k,yade - I_k| / I_3 (I_3 our largest moment).
+static MOMENT_TOL: LazyLock<f64> = LazyLock::new(|| value(&["grain", "moment_tol"]));
 /// Principal axis angle allowed (as lines), in units of the model eps I_3 / gap_k, gap_k the
-/// distance of moment k to the nearest other moment (an eigenvector's sensitivity to a relative
-/// perturbation eps of the tensor; the first-order constant is 1). Axes of a repeated moment are
-/// not compared. Measured maximum: 2.1; allowed about 10 times that (other heap layouts change
-/// YADE's last bits).
-const AXIS_K: f64 = 20.0;
-/// YADE's `Polyhedra::Initialize` keeps the world-axis diagonal of the inertia tensor as the
-/// principal moments (orientation identity) when the off-diagonal entries of the unit-density
-/// tensor sum to less than 1e-13 in absolute value (m^5). Wrong moments from that shortcut are
-/// allowed only below this equivalent-sphere diameter (m). Measured: the largest diameter of the
-/// scale probe where it gave wrong moments is 6.4 mm (errors up to 0.33 I_3), the smallest
-/// where YADE still rotated 5.2 mm.
-const SHORTCUT_DEQ_MAX: f64 = 0.01;
-/// Grains YADE could not evaluate (crash, unusable shape). Measured: 0.
-const MAX_NOT_EVALUATED: usize = 0;
-/// Grains whose vertex count YADE changed (a given point not a vertex of YADE's hull; YADE then
-/// writes past the end of its vertex vector, within the capacity it kept). Measured: 0.
-const MAX_VERTEX_COUNT_CHANGES: usize = 0;
-/// Grains whose face count differs from ours (YADE merges adjacent faces whose normalised
-/// plane 4-vectors differ by less than 1e-9). Measured: 0.
-const MAX_FACE_COUNT_CHANGES: usize = 0;
+/// distance of moment k to the nearest other moment. Axes of a repeated moment are not compared.
+static AXIS_K: LazyLock<f64> = LazyLock::new(|| value(&["grain", "axis_k"]));
+/// Wrong moments from YADE's "inertia already diagonal" shortcut are allowed only below this
+/// equivalent-sphere diameter (m).
+static SHORTCUT_DEQ_MAX: LazyLock<f64> = LazyLock::new(|| value(&["grain", "shortcut_deq_max"]));
+/// Grains YADE could not evaluate (crash, unusable shape).
+static MAX_NOT_EVALUATED: LazyLock<usize> =
+    LazyLock::new(|| allowed(&["grain", "max_not_evaluated"]));
+/// Grains whose vertex count YADE changed.
+static MAX_VERTEX_COUNT_CHANGES: LazyLock<usize> =
+    LazyLock::new(|| allowed(&["grain", "max_vertex_count_changes"]));
+/// Grains whose face count differs from ours.
+static MAX_FACE_COUNT_CHANGES: LazyLock<usize> =
+    LazyLock::new(|| allowed(&["grain", "max_face_count_changes"]));
 
 fn count(v: &Value, what: &str) -> u64 {
     v.as_u64()
@@ -186,17 +178,17 @@ fn yade_agrees_with_exact_grain_mass_properties() {
         let m = ex.moments;
         vol.see(e_v, id);
         cen.see(e_c, id);
-        if e_v > VOLUME_TOL {
+        if e_v > *VOLUME_TOL {
             failures.push(format!("{id}: volume error {e_v:.3e}"));
         }
-        if e_c > CENTROID_TOL {
+        if e_c > *CENTROID_TOL {
             failures.push(format!("{id}: centroid error {e_c:.3e} d_eq"));
         }
         let yaxes = arr(&y["axes"], id);
         for k in 0..3 {
             let e_m = (m_yade[k] - m[k]).abs() / m[2];
             mom.see(e_m, id);
-            if e_m > MOMENT_TOL {
+            if e_m > *MOMENT_TOL {
                 failures.push(format!("{id}: moment {} error {e_m:.3e} I_3", k + 1));
             }
             let gap = (0..3)
@@ -207,7 +199,7 @@ fn yade_agrees_with_exact_grain_mass_properties() {
                 let ratio =
                     line_angle(vec3(&yaxes[k], id), ex.axes[k]) / (f64::EPSILON * m[2] / gap);
                 axis.see(ratio, id);
-                if ratio > AXIS_K {
+                if ratio > *AXIS_K {
                     failures.push(format!("{id}: axis {} off by {ratio:.3} x model", k + 1));
                 }
             }
@@ -224,10 +216,10 @@ fn yade_agrees_with_exact_grain_mass_properties() {
             let e_c = norm(sub(vec3(&p["centroid"], &at), c)) / (ex.d_eq * s);
             vol.see(e_v, &at);
             cen.see(e_c, &at);
-            if e_v > VOLUME_TOL {
+            if e_v > *VOLUME_TOL {
                 failures.push(format!("{at}: volume error {e_v:.3e}"));
             }
-            if e_c > CENTROID_TOL {
+            if e_c > *CENTROID_TOL {
                 failures.push(format!("{at}: centroid error {e_c:.3e} d_eq"));
             }
             if (
@@ -244,8 +236,8 @@ fn yade_agrees_with_exact_grain_mass_properties() {
                 .map(|j| (pm[j] - m[j] * s.powi(5)).abs() / (m[2] * s.powi(5)))
                 .fold(0.0, f64::max);
             let shortcut = p["identity_orientation"].as_bool().expect("flag");
-            if e_m > MOMENT_TOL {
-                if shortcut && ex.d_eq * s < SHORTCUT_DEQ_MAX {
+            if e_m > *MOMENT_TOL {
+                if shortcut && ex.d_eq * s < *SHORTCUT_DEQ_MAX {
                     shortcut_wrong += 1;
                 } else {
                     failures.push(format!(
@@ -265,7 +257,7 @@ fn yade_agrees_with_exact_grain_mass_properties() {
     eprintln!(
         "yade_grain: {} grains, {probes} scaled copies: maxima volume {:.3e} ({}), centroid \
          {:.3e} d_eq ({}), moments {:.3e} I_3 ({}), axes {:.3} x model ({}); {shortcut_wrong} \
-         scaled copies below d_eq {SHORTCUT_DEQ_MAX} m with YADE's 'already diagonal' shortcut",
+         scaled copies below d_eq {} m with YADE's 'already diagonal' shortcut",
         results.len(),
         vol.value,
         vol.at,
@@ -274,23 +266,24 @@ fn yade_agrees_with_exact_grain_mass_properties() {
         mom.value,
         mom.at,
         axis.value,
-        axis.at
+        axis.at,
+        *SHORTCUT_DEQ_MAX
     );
     let lists = [
         (
             "could not be evaluated by YADE",
             &not_evaluated,
-            MAX_NOT_EVALUATED,
+            *MAX_NOT_EVALUATED,
         ),
         (
             "changed their vertex count in YADE",
             &vertex_changes,
-            MAX_VERTEX_COUNT_CHANGES,
+            *MAX_VERTEX_COUNT_CHANGES,
         ),
         (
             "changed their face count in YADE",
             &face_changes,
-            MAX_FACE_COUNT_CHANGES,
+            *MAX_FACE_COUNT_CHANGES,
         ),
         ("disagree beyond the tolerances", &failures, 0),
     ];

@@ -24,17 +24,19 @@
 //! Every bound is about ten times (10 to 23 times) the largest value over ten runs of YADE on
 //! these cases: the checked-in one and nine under other heap layouts (another directory, glibc
 //! malloc tunables, address randomisation, the `yade` launcher), which change YADE's step 1 a lot
-//! and its step 2 in the last digits (README, "Reproducibility"). So the same bounds, in
-//! `scripts/yade/peak_report.py`, are the fallback check of a fresh run under another layout
-//! (`scripts/yade/run --check`); this test reads the checked-in file and also names its missed
+//! and its step 2 in the last digits (README, "Reproducibility"). So the same bounds,
+//! `golden/yade/tolerances.json` (`paper_peak`, per category, with the measurements), are also
+//! the fallback check of a fresh run under another layout (`scripts/yade/peak_report.py`,
+//! `scripts/yade/run --check`); this test reads the checked-in file and also names its missed
 //! contacts and pins its counts, so that it cannot pass on fewer cases. The perturbation tests at
 //! the end plant one error of each kind and check that it is caught. A missing input file fails
 //! the test.
 
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
-use std::sync::OnceLock;
+use std::sync::{LazyLock, OnceLock};
 mod common;
+use common::tolerances::{members, value};
 use common::{V3, arr, cross, dot, golden, norm, num, read_json, sub, vec3};
 
 /// Largest errors allowed on step 2 (existing contact), for every compared case of a category.
@@ -59,6 +61,7 @@ struct Step1Median {
 }
 
 struct Category {
+    /// Its name in golden/yade/tolerances.json, `paper_peak.categories`.
     name: &'static str,
     /// Cases of the category in the case file, all exact overlaps.
     cases: usize,
@@ -69,95 +72,52 @@ struct Category {
     step1_median: Step1Median,
 }
 
-/// The categories, with what YADE achieves on them. "Measured" is the checked-in run, then the
-/// largest over the ten runs.
-const CATEGORIES: [Category; 4] = [
-    // smallest: V_I 1.5e-15 to 1.4e-9 m^3 in grains of 1e-6 to 1e-5 m^3, so the error model of
-    // tests/yade_contact.rs, eps L A / V, is large (the step-2 volume error is up to 24 times it,
-    // 42 in other runs). Step 2, measured maxima: volume 4.4e-10 (4.4e-10; `paper-peak-smallest-001`,
-    // V = 1.5e-15), point 1.3e-13 (1.9e-13), angle 1.5e-8 (3.7e-8), force 1.5e-8 (3.7e-8).
-    // Step 1 is as good as step 2 for most: medians volume 4.0e-11 (4.7e-11), point 1.4e-13
-    // (2.2e-13), angle 5.2e-11 (6.6e-11); worst 3.9e-4 in volume, 1.4e-5 in point, 8.0e-5 rad.
-    Category {
-        name: "smallest",
-        cases: 60,
-        compared: 60,
-        step2: Step2 {
-            volume: 5e-9,
-            point: 2e-12,
-            angle: 5e-7,
-            force: 5e-7,
-        },
-        step1_median: Step1Median {
-            volume: 5e-10,
-            point: 5e-12,
-            angle: 1e-9,
-        },
-    },
-    // most_faces: P_I with 9 to 13 faces, V_I 1.6e-7 to 1.3e-6. Step 2, measured maxima: volume 8.0e-13
-    // (8.0e-13), point 2.5e-13 (2.5e-13), angle 2.9e-13 (6.0e-13), force 8.0e-13 (9.7e-13).
-    // Step 1 is the worst category: medians volume 3.2e-3 (3.6e-3), point 8.3e-4 (8.6e-4), angle
-    // 2.8e-3 (3.4e-3); worst `paper-peak-most_faces-035`, 36 % in volume, 0.25 sizes, 0.13 rad
-    // in every run.
-    Category {
-        name: "most_faces",
-        cases: 50,
-        compared: 49,
-        step2: Step2 {
-            volume: 1e-11,
-            point: 5e-12,
-            angle: 1e-11,
-            force: 1e-11,
-        },
-        step1_median: Step1Median {
-            volume: 5e-2,
-            point: 1e-2,
-            angle: 5e-2,
-        },
-    },
-    // ill_conditioned: the closest covariance eigenvalues, yet YADE's step-2 normal is as good
-    // as elsewhere (its angle is at most 1.6 times the normal model of tests/yade_contact.rs).
-    // Step 2, measured maxima: volume 1.1e-12 (2.2e-12), point 1.4e-13 (1.5e-13), angle 4.9e-12
-    // (6.3e-12), force 4.9e-12 (6.3e-12). Step 1 medians: volume 3.7e-4 (3.7e-4, down to 3.9e-5
-    // in other runs), point 2.0e-5 (3.6e-5), angle 2.3e-5 (6.6e-5); worst
-    // `paper-peak-ill_conditioned-031`, 83 % in volume, 0.59 sizes, 0.22 rad (in 5 of the runs).
-    Category {
-        name: "ill_conditioned",
-        cases: 50,
-        compared: 49,
-        step2: Step2 {
-            volume: 5e-11,
-            point: 2e-12,
-            angle: 1e-10,
-            force: 1e-10,
-        },
-        step1_median: Step1Median {
-            volume: 5e-3,
-            point: 5e-4,
-            angle: 1e-3,
-        },
-    },
-    // pieces: pieces of crushed grains (cut by exact planes: the longest coordinates). Step 2,
-    // measured maxima: volume 8.4e-13 (1.2e-11), point 6.3e-14 (4.6e-13), angle 6.6e-12
-    // (6.7e-12), force 6.6e-12 (1.2e-11). Step 1 medians: volume 4.9e-4 (9.4e-4), point 1.1e-4
-    // (1.6e-4), angle 9.4e-5 (1.5e-4); worst 5.4 % in volume (14 % in other runs).
-    Category {
-        name: "pieces",
-        cases: 60,
-        compared: 60,
-        step2: Step2 {
-            volume: 2e-10,
-            point: 5e-12,
-            angle: 1e-10,
-            force: 2e-10,
-        },
-        step1_median: Step1Median {
-            volume: 1e-2,
-            point: 2e-3,
-            angle: 2e-3,
-        },
-    },
+/// Per category, in the order of golden/yade/tolerances.json: its name, its number of cases and
+/// of cases compared on each step in the checked-in run (`Category::cases`, `compared`).
+const PINNED: [(&str, usize, usize); 4] = [
+    ("smallest", 60, 60),
+    ("most_faces", 50, 49),
+    ("ill_conditioned", 50, 49),
+    ("pieces", 60, 60),
 ];
+
+/// The categories: the bounds of golden/yade/tolerances.json (`paper_peak.categories`, with what
+/// YADE achieves on them) and the counts of [`PINNED`].
+fn categories() -> &'static [Category] {
+    static CATEGORIES: OnceLock<Vec<Category>> = OnceLock::new();
+    CATEGORIES.get_or_init(|| {
+        let cats = members(&["paper_peak", "categories"]);
+        let names: Vec<&str> = cats.iter().map(|(n, _)| *n).collect();
+        let pinned: Vec<&str> = PINNED.iter().map(|p| p.0).collect();
+        assert_eq!(
+            names, pinned,
+            "the categories of golden/yade/tolerances.json are not those pinned here"
+        );
+        PINNED
+            .iter()
+            .map(|&(name, cases, compared)| {
+                let b =
+                    |step: &str, what: &str| value(&["paper_peak", "categories", name, step, what]);
+                Category {
+                    name,
+                    cases,
+                    compared,
+                    step2: Step2 {
+                        volume: b("step2", "volume"),
+                        point: b("step2", "point"),
+                        angle: b("step2", "angle"),
+                        force: b("step2", "force"),
+                    },
+                    step1_median: Step1Median {
+                        volume: b("step1_median", "volume"),
+                        point: b("step1_median", "point"),
+                        angle: b("step1_median", "angle"),
+                    },
+                }
+            })
+            .collect()
+    })
+}
 
 /// The overlaps YADE never established in the checked-in run (no contact on step 1, so step 2
 /// was again a first evaluation), exactly these; they are also its only step-1 misses. Large
@@ -169,11 +129,11 @@ const NEVER_ESTABLISHED: [&str; 2] = [
     "paper-peak-ill_conditioned-033",
 ];
 
-/// YADE gives no geometry to an intersection with V <= 1e-25 (Polyhedra_Ig2.cpp).
-const YADE_V_MIN: f64 = 1e-25;
-/// YADE gives no geometry when V > min(V_A, V_B): an exact V this close (relative) to the
-/// smaller grain volume is a containment, where YADE's rounded V can exceed its grain volume.
-const CONTAINMENT_REL: f64 = 1e-9;
+/// YADE gives no geometry to an intersection with V <= this (m^3).
+static YADE_V_MIN: LazyLock<f64> = LazyLock::new(|| value(&["yade", "v_min"]));
+/// An exact V this close (relative) to the smaller grain volume is a containment, where YADE
+/// gives no geometry.
+static CONTAINMENT_REL: LazyLock<f64> = LazyLock::new(|| value(&["yade", "containment_rel"]));
 
 /// What the comparison needs of an exact result.
 struct Exact {
@@ -288,7 +248,7 @@ fn category_of(id: &str) -> Option<&'static Category> {
     if num.is_empty() || !num.bytes().all(|b| b.is_ascii_digit()) {
         return None;
     }
-    CATEGORIES.iter().find(|c| c.name == name)
+    categories().iter().find(|c| c.name == name)
 }
 
 /// Errors of YADE's step `s` against the exact contact `ex`; an orientation of the normal that
@@ -346,7 +306,7 @@ fn median(vals: impl Iterator<Item = f64>) -> Option<f64> {
 fn evaluate(exact: &BTreeMap<String, Exact>, yade: &Value) -> Outcome {
     assert_eq!(yade["format"], "polyoracle-yade-contact/1");
     let mut out = Outcome {
-        categories: CATEGORIES
+        categories: categories()
             .iter()
             .map(|c| (c.name, CategoryOutcome::default()))
             .collect(),
@@ -397,7 +357,7 @@ fn evaluate(exact: &BTreeMap<String, Exact>, yade: &Value) -> Outcome {
         }
         let va = num(&y["grains"]["a"]["volume"], "V_A");
         let vb = num(&y["grains"]["b"]["volume"], "V_B");
-        let cutoff = ex.volume <= YADE_V_MIN || ex.volume >= (1.0 - CONTAINMENT_REL) * va.min(vb);
+        let cutoff = ex.volume <= *YADE_V_MIN || ex.volume >= (1.0 - *CONTAINMENT_REL) * va.min(vb);
         for (k, s) in steps.iter().take(2).enumerate() {
             if flag(s, "active") {
                 // An orientation against ours fails on step 2 only: step 1's normals come from the
@@ -429,7 +389,7 @@ fn evaluate(exact: &BTreeMap<String, Exact>, yade: &Value) -> Outcome {
             }
         }
     }
-    for cat in &CATEGORIES {
+    for cat in categories() {
         let co = &out.categories[cat.name];
         let b = cat.step2;
         for (id, e) in &co.steps[1].compared {
@@ -486,7 +446,7 @@ fn max_of(vals: impl Iterator<Item = f64>) -> f64 {
 fn yade_on_the_paper_peak_contacts_meets_the_stated_bounds() {
     let (exact, yade) = inputs();
     let out = evaluate(exact, yade);
-    for cat in &CATEGORIES {
+    for cat in categories() {
         let co = &out.categories[cat.name];
         for (k, st) in co.steps.iter().enumerate() {
             let c = &st.compared;
@@ -520,7 +480,7 @@ fn yade_on_the_paper_peak_contacts_meets_the_stated_bounds() {
         out.step1_missed, named,
         "the overlaps without a YADE contact on step 1 changed"
     );
-    for cat in &CATEGORIES {
+    for cat in categories() {
         let co = &out.categories[cat.name];
         assert_eq!(co.cases, cat.cases, "{}: number of cases", cat.name);
         for (k, st) in co.steps.iter().enumerate() {
@@ -597,7 +557,7 @@ fn get_vec(v: &Value) -> V3 {
 
 #[test]
 fn perturbation_volume_error_is_caught() {
-    for cat in &CATEGORIES {
+    for cat in categories() {
         let mut id = String::new();
         let f = failures_with(|y| {
             let (i, k) = case_of(y, cat.name);
@@ -612,7 +572,7 @@ fn perturbation_volume_error_is_caught() {
 
 #[test]
 fn perturbation_contact_point_shift_is_caught() {
-    for cat in &CATEGORIES {
+    for cat in categories() {
         let mut id = String::new();
         let f = failures_with(|y| {
             let (i, k) = case_of(y, cat.name);
@@ -631,7 +591,7 @@ fn perturbation_contact_point_shift_is_caught() {
 
 #[test]
 fn perturbation_normal_rotation_is_caught() {
-    for cat in &CATEGORIES {
+    for cat in categories() {
         let mut id = String::new();
         let f = failures_with(|y| {
             let (i, k) = case_of(y, cat.name);
@@ -658,7 +618,7 @@ fn perturbation_normal_rotation_is_caught() {
 
 #[test]
 fn perturbation_normal_force_error_is_caught() {
-    for cat in &CATEGORIES {
+    for cat in categories() {
         let mut id = String::new();
         let f = failures_with(|y| {
             let (i, k) = case_of(y, cat.name);
@@ -691,7 +651,7 @@ fn perturbation_unexplained_flip_is_caught() {
 
 #[test]
 fn perturbation_step1_median_is_caught() {
-    for cat in &CATEGORIES {
+    for cat in categories() {
         let f = failures_with(|y| {
             for c in y["cases"].as_array_mut().unwrap() {
                 let in_cat =

@@ -7,17 +7,22 @@
 //! `golden/yade/SCENES.md`). Compared: the steps with a contact force (time of first impact,
 //! contact durations, bounces), the bodies at YADE's output steps (positions, velocities, angular
 //! velocities, rotations since step 0), the contact forces at every step, kinetic energies and
-//! the final state. Every tolerance below was chosen from the measured difference (quoted), with
-//! a margin, and a reason. `scripts/yade/scenes_report.py` makes the same checks with the same
-//! tolerances for the report and for `scripts/yade/run --check`. A missing YADE file fails.
+//! the final state. Which checks each scene makes, and their tolerances, each chosen from the
+//! measured difference (quoted) with a margin and a reason, are in `golden/yade/tolerances.json`
+//! (`scenes`); `scripts/yade/scenes_report.py` makes the same checks with the same tolerances for
+//! the report and for `scripts/yade/run --check`. A missing YADE file fails.
 
 use polyoracle::dem::file::parse_scene;
 use polyoracle::dem::vec::{V3, dot, mat_t_vec, norm, quat_matrix, sub};
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+mod common;
+use common::tolerances::{members, value};
 
-/// The checks, as in scenes_report.py (`checks`). Units: steps, m, m/s, rad/s, rad; `Rel`:
+/// The checks, as in scenes_report.py (`checks`), each under its name in
+/// golden/yade/tolerances.json ([`Check::named`]). Units: steps, m, m/s, rad/s, rad; `Rel`:
 /// relative to our value (to our peak for force series).
 #[derive(Clone, Copy, Debug)]
 enum Check {
@@ -59,8 +64,8 @@ enum Check {
     Drift,
     /// Largest |w| of a free body over the output steps, each engine (rad/s).
     DriftSpin,
-    /// |contact steps at the Coulomb cap (|F_s| >= (1 - 1e-9) tan(phi) |F_n|), ours - YADE's|
-    /// (a count of (step, contact) pairs).
+    /// |contact steps at the Coulomb cap (|F_s| >= (1 - cap_slack) tan(phi) |F_n|), ours -
+    /// YADE's| (a count of (step, contact) pairs).
     CapSteps,
     /// The pairs of bodies that touched: the same set in both, and the largest shift of a pair's
     /// first contact step (steps).
@@ -93,215 +98,75 @@ enum Check {
 }
 use Check::*;
 
-/// Two equal 40 mm cubes head-on at 1 m/s, no gravity, damping or friction
-/// (`scripts/scenes/head_on.json`). Their side faces are coplanar: the paper's shell-curve
-/// normal is degenerate. Once rounding tilts a cube (the 1e-80 residue of our MPFR normal on the
-/// first step, YADE's double rounding), the side faces of P_I come from either cube and the
-/// least-squares normal tilts by up to overlap / side, 2.7e-3 rad here, differently in the two
-/// engines (golden/yade/README.md, "Scenes"). So sideways velocity and spin are only bounded;
-/// along the axis the engines agree to the effect of the tilt on the axial force.
-const HEAD_ON: &[(Check, f64)] = &[
-    // Both evaluate the same positions with the same order of operations: the same steps.
-    // Measured 0 and 0 (contact from step 102 to 133 in both).
-    (FirstContact, 1.0),
-    (Intervals, 1.0),
-    // Measured 6.9e-6: the tilts (up to 2.7e-3 and 1.9e-3 rad) take 1 - cos of the force off
-    // the axis, differently.
-    (PeakForceRel, 1e-4),
-    // The rebound, 0.50005 m/s for each cube in both engines; measured 5.1e-6 m/s.
-    (FinalVx, 5e-5),
-    // Measured 1.5e-5.
-    (KineticEndRel, 1e-4),
-    // Both engines gain energy: 2.5e-4 (ours) and 2.4e-4 (YADE) of the kinetic energy; 2.1e-4
-    // of ours is the leapfrog's error at omega dt = 0.098 (it shrinks with dt), about 4.5e-5 the
-    // sideways and spin energy the tilted normal puts in, which does not shrink with dt (the
-    // normal is not the gradient direction of V_I there: the force is not conservative).
-    (EnergyChange, 1e-3),
-    // Measured 2.1e-3 m/s (ours), 9.8e-4 (YADE): of order (tilt) x (impulse) / mass.
-    (SidewaysSpeed, 5e-3),
-    // Measured 0.16 rad/s (ours), 0.074 (YADE).
-    (Spin, 0.5),
-];
+impl Check {
+    /// The check of name `name` in golden/yade/tolerances.json; `entry` its entry (for the step
+    /// of the early-window checks).
+    fn named(name: &str, entry: &Value) -> Check {
+        let until = || {
+            entry["until_step"].as_u64().unwrap_or_else(|| {
+                panic!("golden/yade/tolerances.json: {name} needs an until_step")
+            })
+        };
+        match name {
+            "first_contact" => FirstContact,
+            "intervals" => Intervals,
+            "position" => Position,
+            "velocity" => Velocity,
+            "angular_velocity" => AngularVelocity,
+            "rotation" => Rotation,
+            "force_series_rel" => ForceSeriesRel,
+            "shear_rel" => ShearRel,
+            "peak_force_rel" => PeakForceRel,
+            "final_vx" => FinalVx,
+            "final_height" => FinalHeight,
+            "kinetic_end_rel" => KineticEndRel,
+            "energy_change" => EnergyChange,
+            "sideways_speed" => SidewaysSpeed,
+            "spin" => Spin,
+            "support_rel" => SupportRel,
+            "drift" => Drift,
+            "drift_spin" => DriftSpin,
+            "cap_steps" => CapSteps,
+            "pair_firsts" => PairFirsts,
+            "early_position" => EarlyPosition(until()),
+            "early_angular_velocity" => EarlyAngularVelocity(until()),
+            "mean_height" => MeanHeight,
+            "kinetic_envelope_rel" => KineticEnvelopeRel,
+            "contact_count" => ContactCount,
+            "load_rel" => LoadRel,
+            "energy_lost_rel" => EnergyLostRel,
+            "rest_drift" => RestDrift,
+            "rest_drift_yade_at_least" => RestDriftYadeAtLeast,
+            "rest_shear" => RestShear,
+            "rest_shear_yade_at_least" => RestShearYadeAtLeast,
+            _ => panic!("golden/yade/tolerances.json: no check is named {name}"),
+        }
+    }
+}
 
-/// A 40 mm and a 30 mm cube head-on (`scripts/scenes/head_on_unequal.json`, the cubes of
-/// tests/dem.rs): the small cube's face lies inside the large one's, the shell curve is a planar
-/// square and the normal exact, nothing breaks the symmetry: the engines agree to rounding.
-const HEAD_ON_UNEQUAL: &[(Check, f64)] = &[
-    (FirstContact, 1.0),      // measured 0
-    (Intervals, 1.0),         // measured 0 (102 to 133)
-    (Position, 1e-12),        // m; measured 7.2e-17
-    (Velocity, 1e-10),        // m/s; measured 4.0e-14
-    (AngularVelocity, 1e-10), // rad/s; measured 9.7e-16 (YADE's rounding; ours 5e-78)
-    (PeakForceRel, 1e-10),    // measured 3.5e-15
-    (FinalVx, 1e-10),         // m/s; measured 4.0e-14
-    (KineticEndRel, 1e-10),   // measured 9.5e-14
-    // The leapfrog's error at omega dt = 0.095, the same in both: 7.2e-4.
-    (EnergyChange, 2e-3),
-    (SidewaysSpeed, 1e-12), // m/s; measured 7e-80 (ours), 1.0e-17 (YADE)
-    (Spin, 1e-12),          // rad/s; measured 5e-78, 9.7e-16
-];
+/// A scene's name and its checks with their tolerances.
+type SceneChecks = (&'static str, Vec<(Check, f64)>);
 
-/// A 40 x 30 x 20 mm brick dropped flat from 1 mm onto a fixed steel plate, gravity, damping
-/// 0.2, friction 0.5 (`scripts/scenes/drop.json`): 11 impacts, at rest at the end.
-const DROP: &[(Check, f64)] = &[
-    (FirstContact, 1.0), // measured 0 (step 799)
-    (Intervals, 1.0),    // measured 0 (the same 11 intervals)
-    // Measured 2.2e-9 m and 6.7e-6 m/s. The runs agree to 1e-15 m until step 3721, the last
-    // step of the 7th impact: the intersection is a slab 2.9e-10 m thin and YADE's volume is
-    // 83 % off (its first choice of interior point, the previous contact point, lies outside
-    // the slab, and its fallback is ill-conditioned); that force error (2.6e-4 N for one step)
-    // changes v by 1e-7 m/s, and the four later impacts amplify it.
-    (Position, 1e-7),
-    (Velocity, 1e-4),
-    (ForceSeriesRel, 1e-3), // measured 9.1e-5, the same cause
-    // The peak is the first impact, where everything agrees; measured 3.0e-14.
-    (PeakForceRel, 1e-10),
-    // Resting height 9.99944e-3 m in both (penetration 0.56 um); measured 1.0e-10 m.
-    (FinalHeight, 1e-8),
-    // A residual bounce: measured 6.2e-3 (ours), 6.1e-3 (YADE) of the weight.
-    (SupportRel, 0.02),
-    // A vertical drop stays vertical: measured 1.5e-81 m, 1e-77 rad/s (ours: MPFR residues of
-    // the normal), 2.0e-15 m, 5.6e-11 rad/s (YADE's double rounding).
-    (Drift, 1e-12),
-    (DriftSpin, 1e-9),
-];
-
-/// The same brick spinning at 3 rad/s about y (`scripts/scenes/drop_spin.json`): it lands on an
-/// edge and rocks, with friction (shear forces, Coulomb cap, rotation), 13 impacts.
-const DROP_SPIN: &[(Check, f64)] = &[
-    (FirstContact, 1.0),     // measured 0 (step 506)
-    (Intervals, 1.0),        // measured 0 (the same 13 intervals)
-    (Position, 1e-8),        // m; measured 2.9e-11
-    (Velocity, 1e-5),        // m/s; measured 1.8e-7
-    (AngularVelocity, 1e-3), // rad/s; measured 1.3e-5 (near rest, from spin 3 rad/s)
-    (Rotation, 1e-6),        // rad; measured 1.8e-9
-    (ForceSeriesRel, 1e-5),  // measured 2.1e-7
-    (ShearRel, 1e-4),        // measured 7.0e-6
-    (PeakForceRel, 1e-10),   // measured 5.4e-14
-    (FinalHeight, 1e-8),     // m; measured 5.3e-14
-    (SupportRel, 0.02),      // measured 7.5e-7 (ours), 8.4e-7 (YADE)
-];
-
-/// An oblique collision of two ballast grains with friction (`scripts/scenes/oblique.json`,
-/// `scripts/scenes/make_oblique.py`): grain a at 0.5 m/s, grain b at rest with its centroid 10 mm
-/// off a's path; no gravity, no damping, k_n 1e9 N/m^3, k_s 1e6 N/m, friction 0.5. Two contact
-/// intervals (the spinning grains touch again), 649 of 1117 contact steps at the Coulomb cap,
-/// sticking between; separated at the end. The engines agree to rounding, except that YADE
-/// misses the first step (its first-step defect).
-const OBLIQUE: &[(Check, f64)] = &[
-    // Measured 1: at step 114 our V_I is 1.6e-15 m^3 (F_n 8.2e-7 N); YADE's Ig2 made no
-    // usable geometry on that first evaluation (the interior-point defect of a new contact,
-    // golden/yade/README.md), Law2 dropped the interaction, and step 115 made it again.
-    (FirstContact, 1.0),
-    (Intervals, 1.0), // measured 1 (114-482, 946-1693; YADE 115-482, 946-1693)
-    // The missed step changes the velocities by 8e-11 m/s; the shear is at the cap on the
-    // following steps in both, which erases the history. Measured 2.9e-12 m, 1.0e-9 m/s,
-    // 1.2e-7 rad/s (spin 18 rad/s), 3.6e-10 rad.
-    (Position, 1e-10),
-    (Velocity, 1e-7),
-    (AngularVelocity, 1e-5),
-    (Rotation, 1e-8),
-    (ForceSeriesRel, 1e-6), // measured 4.5e-8, the missed step 114
-    (ShearRel, 1e-6),       // measured 3.0e-8
-    (PeakForceRel, 1e-8),   // measured 7.9e-10
-    (KineticEndRel, 1e-8),  // measured 2.8e-10 (3.9 % of the kinetic energy lost to friction)
-    (CapSteps, 2.0),        // measured 1 (649 of 1117, YADE 648 of 1116: the missed step)
-];
-
-/// A brick sliding at 0.2 m/s on a fixed plate until friction stops it
-/// (`scripts/scenes/slide.json`; the control for slide_two: one frictional contact).
-const SLIDE: &[(Check, f64)] = &[
-    // Placed at its resting overlap: contact from step 1. Measured 0 and 0.
-    (FirstContact, 1.0),
-    (Intervals, 1.0),
-    (Position, 1e-10),       // m; measured 2.5e-13
-    (Velocity, 1e-7),        // m/s; measured 1.3e-9
-    (AngularVelocity, 1e-6), // rad/s; measured 1.0e-8
-    (Rotation, 1e-9),        // rad; measured 3.8e-12
-    (ForceSeriesRel, 1e-5),  // measured 6.1e-7
-    (ShearRel, 1e-6),        // measured 9.6e-8
-    (CapSteps, 2.0),         // measured 0 (1556 of 2000 in both)
-    (FinalHeight, 1e-10),    // m; measured 1.2e-13
-];
-
-/// The sliding brick of slide.json and a second brick at rest on the same plate 0.1 m away
-/// (`scripts/scenes/slide_two.json`). The bricks never touch: in our engine the brick at rest
-/// stays put and its contact has no shear; YADE's Law2 keeps one shear force for all contacts
-/// (a member of the functor), so the brick at rest inherits the slider's friction force, at the
-/// Coulomb cap, and is dragged (golden/yade/README.md, "Scenes"). Our engine is the reference.
-const SLIDE_TWO: &[(Check, f64)] = &[
-    (FirstContact, 1.0), // measured 0
-    (Intervals, 1.0),    // measured 0 (1-2000)
-    // Ours: measured 1.3e-89 m and |F_s| / cap 1.8e-82 (MPFR residues of the normal).
-    (RestDrift, 1e-12),
-    (RestShear, 1e-12),
-    // YADE: measured 5.3e-4 m (dragged at up to 0.0184 m/s = mu m g / (k_s dt)) and 1.0 (the
-    // slider's shear force, at the cap, from step 2 on).
-    (RestDriftYadeAtLeast, 1e-4),
-    (RestShearYadeAtLeast, 0.5),
-];
-
-/// Box20's floor and its first grain alone (`scripts/scenes/box20_grain0.json`, 5000 steps):
-/// the grain lands on a vertex, rocks and bounces (three contact intervals, 1191 of 1988
-/// contact steps at the Coulomb cap). One contact at a time: the engines agree to rounding, so
-/// the divergence of box20_short is YADE's shared shear force, not chaos (our grain 0 in box20
-/// is bit for bit this grain: contacts are independent in our engine).
-const BOX20_GRAIN0: &[(Check, f64)] = &[
-    (FirstContact, 1.0),     // measured 0 (step 799)
-    (Intervals, 1.0),        // measured 0
-    (Position, 1e-12),       // m; measured 6.6e-15 (in three YADE heap layouts)
-    (Velocity, 1e-10),       // m/s; measured 9.8e-13
-    (AngularVelocity, 1e-8), // rad/s; measured 6.1e-11
-    (Rotation, 1e-11),       // rad; measured 1.8e-13
-    (ForceSeriesRel, 1e-9),  // measured 6.2e-12
-    (ShearRel, 1e-9),        // measured 8.5e-12
-    (PeakForceRel, 1e-10),   // measured 6.4e-13
-    (CapSteps, 2.0),         // measured 0
-];
-
-/// The first 2000 steps of box20 (`scripts/scenes/box20_short.json`, from box20.json by
-/// derive_scene.py; 5000 steps would take our engine 4.5 min): 20 ballast grains dropped 1 mm
-/// onto the steel floor of a box, damping 0.2, friction 0.5. Every grain lands on step 799 and
-/// touches only the floor (no grain or wall contact in either engine); about 15 frictional
-/// contacts at a time. YADE's Law2 shares one shear force among them, so from step 800 on each
-/// contact starts from another grain's shear force: the grains' rotations differ by 0.17 rad/s
-/// after 100 steps and 3.8 rad/s after 600 (ours: the same grain alone, box20_grain0, agrees
-/// with YADE to 6e-11 rad/s). So only the fall, the first impacts and statistics are compared;
-/// the statistics' tolerances measure the effect of YADE's defect (four YADE runs, different
-/// heap layouts, which change how the shear leaks: the spread is quoted), not an accuracy.
-/// YADE writes contact rows only at its output steps and on the first step of each contact.
-const BOX20_SHORT: &[(Check, f64)] = &[
-    // The same 20 (floor, grain) pairs, all first on step 799; measured 0.
-    (PairFirsts, 1.0),
-    // Identical up to the step after the first impacts: 1.2e-16 m (YADE's centroids of the f64
-    // vertices), 1.3e-11 to 1.4e-11 rad/s (the first shear forces).
-    (EarlyPosition(800), 1e-12),
-    (EarlyAngularVelocity(800), 1e-9),
-    // Mean height of the grains (25.4 mm at the end); measured 2.8e-4 to 3.1e-4 m.
-    (MeanHeight, 1e-3),
-    // Measured 0.12 to 0.14 of our peak 0.0242 J.
-    (KineticEnvelopeRel, 0.3),
-    // Measured 4 to 5 (at the end ours has all 20 grains in the air, YADE 4 or 5 on the floor).
-    (ContactCount, 8.0),
-    // The floor's load, up to 4.5 times the weight at the first impacts; measured 0.41 to 0.43.
-    (LoadRel, 1.0),
-    // Ours loses 0.0179 J (damping; friction 1.7e-9 J: our grains stick), YADE 0.36 to 0.46
-    // more (its leaked shear forces slide at the cap).
-    (EnergyLostRel, 1.0),
-];
-
-/// The scenes and their checks, in the order of golden/yade/scenes/index.json.
-const SCENES: &[(&str, &[(Check, f64)])] = &[
-    ("head_on", HEAD_ON),
-    ("head_on_unequal", HEAD_ON_UNEQUAL),
-    ("drop", DROP),
-    ("drop_spin", DROP_SPIN),
-    ("oblique", OBLIQUE),
-    ("slide", SLIDE),
-    ("slide_two", SLIDE_TWO),
-    ("box20_grain0", BOX20_GRAIN0),
-    ("box20_short", BOX20_SHORT),
-];
+/// The scenes and their checks, in the order of golden/yade/tolerances.json (`scenes.scenes`),
+/// which is that of golden/yade/scenes/index.json.
+fn scenes() -> &'static [SceneChecks] {
+    static SCENES: OnceLock<Vec<SceneChecks>> = OnceLock::new();
+    SCENES.get_or_init(|| {
+        members(&["scenes", "scenes"])
+            .into_iter()
+            .map(|(name, _)| {
+                let checks = members(&["scenes", "scenes", name, "checks"])
+                    .into_iter()
+                    .map(|(c, entry)| {
+                        let tol = value(&["scenes", "scenes", name, "checks", c]);
+                        (Check::named(c, entry), tol)
+                    })
+                    .collect();
+                (name, checks)
+            })
+            .collect()
+    })
+}
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -651,7 +516,8 @@ fn evaluate(
         .collect();
     let mu = |(a, b): (usize, usize)| phi[a].min(phi[b]).tan();
     // A contact at the Coulomb cap (within rounding: the engines' tan may differ by an ulp).
-    let at_cap = |r: &ContactRow| norm(r.shear) >= (1.0 - 1e-9) * mu(r.pair) * r.f_n;
+    let cap_slack = value(&["scenes", "cap_slack"]);
+    let at_cap = |r: &ContactRow| norm(r.shear) >= (1.0 - cap_slack) * mu(r.pair) * r.f_n;
     let cap_steps = |r: &Run| {
         r.contacts
             .iter()
@@ -990,10 +856,10 @@ fn evaluate(
 }
 
 fn compare(name: &str) {
-    let checks = SCENES
+    let checks = &scenes()
         .iter()
         .find(|s| s.0 == name)
-        .expect("a scene of SCENES")
+        .expect("a scene of golden/yade/tolerances.json")
         .1;
     let (doc, free, ours) = run_ours(name);
     let yade = run_yade(name, &free, doc_gravity(&doc));
@@ -1082,6 +948,6 @@ fn every_yade_scene_is_checked() {
         .iter()
         .map(|s| s["name"].as_str().unwrap())
         .collect();
-    let ours: Vec<&str> = SCENES.iter().map(|s| s.0).collect();
+    let ours: Vec<&str> = scenes().iter().map(|s| s.0).collect();
     assert_eq!(names, ours);
 }

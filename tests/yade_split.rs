@@ -22,7 +22,8 @@
 //!   gap.
 //!
 //! The same figures are in `scripts/yade/split_report.py`, which `scripts/yade/run --check`
-//! applies to a fresh YADE run. A missing input file fails the test.
+//! applies to a fresh YADE run; the tolerances of both are in `golden/yade/tolerances.json`
+//! (`split`), with the measurements they rest on. A missing input file fails the test.
 
 use polyoracle::ConvexPolyhedron;
 use polyoracle::exact::{Plane, Point, rational_to_f64};
@@ -31,24 +32,20 @@ use polyoracle::io::{Op, parse_cases};
 use rug::{Integer, Rational};
 use serde_json::Value;
 use std::collections::BTreeMap;
+use std::sync::LazyLock;
 mod common;
+use common::tolerances::value;
 use common::{V3, arr, golden, num, read_json, vec3};
 
-/// Relative piece volume error allowed, |V_yade - V| / V. Measured maximum 8.8e-8 (a random
-/// ballast grain; YADE clips in the dual space about an interior point 1e-6 m from the cut, so
-/// its vertices on the cut carry errors of about eps (L / 1e-6)^2 relative, L the grain size:
-/// 4e-8 for L = 2 cm); the axis-aligned boxes agree to 1e-15. About 10x the maximum; leaving
-/// out the gap costs gap/2 x cut area / V: median 8e-7, up to 4e-6 here.
-const VOLUME_TOL: f64 = 1e-6;
+/// Relative piece volume error allowed, |V_yade - V| / V.
+static VOLUME_TOL: LazyLock<f64> = LazyLock::new(|| value(&["split", "volume_tol"]));
 /// Centroid distance allowed between matched pieces, in equivalent-sphere diameters of the
-/// grain. Measured maximum 3e-8 (same cause); a piece of the other 45-degree plane or of a
-/// different choice inside a repeated eigenspace is off by 1e-2 and more.
-const CENTROID_TOL: f64 = 1e-6;
+/// grain.
+static CENTROID_TOL: LazyLock<f64> = LazyLock::new(|| value(&["split", "centroid_tol"]));
 /// The median volume error with the gap must be this many times below the one without it.
-const GAP_FACTOR: f64 = 10.0;
-/// Relative distance to the threshold, |sigma / f - 1|, below which the decisions may differ
-/// (YADE's double eigenvalues and strength). No golden case comes this close.
-const NEAR: f64 = 1e-12;
+static GAP_FACTOR: LazyLock<f64> = LazyLock::new(|| value(&["split", "gap_factor"]));
+/// Relative distance to the threshold, |sigma / f - 1|, below which the decisions may differ.
+static NEAR: LazyLock<f64> = LazyLock::new(|| value(&["split", "near"]));
 
 struct Piece {
     volume: f64,
@@ -162,7 +159,7 @@ fn yade_splitters_agree_with_the_exact_split() {
             };
             let near = margin("sigma_e", "f_t").min(margin("sigma_n", "f_n"));
             assert!(
-                near <= NEAR,
+                near <= *NEAR,
                 "{id}: YADE decides {} against our {ours}",
                 y["split"]
             );
@@ -247,13 +244,13 @@ fn yade_splitters_agree_with_the_exact_split() {
         }
         let (worst, errors) = &fits[best];
         assert!(
-            *worst <= CENTROID_TOL * d_eq,
+            *worst <= *CENTROID_TOL * d_eq,
             "{id}: YADE's pieces are {:.3e} d_eq from ours",
             worst / d_eq
         );
         for (k, e) in errors.iter().enumerate() {
             assert!(
-                *e <= VOLUME_TOL,
+                *e <= *VOLUME_TOL,
                 "{id}: YADE piece {k}: volume error {e:.3e}"
             );
         }
@@ -273,7 +270,7 @@ fn yade_splitters_agree_with_the_exact_split() {
         "ran {ran}, split {splits}, compared {compared}"
     );
     assert!(
-        median(with_gap) * GAP_FACTOR < median(without_gap),
+        median(with_gap) * *GAP_FACTOR < median(without_gap),
         "the pieces do not show YADE's gap"
     );
 }

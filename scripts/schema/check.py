@@ -61,6 +61,9 @@ NOT_POLYORACLE = [
      "the schemas themselves (each checked against the draft 2020-12 metaschema when loaded)"),
     ("golden/oracle/*.json",
      "the independent Python oracle's values (scripts/oracle/), read by tests/oracle_*.rs"),
+    ("golden/yade/tolerances.json",
+     "the YADE comparison's tolerances, written by hand, read and checked by"
+     " tests/common/tolerances.rs and scripts/yade/tolerances.py"),
     ("golden/yade/*.json",
      "YADE's raw outputs and its generator's grains made by scripts/yade/, read by tests/yade_*.rs"
      " (golden/yade/generator.json is a polyoracle-grain-vertices/1 input and is validated)"),

@@ -9,9 +9,10 @@ different sample. Its step-1 results change a lot, and through step 1 some step-
 contact missed on step 1 is again new on step 2; a containment whose rounded V falls on the
 other side of min(V_A, V_B)); its step-2 numbers change within the error models. So this checks:
   - the header (format, YADE and CGAL versions, steps) and the case ids, in order (must match);
-  - that NEW passes what tests/yade_contact.rs asserts, with the same models and bounds (taken
-    from report.py): no step-2 disagreement with the exact results, at most the allowed numbers
-    of pairs far from the origin, never established, or not evaluated, no ghost contact.
+  - that NEW passes what tests/yade_contact.rs asserts, with the same models and bounds (those
+    of golden/yade/tolerances.json, through report.py): no step-2 disagreement with the exact
+    results, at most the allowed numbers (report.py's) of pairs far from the origin, never
+    established, or not evaluated, no ghost contact.
 It prints how many cases differ from the checked-in file, for information.
 Exit status 0 when the checks pass, 1 otherwise (each failure listed).
 """

@@ -27,33 +27,26 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402  (same directory)
 from common import cross, dot, norm, quantile, sub  # noqa: E402
+import tolerances  # noqa: E402  (same directory)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXACT_FORMAT = "polyoracle-results/1"
 YADE_FORMAT = "polyoracle-yade-grain/1"
 EPS = 2.0 ** -52
 
-# Tolerances of tests/yade_grain.rs (the same constants, with the measurements they rest on).
-# YADE builds each grain in double from the f64 vertices: the errors are those of rounding the
-# vertices and of summing a few dozen tetrahedra, 1e-16..1e-15 relative (measured maxima 4.6e-16,
-# 5.9e-17, 1.2e-15, axis 2.1 x model). The bounds are 100x and more above that, so that another
-# summation order (another heap layout, another YADE build) passes, and still far below any real
-# defect (a merged face, a lost vertex, a wrong frame: 1e-9 and up).
-VOLUME_TOL = 1e-13
-CENTROID_TOL = 1e-14
-MOMENT_TOL = 1e-13
-AXIS_K = 20.0
-# Scale probe (grain.py): each grain also scaled by 2^-k, d_eq from 5 cm down to 0.5 mm. YADE's
-# "inertia already diagonal" test is absolute (off-diagonal entries of the unit-density tensor
-# summing to < 1e-13 m^5): below d_eq ~ 5 mm it keeps the tensor's diagonal in world axes as the
-# principal moments and the identity as orientation. Allowed only below this d_eq (m); measured:
-# the largest d_eq where it happened with a wrong result is 6.4 mm, the smallest where YADE
-# still rotated 5.2 mm (the probe halves d_eq at each step).
-SHORTCUT_DEQ_MAX = 0.01
-# Counts allowed (measured: 0 each).
-MAX_YADE_ERRORS = 0
-MAX_VERTEX_COUNT_CHANGES = 0
-MAX_FACE_COUNT_CHANGES = 0
+# The tolerances of tests/yade_grain.rs, from golden/yade/tolerances.json ("grain"), where their
+# units and the measurements they rest on are.
+VOLUME_TOL = tolerances.value("grain", "volume_tol")  # |V_yade - V| / V
+CENTROID_TOL = tolerances.value("grain", "centroid_tol")  # d_eq
+MOMENT_TOL = tolerances.value("grain", "moment_tol")  # I_3
+AXIS_K = tolerances.value("grain", "axis_k")  # x the model eps I_3 / gap_k
+# Scale probe (grain.py): wrong moments from YADE's "inertia already diagonal" shortcut are
+# allowed only below this d_eq (m).
+SHORTCUT_DEQ_MAX = tolerances.value("grain", "shortcut_deq_max")
+# Counts allowed.
+MAX_YADE_ERRORS = tolerances.value("grain", "max_not_evaluated")
+MAX_VERTEX_COUNT_CHANGES = tolerances.value("grain", "max_vertex_count_changes")
+MAX_FACE_COUNT_CHANGES = tolerances.value("grain", "max_face_count_changes")
 WORST = 5
 
 

@@ -19,8 +19,8 @@ YADE's first evaluation of a new contact, step 2 the same configuration as an ex
 The quantities are report.py's (`metrics`): relative volume error abs(V_yade - V) / V, contact
 point distance / min(V_A, V_B)^(1/3) (YADE's grain volumes), the angle between the normals as
 lines where the orientations differ by YADE's convention (radians here), the relative normal
-force error with the same orientation. Checked, with the same bounds as tests/yade_paper_peak.rs
-(the measurements they rest on are there):
+force error with the same orientation. Checked, with the bounds of tests/yade_paper_peak.rs
+(golden/yade/tolerances.json, "paper_peak", with the measurements they rest on):
   - every case is an exact overlap of a known category, and YADE evaluated it (no crash);
   - step 2, per category: each of the four errors at most the category's bound, and no normal
     oriented against ours other than by YADE's convention;
@@ -41,29 +41,25 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402  (same directory)
 import report  # noqa: E402  (same directory: the per-case metrics and the missing reasons)
+import tolerances  # noqa: E402  (same directory)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXACT_FORMAT = "polyoracle-results/1"
 YADE_FORMAT = "polyoracle-yade-contact/1"
 PREFIX = "paper-peak-"
-CATEGORIES = ("smallest", "most_faces", "ill_conditioned", "pieces")
-
-# The bounds of tests/yade_paper_peak.rs (each about ten times the largest value over ten runs:
-# the checked-in one and nine under other heap layouts; the test says what each rests on).
+# The categories and bounds of tests/yade_paper_peak.rs, from golden/yade/tolerances.json
+# ("paper_peak"; each about ten times the largest value over ten runs: the checked-in one and nine
+# under other heap layouts; the file says what each rests on), keyed as METRICS below.
+_BOUNDS = tolerances.members("paper_peak", "categories")
+CATEGORIES = tuple(c for c, _ in _BOUNDS)
 # Step 2, largest error allowed: relative volume, contact point / size, angle (rad), force.
-STEP2_MAX = {
-    "smallest": {"vol": 5e-9, "point": 2e-12, "angle": 5e-7, "force": 5e-7},
-    "most_faces": {"vol": 1e-11, "point": 5e-12, "angle": 1e-11, "force": 1e-11},
-    "ill_conditioned": {"vol": 5e-11, "point": 2e-12, "angle": 1e-10, "force": 1e-10},
-    "pieces": {"vol": 2e-10, "point": 5e-12, "angle": 1e-10, "force": 2e-10},
-}
+STEP2_MAX = {c: {"vol": b["step2"]["volume"]["value"], "point": b["step2"]["point"]["value"],
+                 "angle": b["step2"]["angle"]["value"], "force": b["step2"]["force"]["value"]}
+             for c, b in _BOUNDS}
 # Step 1, median error allowed: relative volume, contact point / size, angle (rad).
-STEP1_MEDIAN = {
-    "smallest": {"vol": 5e-10, "point": 5e-12, "angle": 1e-9},
-    "most_faces": {"vol": 5e-2, "point": 1e-2, "angle": 5e-2},
-    "ill_conditioned": {"vol": 5e-3, "point": 5e-4, "angle": 1e-3},
-    "pieces": {"vol": 1e-2, "point": 2e-3, "angle": 2e-3},
-}
+STEP1_MEDIAN = {c: {"vol": b["step1_median"]["volume"]["value"], "point": b["step1_median"]["point"]["value"],
+                    "angle": b["step1_median"]["angle"]["value"]}
+                for c, b in _BOUNDS}
 # Overlaps without a YADE contact on step 1 (and never established), at most; measured 1 to 3
 # over ten runs (tests/yade_paper_peak.rs).
 MAX_MISSED = 8

@@ -28,6 +28,7 @@ import common  # noqa: E402  (same directory)
 from common import cross, dot, norm, quantile, sub  # noqa: E402
 import grain_report  # noqa: E402  (same directory)
 import split_report  # noqa: E402  (same directory)
+import tolerances  # noqa: E402  (same directory)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXACT_FORMAT = "polyoracle-results/1"
@@ -38,24 +39,23 @@ EPS = 2.0 ** -52
 THRESHOLDS = (1e-12, 1e-6, 1e-2)
 # YADE 2023.02a constants (pkg/dem/Polyhedra_support.cpp, Polyhedra_Ig2.cpp).
 YADE_DISTANCE_LIMIT = 2e-11  # an interior point must be this far inside both grains
-YADE_V_MIN = 1e-25  # intersections with V <= this get no geometry
-# An exact V within this relative distance of min(V_A, V_B) is a containment: YADE's rounded V
-# can exceed its own grain volume, and YADE then discards the contact.
-CONTAINMENT_REL = 1e-9
-# Error models of YADE's double-precision constructions (golden/yade/README.md), with the
-# factors tests/yade_contact.rs allows. Measured maxima of error / model on step 2: 9.6 (volume;
-# 38 under another heap layout, contact-rand-160) and 2.0 (normal), over the cases they apply to.
-VOLUME_K = 100.0
-ANGLE_K = 10.0
-ANGLE_FLOOR = 1e-14  # rad
+# YADE's cutoffs and the error models of its double-precision constructions, with the factors
+# allowed: those of tests/yade_contact.rs, from golden/yade/tolerances.json ("yade", "contact"),
+# where their units and the measurements they rest on are.
+YADE_V_MIN = tolerances.value("yade", "v_min")  # m^3: intersections with V <= this get no geometry
+CONTAINMENT_REL = tolerances.value("yade", "containment_rel")  # V this close to min(V_A, V_B)
+VOLUME_K = tolerances.value("contact", "volume_k")  # x the model eps L A / V
+ANGLE_K = tolerances.value("contact", "angle_k")  # x the normal model
+ANGLE_FLOOR = tolerances.value("contact", "angle_floor")  # rad
 # A normal whose allowed angle (ANGLE_K x model) exceeds this (rad) is not determined by YADE's
 # double precision: it is not compared (tests/yade_contact.rs names the three such cases).
-MAX_ANGLE_TOL = 1e-2
-POINT_TOL = 1e-10  # contact point distance / grain size; measured maximum 7.3e-13
+MAX_ANGLE_TOL = tolerances.value("contact", "max_angle_tol")
+POINT_TOL = tolerances.value("contact", "point_tol")  # contact point distance / grain size
 # Beyond this ratio of coordinate magnitude to grain size a pair is "far from the origin".
-FAR = 100.0
-# Bounds on the step-2 classes of exact overlaps (tests/yade_contact.rs has the same, with the
-# measurements they rest on).
+FAR = tolerances.value("contact", "far")
+# Bounds on the step-2 classes of exact overlaps in a run under another heap layout (compare.py;
+# tests/yade_contact.rs names the sets of the checked-in run instead: 15 never established, the
+# same 2 far from the origin; golden/yade/README.md, "Reproducibility", has the other runs).
 MAX_DISAGREEMENTS = 0
 MAX_FAR_DISAGREEMENTS = 2
 MAX_NEVER_ESTABLISHED = 20

@@ -8,7 +8,8 @@ For every scene of DIR/index.json (the YADE runs of scripts/yade/scenes.py, chec
 golden/yade/scenes/) it runs our engine on the same scene file (`polyoracle run`, with output at
 every step, into a scratch directory), compares the two (contact times, trajectories, contact
 forces, energies) and writes the report: the checks tests/yade_scenes.rs asserts, with the same
-tolerances and reasons, and the largest differences observed. The report depends only on the
+tolerances (golden/yade/tolerances.json, with their reasons), and the largest differences
+observed. The report depends only on the
 scene files, the YADE files and our engine's output (no timestamps, no machine names).
 
 --verify DIR: also evaluate the checks on the YADE output in DIR (a fresh run whose bytes differ
@@ -29,142 +30,51 @@ import subprocess
 import sys
 import tempfile
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(ROOT, "python"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import polyoracle  # noqa: E402
+import tolerances  # noqa: E402  (same directory)
 
 FORMAT = "polyoracle-yade-scenes/1"
-
-# Tolerances, per scene and check (the same constants, with the measurements and reasons, are in
-# tests/yade_scenes.rs; golden/yade/README.md, "Scenes", explains them). Units: steps for contact
-# times, m, m/s, rad/s, rad; "_rel" relative to our value (to our peak for force series).
-# A check absent from a scene's table is not made for it.
-TOL = {
-    # Two equal 40 mm cubes head-on. Their side faces are coplanar, so the paper's shell-curve
-    # normal is degenerate: once rounding tilts a cube (our MPFR normal's 1e-80 residue, YADE's
-    # double rounding), the side faces of P_I come from either cube and the least-squares normal
-    # tilts by up to overlap / side (2.7e-3 rad), differently in the two engines. Sideways motion
-    # and spin are not compared, only bounded; the motion along the axis is compared.
-    "head_on": {
-        "first_contact": 1, "intervals": 1,  # steps; measured 0, 0
-        "final_vx": 5e-5,           # m/s, x velocity of each cube at the end; measured 5.1e-6
-        "peak_force_rel": 1e-4,     # peak sum of |F_n|; measured 6.9e-6
-        "kinetic_end_rel": 1e-4,    # kinetic energy at the end; measured 1.4e-5
-        "energy_change": 1e-3,      # |KE_end / KE_0 - 1|, each engine; measured 2.5e-4, 2.4e-4
-        "sideways_speed": 5e-3,     # m/s, |(v_y, v_z)| at the end, each engine; 2.1e-3, 9.8e-4
-        "spin": 0.5,                # rad/s, |w| at the end, each engine; measured 0.16, 0.074
-    },
-    # A 40 mm and a 30 mm cube head-on: the small one's face lies inside the large one's, the
-    # normal is exact, nothing breaks the symmetry: the two engines agree to rounding.
-    "head_on_unequal": {
-        "first_contact": 1, "intervals": 1,  # measured 0, 0
-        "position": 1e-12,          # m; measured 7.2e-17
-        "velocity": 1e-10,          # m/s; measured 4.0e-14
-        "angular_velocity": 1e-10,  # rad/s; measured 9.0e-16
-        "final_vx": 1e-10,          # m/s; measured 4.0e-14
-        "peak_force_rel": 1e-10,    # measured 3.5e-15
-        "kinetic_end_rel": 1e-10,   # measured 9.5e-14
-        "energy_change": 2e-3,      # each engine: the leapfrog's error at omega dt = 0.095; 7.2e-4
-        "sideways_speed": 1e-12,    # m/s, each engine; measured 1e-17
-        "spin": 1e-12,              # rad/s, each engine; measured 9e-16
-    },
-    # A brick dropped flat on a fixed plate (1 mm fall, 11 impacts, at rest at the end).
-    "drop": {
-        "first_contact": 1, "intervals": 1,  # measured 0, 0
-        "position": 1e-7,           # m, at the output steps; measured 2.2e-9
-        "velocity": 1e-4,           # m/s; measured 6.7e-6
-        "force_series_rel": 1e-3,   # sum of |F_n| at every step / our peak; measured 9.1e-5
-        "peak_force_rel": 1e-10,    # at the first impact, where all agrees; measured 3.0e-14
-        "final_height": 1e-8,       # m; measured 1.0e-10
-        "support_rel": 0.02,        # |sum F_n - m g| / m g at the end, each engine; 6.2e-3, 6.1e-3
-        "drift": 1e-12,             # m, largest |x|, |y| of the brick, each engine; 2.0e-15
-        "drift_spin": 1e-9,         # rad/s, largest |w| of the brick, each engine; 5.6e-11
-    },
-    # The same brick spinning at 3 rad/s about y: it lands on an edge and rocks, with friction.
-    "drop_spin": {
-        "first_contact": 1, "intervals": 1,  # measured 0, 0
-        "position": 1e-8,           # m; measured 2.9e-11
-        "velocity": 1e-5,           # m/s; measured 1.8e-7
-        "angular_velocity": 1e-3,   # rad/s; measured 1.3e-5
-        "rotation": 1e-6,           # rad, angle between the rotations since step 0; measured 1.8e-9
-        "force_series_rel": 1e-5,   # measured 2.1e-7
-        "shear_rel": 1e-4,          # |F_s difference| / our peak sum of |F_n|; measured 7.0e-6
-        "peak_force_rel": 1e-10,    # measured 5.4e-14
-        "final_height": 1e-8,       # m; measured 5.3e-14
-        "support_rel": 0.02,        # each engine; measured 7.5e-7, 8.4e-7
-    },
-    # Two ballast grains, oblique impact with friction (make_oblique.py): agreement to rounding,
-    # except YADE's missed first step (its interior-point defect on a new contact: our V_I
-    # 1.6e-15 m^3 at step 114, YADE's first force at step 115).
-    "oblique": {
-        "first_contact": 1, "intervals": 1,  # measured 1, 1 (the missed step)
-        "position": 1e-10,          # m; measured 2.9e-12
-        "velocity": 1e-7,           # m/s; measured 1.0e-9
-        "angular_velocity": 1e-5,   # rad/s; measured 1.2e-7 (spin up to 18 rad/s)
-        "rotation": 1e-8,           # rad; measured 3.6e-10
-        "force_series_rel": 1e-6,   # measured 4.5e-8 (step 114)
-        "shear_rel": 1e-6,          # measured 3.0e-8
-        "peak_force_rel": 1e-8,     # measured 7.9e-10
-        "kinetic_end_rel": 1e-8,    # measured 2.8e-10
-        "cap_steps": 2,             # contact steps at the Coulomb cap; measured 1 (649, 648)
-    },
-    # A brick sliding on the plate until friction stops it: one contact, at the cap on 1556 of
-    # its 2000 steps; the control for slide_two.
-    "slide": {
-        "first_contact": 1, "intervals": 1,  # measured 0, 0
-        "position": 1e-10,          # m; measured 2.5e-13
-        "velocity": 1e-7,           # m/s; measured 1.3e-9
-        "angular_velocity": 1e-6,   # rad/s; measured 1.0e-8
-        "rotation": 1e-9,           # rad; measured 3.8e-12
-        "force_series_rel": 1e-5,   # measured 6.1e-7
-        "shear_rel": 1e-6,          # measured 9.6e-8
-        "cap_steps": 2,             # measured 0
-        "final_height": 1e-10,      # m; measured 1.2e-13
-    },
-    # The sliding brick and a second one at rest 0.1 m away: YADE's Law2 holds one shear force
-    # for all contacts, so the brick at rest inherits the slider's (at the Coulomb cap) and is
-    # dragged; ours stays put. "_yade_at_least": the defect the checked-in run must show.
-    "slide_two": {
-        "first_contact": 1, "intervals": 1,  # measured 0, 0
-        "rest_drift": 1e-12,        # m, across gravity, ours; measured 1.3e-89
-        "rest_drift_yade_at_least": 1e-4,    # m; measured 5.3e-4
-        "rest_shear": 1e-12,        # |F_s| / cap on its contact, ours; measured 1.8e-82
-        "rest_shear_yade_at_least": 0.5,     # measured 1.0 (from step 2 on)
-    },
-    # Box20's floor and first grain alone: one contact at a time, agreement to rounding (three
-    # YADE heap layouts), so box20_short's divergence is YADE's shared shear force.
-    "box20_grain0": {
-        "first_contact": 1, "intervals": 1,  # measured 0, 0
-        "position": 1e-12,          # m; measured 6.6e-15
-        "velocity": 1e-10,          # m/s; measured 9.8e-13
-        "angular_velocity": 1e-8,   # rad/s; measured 6.1e-11
-        "rotation": 1e-11,          # rad; measured 1.8e-13
-        "force_series_rel": 1e-9,   # measured 6.2e-12
-        "shear_rel": 1e-9,          # measured 8.5e-12
-        "peak_force_rel": 1e-10,    # measured 6.4e-13
-        "cap_steps": 2,             # measured 0 (1191 of 1988)
-    },
-    # The first 2000 steps of box20: ~15 frictional floor contacts at a time, so YADE's shared
-    # shear force corrupts every grain's friction from step 800 on. Compared: the pairs and their
-    # first steps, the trajectories up to the step after the first impacts, and statistics whose
-    # tolerances measure YADE's defect (spread over four YADE heap layouts quoted), not accuracy.
-    "box20_short": {
-        "pair_firsts": 1,           # the same 20 (floor, grain) pairs, all first at step 799; 0
-        "early_position": (800, 1e-12),          # m up to step 800; measured 1.2e-16
-        "early_angular_velocity": (800, 1e-9),   # rad/s; measured 1.3e-11 to 1.4e-11
-        "mean_height": 1e-3,        # m; measured 2.8e-4 to 3.1e-4 (grain size ~43 mm)
-        "kinetic_envelope_rel": 0.3,  # / our peak kinetic energy; measured 0.12 to 0.14
-        "contact_count": 8,         # measured 4 to 5 (of 20)
-        "reaction_rel": 1.0,        # load on the floor / weight; measured 0.41 to 0.43
-        "energy_lost_rel": 1.0,     # YADE loses 0.36 to 0.46 more than ours (0.0179 J)
-    },
-}
 
 
 def fail(msg):
     sys.stderr.write("scenes_report.py: %s\n" % msg)
     sys.exit(1)
 
+
+# The checks, by their names in golden/yade/tolerances.json ("scenes"; tests/yade_scenes.rs
+# documents each). Units: steps for contact times, m, m/s, rad/s, rad; "_rel" relative to our
+# value (to our peak for force series).
+CHECKS = ("first_contact", "intervals", "position", "velocity", "angular_velocity", "rotation",
+          "force_series_rel", "shear_rel", "peak_force_rel", "final_vx", "final_height", "kinetic_end_rel",
+          "energy_change", "sideways_speed", "spin", "support_rel", "drift", "drift_spin", "cap_steps",
+          "pair_firsts", "early_position", "early_angular_velocity", "mean_height", "kinetic_envelope_rel",
+          "contact_count", "load_rel", "energy_lost_rel", "rest_drift", "rest_drift_yade_at_least",
+          "rest_shear", "rest_shear_yade_at_least")
+
+
+def scene_tolerances():
+    """Per scene, its checks and their tolerances, those of tests/yade_scenes.rs: golden/yade/
+    tolerances.json ("scenes"), where the measurements and reasons are. A check absent from a
+    scene's table is not made for it; an early-window check's tolerance is (until_step, value)."""
+    out = {}
+    for name, _ in tolerances.members("scenes", "scenes"):
+        t = {}
+        for k, e in tolerances.members("scenes", "scenes", name, "checks"):
+            if k not in CHECKS:
+                fail("golden/yade/tolerances.json: scene %s: no check is named %s" % (name, k))
+            t[k] = (e["until_step"], e["value"]) if "until_step" in e else e["value"]
+        out[name] = t
+    return out
+
+
+TOL = scene_tolerances()
+# A contact is at the Coulomb cap when |F_s| >= (1 - CAP_SLACK) tan(phi) |F_n| (the engines' tan
+# may differ by an ulp; a capped force is within rounding of the cap).
+CAP_SLACK = tolerances.value("scenes", "cap_slack")
 
 INT_COLUMNS = {"step", "body", "a", "b", "new", "contacts"}
 
@@ -350,11 +260,6 @@ def pair_mu(doc):
     mats = {m["name"]: m.get("friction", 0.0) for m in doc["materials"]}
     phi = [mats[b["material"]] for b in doc["bodies"]]
     return lambda i, j: math.tan(min(phi[i], phi[j]))
-
-
-# A contact is at the Coulomb cap when |F_s| >= (1 - CAP_SLACK) tan(phi) |F_n| (the engines' tan
-# may differ by an ulp; a capped force is within rounding of the cap).
-CAP_SLACK = 1e-9
 
 
 def at_cap(r, mu):
@@ -615,11 +520,11 @@ def checks(name, m):
         v, st = m["contact_count"]
         o, y = m["stats"][st]
         add("largest difference of the number of contacts (at step %d)" % st, o[2], y[2], v, t["contact_count"])
-    if "reaction_rel" in t:
+    if "load_rel" in t:
         v, st = m["reaction"]
         o, y = m["stats"][st]
         add("largest difference of the load on the fixed bodies / weight (at step %d)" % st, o[3], y[3], v,
-            t["reaction_rel"])
+            t["load_rel"])
     if "energy_lost_rel" in t:
         lo, ly = m["energy_lost"]
         add("kinetic + gravity potential energy lost by the end (J), relative difference", lo, ly,
@@ -771,7 +676,7 @@ def main():
             if "yade_error" in entry:
                 fail("scene %s: %s" % (entry["name"], entry["yade_error"]))
             if entry["name"] not in TOL:
-                fail("scene %s has no tolerances in scenes_report.py (and tests/yade_scenes.rs)" % entry["name"])
+                fail("scene %s has no tolerances in golden/yade/tolerances.json" % entry["name"])
             path = os.path.join(a.scene_dir, entry["scene_file"])
             doc, free = scene_info(path)
             ours = run_ours(a.polyoracle, path, work, a.plots, a.yade)

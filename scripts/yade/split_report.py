@@ -35,14 +35,16 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402  (same directory)
+import tolerances  # noqa: E402  (same directory)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 YADE_FORMAT = "polyoracle-yade-split/1"
-# The tolerances of tests/yade_split.rs.
-VOLUME_TOL = 1e-6
-CENTROID_TOL = 1e-6
-GAP_FACTOR = 10.0
-NEAR = 1e-12
+# The tolerances of tests/yade_split.rs, from golden/yade/tolerances.json ("split"), where their
+# units and the measurements they rest on are.
+VOLUME_TOL = tolerances.value("split", "volume_tol")
+CENTROID_TOL = tolerances.value("split", "centroid_tol")
+GAP_FACTOR = tolerances.value("split", "gap_factor")
+NEAR = tolerances.value("split", "near")
 
 
 fail, load = common.report_io("split_report.py", 2)

@@ -1,11 +1,13 @@
 //! Helpers shared by the tests: reading the golden JSON files and their numbers, failing with a
 //! message that names the file or field; every file under a directory, as bytes; the binary and
-//! a scratch directory.
+//! a scratch directory; the tolerances of the comparison with YADE ([`tolerances`]).
 
 #![allow(dead_code)] // each test file uses a subset
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
+
+pub mod tolerances;
 
 /// The engine's f64 3-vectors (the same IEEE operations in a fixed order), for the tests' own
 /// arithmetic.
