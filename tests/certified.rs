@@ -164,13 +164,7 @@ fn run(scene: &std::path::Path, out: &std::path::Path, exact_only: bool, extra: 
         c.env_remove(polyoracle::geometry::lazy::EXACT_ONLY_VAR);
     }
     let o = c.output().unwrap();
-    let code = common::run_exit_status(extra);
-    assert_eq!(
-        o.status.code(),
-        Some(code),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    common::assert_exit(&o, common::run_exit_status(extra));
 }
 
 /// The switch that turns the certified path off reproduces every output byte: the packed box

@@ -93,13 +93,7 @@ fn reruns_and_resumption_are_bit_identical() {
             .args(extra)
             .output()
             .unwrap();
-        let code = common::run_exit_status(extra);
-        assert_eq!(
-            o.status.code(),
-            Some(code),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        common::assert_exit(&o, common::run_exit_status(extra));
     };
     go("one", &[]);
     go("two", &[]);
@@ -488,13 +482,7 @@ fn a_grain_crushed_between_plates_breaks_conserving_mass() {
             .args(extra)
             .output()
             .unwrap();
-        let code = common::run_exit_status(extra);
-        assert_eq!(
-            o.status.code(),
-            Some(code),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        common::assert_exit(&o, common::run_exit_status(extra));
     };
     run("one", &[]);
     run("cut", &["--stop-after", &(b.step + 20).to_string()]);

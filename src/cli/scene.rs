@@ -207,7 +207,8 @@ pub struct Run {
     /// No progress output (neither the bar on a terminal nor the progress lines in a log)
     #[arg(long)]
     quiet: bool,
-    /// Stop at this step after writing a checkpoint, as if interrupted (to test --resume).
+    /// Stop at this step after writing a checkpoint, as if interrupted (to test --resume); at or
+    /// after the last step the run ends as usual
     #[arg(long, value_name = "STEP")]
     stop_after: Option<u64>,
 }

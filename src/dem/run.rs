@@ -1,4 +1,5 @@
-//! Running a scene: the step loop with outputs, checkpoints and resumption.
+//! Running a scene (`polyoracle run`): a stage of the one step loop ([`super::stage`]) whose
+//! driver changes nothing, with its tables, checkpoints and resumption.
 //!
 //! Output directory (formats in golden/README.md, "Scenes"):
 //! - `series.csv`: one row per output step: step, time, kinetic energy, gravity potential, the
@@ -236,7 +237,8 @@ impl Driver for Plain {
 
 /// Runs `file` into `out` (or resumes from `out/checkpoint.json`, [`Start`]), calling
 /// `progress(step, steps, time)` after every step. `stop_after`: stop at that step as if
-/// interrupted (after writing a checkpoint there; no `final.json`), for testing resumption.
+/// interrupted (after writing a checkpoint there; no `final.json`), for testing resumption; at
+/// or after the last step the run ends as usual.
 pub fn run(
     file: SceneFile,
     out: &Path,
