@@ -22,6 +22,7 @@
 //! `R(q) local + x` ([`crate::geometry::ConvexPolyhedron::rigid_image`]): exactly a rigid motion
 //! of the local shape whatever the rounding of q (no normalisation needed for exactness).
 
+use crate::exact::exact_f64;
 use crate::exact::{Precision, Rotation, rational_to_f64};
 use crate::geometry::ConvexPolyhedron;
 use crate::geometry::mass::jacobi_mpfr;
@@ -186,12 +187,12 @@ impl Body {
         let r = Rotation::from_f64_quaternion(q).expect("a unit quaternion rounds to non-zero");
         let rt = r.transpose();
         let zero = [Rational::new(), Rational::new(), Rational::new()];
-        let shift = c.map(|x| -Rational::from_f64(x).expect("finite"));
+        let shift = c.map(|x| -exact_f64(x));
         let local = world
             .rigid_image(&Rotation::identity(), &shift)
             .rigid_image(&rt, &zero);
         let lm = local.mass_properties();
-        let rho = Rational::from_f64(density).expect("finite");
+        let rho = exact_f64(density);
         let mass = rational_to_f64(&Rational::from(&rho * &m.volume));
         let inertia: [f64; 3] =
             std::array::from_fn(|k| rational_to_f64(&Rational::from(&rho * &lm.inertia[k][k])));
@@ -250,10 +251,7 @@ impl Body {
     pub fn world_shape_mapped(&self) -> (ConvexPolyhedron, Vec<usize>, Vec<usize>) {
         let r = Rotation::from_f64_quaternion(self.state.ori)
             .expect("the integrator keeps the orientation finite and non-zero");
-        let t = self
-            .state
-            .pos
-            .map(|x| Rational::from_f64(x).expect("finite"));
+        let t = self.state.pos.map(exact_f64);
         self.local.rigid_image_mapped(&r, &t)
     }
 }

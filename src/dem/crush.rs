@@ -30,6 +30,7 @@
 use super::body::{Body, Motion};
 use super::law::{ContactRecord, Material};
 use super::vec::{add, cross, dot, sub};
+use crate::exact::exact_f64;
 use crate::exact::{Point, Precision, rational_to_f64};
 use crate::geometry::split::{ContactLoad, Decision, Splitting, check_with, pieces};
 use rug::Rational;
@@ -100,7 +101,7 @@ pub struct Check {
 
 /// The loads on body `b` in this step: contact points and forces on it, exact.
 fn loads_on(contacts: &[ContactRecord], b: usize) -> Vec<ContactLoad> {
-    let exact = |v: [f64; 3]| v.map(|x| Rational::from_f64(x).expect("finite"));
+    let exact = |v: [f64; 3]| v.map(exact_f64);
     contacts
         .iter()
         .filter(|c| c.pair.0 == b || c.pair.1 == b)
@@ -138,10 +139,7 @@ pub fn check(
         if loads.is_empty() {
             continue;
         }
-        let reference = body
-            .state
-            .pos
-            .map(|x| Rational::from_f64(x).expect("finite"));
+        let reference = body.state.pos.map(exact_f64);
         let Ok(a) = check_with(&body.volume, &reference, &loads, &c.splitting, precision) else {
             continue; // a stress beyond the f64 range: no decision (cannot happen for f64 loads)
         };
@@ -192,7 +190,7 @@ pub fn check(
                     split.pieces.push((nb, record));
                 }
                 None => {
-                    let m = rational_to_f64(&(Rational::from_f64(density).expect("finite") * &vol));
+                    let m = rational_to_f64(&(exact_f64(density) * &vol));
                     let (_, cen) = piece.volume_centroid();
                     let cen = cen.map(|x| rational_to_f64(&x));
                     let vel = add(v0, cross(w0, sub(cen, x0)));
@@ -203,8 +201,7 @@ pub fn check(
         // Removed: the pieces below the minimum and the gap's slabs, exactly.
         let removed = Rational::from(&body.volume - &kept);
         split.breakage.removed_volume = rational_to_f64(&removed);
-        split.breakage.removed_mass =
-            rational_to_f64(&(Rational::from_f64(density).expect("finite") * &removed));
+        split.breakage.removed_mass = rational_to_f64(&(exact_f64(density) * &removed));
         out.splits.push(split);
     }
     out

@@ -12,7 +12,9 @@ pub mod rng;
 pub mod rotation;
 
 pub use mpfr::{DEFAULT_PRECISION, Precision};
-pub use num::{parse_json_number, parse_rational_string, rational_string, rational_to_f64};
+pub use num::{
+    exact_f64, parse_json_number, parse_rational_string, rational_string, rational_to_f64,
+};
 pub use point::{Plane, Point};
 pub use predicates::{orient3d, orient3d_exact};
 pub use rotation::Rotation;

@@ -12,6 +12,7 @@
 //! value and scaled by a power of two to integers (R(q)/|q|^2 does not change under scaling), so
 //! the rotation of any finite non-zero f64 quaternion is exact, whether or not it is normalised.
 
+use super::exact_f64;
 use super::num::over_common_denominator;
 use super::point::{Plane, Point};
 use rug::{Integer, Rational};
@@ -66,7 +67,7 @@ impl Rotation {
         if q.iter().any(|x| !x.is_finite()) {
             return None;
         }
-        let r = q.map(|x| Rational::from_f64(x).expect("finite"));
+        let r = q.map(exact_f64);
         let (ints, _) = over_common_denominator(&r);
         Rotation::from_integer_quaternion(ints)
     }

@@ -40,6 +40,7 @@
 use super::polyhedron::ConvexPolyhedron;
 use super::sieve::{SieveSize, sieve_size};
 use super::voronoi::voronoi_cell;
+use crate::exact::exact_f64;
 use crate::exact::num::{f64_to_rational, rational_to_f64};
 use crate::exact::rng::Xoshiro256StarStar;
 use crate::exact::{Point, Rotation};
@@ -192,8 +193,7 @@ impl GrainParams {
     pub fn out_of_range(&self) -> Option<(String, String)> {
         let length_ok = |x: &Rational| {
             let (lo, hi) = LENGTH_RANGE;
-            *x >= Rational::from_f64(lo).expect("finite")
-                && *x <= Rational::from_f64(hi).expect("finite")
+            *x >= exact_f64(lo) && *x <= exact_f64(hi)
         };
         if !(self.l_min > 0 && self.l_min <= 5) {
             return Some(("l_min".into(), "must be in (0, 5]".into()));

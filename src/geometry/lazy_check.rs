@@ -21,6 +21,7 @@ use super::contact::{Candidate, ContactOutcome, contact};
 use super::enclosure::{LocalEnclosure, WorldEnclosure};
 use super::lazy::{Lazy, Posed, Stage, lazy_contact, lazy_separation};
 use super::polyhedron::ConvexPolyhedron;
+use crate::exact::exact_f64;
 use crate::exact::rng::Xoshiro256StarStar;
 use crate::exact::{Plane, Point, Precision, Rotation, rational_to_f64};
 use rug::ops::Pow;
@@ -119,10 +120,6 @@ impl Rng {
     }
 }
 
-fn exact(x: f64) -> Rational {
-    Rational::from_f64(x).expect("finite")
-}
-
 /// A random grain of radius about 0.05: mostly the intersection of 10-24 random tangent
 /// half-spaces of an ellipsoid (simple vertices, like Voronoi cells), sometimes the hull of 8-30
 /// points on it (vertices of degree 4-8: the certified path leaves planes through a vertex to
@@ -140,7 +137,7 @@ fn shape(rng: &mut Rng) -> ConvexPolyhedron {
                 .map(|_| {
                     let d = rng.direction();
                     let r = 0.05 * rng.range(0.7, 1.0);
-                    let c: [Rational; 3] = std::array::from_fn(|k| exact(d[k] * r * aspect[k]));
+                    let c: [Rational; 3] = std::array::from_fn(|k| exact_f64(d[k] * r * aspect[k]));
                     Point::from_rationals(&c)
                 })
                 .collect();
@@ -154,7 +151,12 @@ fn shape(rng: &mut Rng) -> ConvexPolyhedron {
                     // Coefficients on a 2^-12 grid: small exact rationals, fast exact checks.
                     let grid = |x: f64| (x * 4096.0).round() / 4096.0;
                     let u: [f64; 3] = std::array::from_fn(|k| grid(d[k] / aspect[k]));
-                    [exact(u[0]), exact(u[1]), exact(u[2]), exact(-grid(r))]
+                    [
+                        exact_f64(u[0]),
+                        exact_f64(u[1]),
+                        exact_f64(u[2]),
+                        exact_f64(-grid(r)),
+                    ]
                 })
                 .collect();
             ConvexPolyhedron::from_halfspaces(&planes).ok()
@@ -168,7 +170,12 @@ fn shape(rng: &mut Rng) -> ConvexPolyhedron {
         if rng.below(4) == 0 {
             let d = rng.direction();
             let off = rng.range(-0.02, 0.02);
-            let c = [exact(d[0]), exact(d[1]), exact(d[2]), exact(off)];
+            let c = [
+                exact_f64(d[0]),
+                exact_f64(d[1]),
+                exact_f64(d[2]),
+                exact_f64(off),
+            ];
             if let Some(plane) = Plane::from_rationals(&c) {
                 if let (Some(piece), _) = p.clip(&plane) {
                     return piece;
@@ -382,7 +389,7 @@ pub fn check_pair(p: &Pair, k_n: f64, prec: Precision, name: &str) -> CheckCount
     }
     let world = |k: usize| {
         let r = Rotation::from_f64_quaternion(p.q[k]).expect("finite");
-        p.shapes[k].rigid_image_mapped(&r, &p.t[k].map(exact))
+        p.shapes[k].rigid_image_mapped(&r, &p.t[k].map(exact_f64))
     };
     let ((wa, va, fa), (wb, vb, fb)) = (world(0), world(1));
     let to_world = |c: &Candidate| match c {
@@ -450,7 +457,7 @@ pub fn check_pair(p: &Pair, k_n: f64, prec: Precision, name: &str) -> CheckCount
         }
         (Lazy::Empty, other) => bad(format!("certified empty, exact {other:?}")),
         (Lazy::Overlap(o), ContactOutcome::Overlap(e)) => {
-            let kn = exact(k_n);
+            let kn = exact_f64(k_n);
             let want = (
                 rational_to_f64(&e.volume),
                 rational_to_f64(&Rational::from(&kn * &e.volume)),

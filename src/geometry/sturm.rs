@@ -10,6 +10,7 @@
 //! in integers only. No tolerance anywhere: every rounding is certified by exact sign
 //! evaluations.
 
+use crate::exact::exact_f64;
 use crate::exact::num::{over_common_denominator, rational_to_f64};
 use rug::{Integer, Rational};
 use std::cmp::Ordering;
@@ -24,7 +25,7 @@ pub(crate) struct Dyadic {
 impl Dyadic {
     /// The exact value of a finite f64.
     fn of_f64(x: f64) -> Dyadic {
-        let q = Rational::from_f64(x).expect("finite");
+        let q = exact_f64(x);
         let k = q.denom().significant_bits() as i32 - 1; // the denominator is 2^k
         Dyadic {
             m: q.numer().clone(),

@@ -4,6 +4,7 @@
 //! keys it changes; an unknown key, or a value of the wrong kind, is an error naming its path.
 
 use crate::error::{InputError, Place};
+use crate::exact::exact_f64;
 use serde_json::{Value, json};
 
 /// The format tag.
@@ -316,10 +317,9 @@ impl Reader<'_> {
 impl Config {
     /// The grain generator's parameters of the library: `l_min`, and the grading in metres.
     pub fn grain_params(&self) -> crate::geometry::grain::GrainParams {
-        use rug::Rational;
-        let m = |x: f64| Rational::from_f64(x).expect("finite") / 1000u32;
+        let m = |x: f64| exact_f64(x) / 1000u32;
         crate::geometry::grain::GrainParams {
-            l_min: Rational::from_f64(self.l_min).expect("finite"),
+            l_min: exact_f64(self.l_min),
             grading: Some([m(self.grading_mm[0]), m(self.grading_mm[1])]),
             ..Default::default()
         }

@@ -28,6 +28,7 @@
 //! checked by tests/place.rs).
 
 use crate::exact::Point;
+use crate::exact::exact_f64;
 use crate::exact::num::rational_string;
 use crate::exact::rng::Xoshiro256StarStar;
 use crate::exact::rotation::Rotation;
@@ -62,14 +63,10 @@ pub struct ContainerBody {
     pub vertices: Vec<[Rational; 3]>,
 }
 
-fn exact(x: f64) -> Rational {
-    Rational::from_f64(x).expect("finite")
-}
-
 /// The corners of the box [lo, hi], corner i taking hi[k] where bit k of i is set (as make_scene.py).
 fn box_corners(lo: [f64; 3], hi: [f64; 3]) -> Vec<[Rational; 3]> {
     (0..8)
-        .map(|i| std::array::from_fn(|k| exact(if (i >> k) & 1 == 1 { hi[k] } else { lo[k] })))
+        .map(|i| std::array::from_fn(|k| exact_f64(if (i >> k) & 1 == 1 { hi[k] } else { lo[k] })))
         .collect()
 }
 
@@ -185,9 +182,9 @@ pub fn place(
 ) -> Placement {
     let mut rng = Xoshiro256StarStar::seed_from_u64(spec.seed);
     let r = spec.cylinder.radius();
-    let r2 = exact(r) * exact(r);
-    let z_lo = exact(spec.floor);
-    let z_hi = exact(spec.cylinder.top);
+    let r2 = exact_f64(r) * exact_f64(r);
+    let z_lo = exact_f64(spec.floor);
+    let z_hi = exact_f64(spec.cylinder.top);
     let identity = Rotation::identity();
     let mut out = Placement::default();
     let mut boxes: Vec<Aabb> = Vec::new();
@@ -211,9 +208,9 @@ pub fn place(
                 };
                 let w = uniform(&mut rng);
                 let offset = [
-                    exact(u * disc),
-                    exact(v * disc),
-                    exact(tz_lo + w * (tz_hi - tz_lo)),
+                    exact_f64(u * disc),
+                    exact_f64(v * disc),
+                    exact_f64(tz_lo + w * (tz_hi - tz_lo)),
                 ];
                 let shape = g.rigid_image(&identity, &offset);
                 if !inside(&shape, &r2, &z_lo, &z_hi) {

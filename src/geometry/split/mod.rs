@@ -96,6 +96,7 @@ pub use spectrum::principal_stresses;
 pub use stress::{grain_stress, load_moment};
 
 use super::polyhedron::ConvexPolyhedron;
+use crate::exact::exact_f64;
 use crate::exact::num::rational_to_f64;
 use crate::exact::{Plane, Precision};
 use cut::{Axis, cut_normals, normal_of};
@@ -465,9 +466,7 @@ pub fn split(
     let stress = grain_stress(&volume, &centroid, loads);
     let mut spectrum = Spectrum::of(&stress)?;
     let principal = principal_of(&stress, &spectrum, prec)?;
-    let through = centroid
-        .clone()
-        .map(|x| Rational::from_f64(rational_to_f64(&x)).expect("finite"));
+    let through = centroid.clone().map(|x| exact_f64(rational_to_f64(&x)));
     let one = Rational::from(1);
     let o = decide(&mut spectrum, &stress, &one, &volume, splitting);
     let tau_max = splitting.criterion == Criterion::TauMax;

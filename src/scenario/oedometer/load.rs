@@ -11,6 +11,7 @@ use super::{
 };
 use crate::dem::file::parse_scene;
 use crate::dem::scene::Scene;
+use crate::exact::exact_f64;
 use crate::exact::{rational_string, rational_to_f64};
 use crate::geometry::lazy::FilterCounts;
 use rug::Rational;
@@ -20,11 +21,7 @@ use std::path::Path;
 /// The smallest f64 >= q.
 fn f64_up(q: &Rational) -> f64 {
     let x = rational_to_f64(q);
-    if Rational::from_f64(x).expect("finite") >= *q {
-        x
-    } else {
-        x.next_up()
-    }
+    if exact_f64(x) >= *q { x } else { x.next_up() }
 }
 
 /// The plate: a prism over a regular polygon of `cfg.staves` corners at 0.98 of the inner radius,
@@ -39,7 +36,7 @@ fn plate_json(cfg: &Config, z0: f64) -> Value {
             let c = [rho * cos_cr(t), rho * sin_cr(t), z];
             v.push(
                 c.iter()
-                    .map(|x| rational_string(&Rational::from_f64(*x).expect("finite")))
+                    .map(|x| rational_string(&exact_f64(*x)))
                     .collect::<Vec<_>>(),
             );
         }
@@ -147,8 +144,7 @@ fn load_variant(
     let m1 = mass_of(&end);
     let removed_volume = Rational::from(&driver.volume0 - &crushable_volume(&end));
     let density = cfg.ballast.density;
-    let removed_mass =
-        Rational::from(&removed_volume * &Rational::from_f64(density).expect("finite"));
+    let removed_mass = Rational::from(&removed_volume * &exact_f64(density));
     Ok(json!({
         "f0": f0,
         "steps": end.step,

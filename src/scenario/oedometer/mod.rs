@@ -47,6 +47,7 @@ use crate::dem::file::{SceneFile, parse_scene, restore_checkpoint};
 use crate::dem::run::RunError;
 use crate::dem::scene::Scene;
 use crate::error::InputError;
+use crate::exact::exact_f64;
 use crate::exact::rational_to_f64;
 use crate::fs::write_atomically;
 use crate::geometry::lazy::FilterCounts;
@@ -189,7 +190,7 @@ fn root_of(scene: &Scene, body: usize) -> usize {
 fn mass_of(scene: &Scene) -> f64 {
     let mut m = Rational::new();
     for b in scene.bodies.iter().filter(|b| is_grain(b)) {
-        let rho = Rational::from_f64(scene.materials[b.material].density).expect("finite");
+        let rho = exact_f64(scene.materials[b.material].density);
         m += rho * &b.volume;
     }
     rational_to_f64(&m)

@@ -9,6 +9,7 @@ use super::{OedometerError, Progress, Res, io, read_json, read_rows, steps_for, 
 use crate::dem::body::Motion;
 use crate::dem::file::{parse_scene, scene_at};
 use crate::dem::scene::Scene;
+use crate::exact::exact_f64;
 use crate::geometry::ConvexPolyhedron;
 use crate::geometry::grain::grain;
 use crate::io::library::grain_seed;
@@ -182,7 +183,7 @@ pub(super) fn prepare(
     )?;
     let fall_rec = stage_record(&prep.join("fall"), &fscene, min, cfg.fall.unbalanced)?;
     // 3. Removal above the height limit (exact).
-    let limit = Rational::from_f64(cfg.removal_height).expect("finite");
+    let limit = exact_f64(cfg.removal_height);
     let mut trimmed = scene_at(&ffile, &fscene, 0);
     let (mut kept, mut removed, mut removed_mass) = (0u64, 0u64, 0.0);
     if let Some(bodies) = trimmed.get_mut("bodies").and_then(Value::as_array_mut) {
