@@ -10,9 +10,9 @@
 //! frequency w' with sin(w' dt / 2) = w dt / 2, and it keeps Q_n = v_{n-1/2} v_{n+1/2} + w^2 u_n^2
 //! exactly constant.
 
-use polyoracle::dem::file::parse_scene;
-use polyoracle::dem::law::ContactState;
-use polyoracle::dem::scene::Scene;
+use polyoracle::dem::ContactState;
+use polyoracle::dem::Scene;
+use polyoracle::dem::parse_scene;
 use serde_json::{Value, json};
 
 const EPS: f64 = f64::EPSILON;
@@ -321,7 +321,7 @@ const FRICTION: f64 = 0.5;
 /// the forces per step), the velocity sum (eps |v| per step).
 #[test]
 fn a_block_sticks_below_the_friction_angle_and_slides_above_it() {
-    let mu = polyoracle::dem::law::tan_correctly_rounded(FRICTION);
+    let mu = polyoracle::dem::tan_correctly_rounded(FRICTION);
     let (dt, n) = (1e-5, 2000u32);
     let nf = f64::from(n);
     for (theta, sticks) in [(FRICTION - 0.02, true), (FRICTION + 0.05, false)] {
@@ -401,7 +401,7 @@ fn a_block_sticks_below_the_friction_angle_and_slides_above_it() {
 /// per-step relative error of a few eps amplified at most linearly by the stable oscillation).
 #[test]
 fn the_shear_spring_oscillates_as_the_leapfrog_closed_form() {
-    let mu = polyoracle::dem::law::tan_correctly_rounded(FRICTION);
+    let mu = polyoracle::dem::tan_correctly_rounded(FRICTION);
     let theta = (mu / 2.0).atan() * 0.8;
     let g_x = G_Z * theta.tan();
     let k_s = 1e4;

@@ -7,8 +7,8 @@
 mod common;
 use common::{bin, scratch};
 
-use polyoracle::audit::state::engine_state_text;
-use polyoracle::dem::file::parse_scene;
+use polyoracle::audit::engine_state_text;
+use polyoracle::dem::parse_scene;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -268,7 +268,7 @@ fn local_vertices_and_pose_are_applied_exactly() {
         o.remove("orientation");
         o.insert(
             "vertices".into(),
-            polyoracle::audit::state::vertices_json(&b.world_shape()),
+            polyoracle::audit::vertices_json(&b.world_shape()),
         );
         // 3 q exactly, as "p/q" strings (3.0 * x in f64 would round).
         let q: Vec<String> = s["bodies"][i]["orientation"]

@@ -39,10 +39,10 @@ fn certified_contact_equals_the_exact_path_on_5000_pairs() {
 fn certified_contact_matches_eval_on_every_golden_case() {
     use polyoracle::exact::Point;
     use polyoracle::geometry::ConvexPolyhedron;
-    use polyoracle::geometry::enclosure::{LocalEnclosure, WorldEnclosure};
-    use polyoracle::geometry::lazy::{Lazy, Posed, lazy_contact};
     use polyoracle::geometry::lazy_check::{Kind, Pair, check_pair};
-    use polyoracle::io::cases::{Op, parse_cases};
+    use polyoracle::geometry::{Lazy, Posed, lazy_contact};
+    use polyoracle::geometry::{LocalEnclosure, WorldEnclosure};
+    use polyoracle::io::{Op, parse_cases};
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
     let cases =
         parse_cases(&std::fs::read_to_string(root.join("cases/contact.json")).unwrap()).unwrap();
@@ -159,9 +159,9 @@ fn run(scene: &std::path::Path, out: &std::path::Path, exact_only: bool, extra: 
         .arg(out)
         .args(extra);
     if exact_only {
-        c.env(polyoracle::geometry::lazy::EXACT_ONLY_VAR, "1");
+        c.env(polyoracle::geometry::EXACT_ONLY_VAR, "1");
     } else {
-        c.env_remove(polyoracle::geometry::lazy::EXACT_ONLY_VAR);
+        c.env_remove(polyoracle::geometry::EXACT_ONLY_VAR);
     }
     let o = c.output().unwrap();
     common::assert_exit(&o, common::run_exit_status(extra));

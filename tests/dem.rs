@@ -3,8 +3,8 @@
 
 mod common;
 use common::{bin, scratch};
-use polyoracle::dem::file::parse_scene;
-use polyoracle::dem::scene::Scene;
+use polyoracle::dem::Scene;
+use polyoracle::dem::parse_scene;
 use serde_json::{Value, json};
 
 /// Cubes of side 40 mm and 30 mm approaching head-on at 1 m/s on a common axis, no gravity,
@@ -189,7 +189,7 @@ fn reruns_and_resumption_are_bit_identical() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let final_doc: Value = serde_json::from_str(&read("one/final.json")).unwrap();
-    let before = polyoracle::dem::file::restore_checkpoint(&final_doc).unwrap();
+    let before = polyoracle::dem::restore_checkpoint(&final_doc).unwrap();
     let after = parse_scene(&serde_json::from_str(&std::fs::read_to_string(&at).unwrap()).unwrap())
         .unwrap();
     for (a, b) in before.scene.bodies.iter().zip(&after.scene.bodies) {
@@ -396,11 +396,11 @@ fn hints_follow_spinning_bodies() {
             // The stored hint is a valid candidate of the local shapes.
             let (a, b) = (&file.scene.bodies[i].local, &file.scene.bodies[j].local);
             let ok = match h {
-                polyoracle::geometry::contact::Candidate::FaceA(f) => *f < a.faces().len(),
-                polyoracle::geometry::contact::Candidate::FaceB(f) => *f < b.faces().len(),
-                polyoracle::geometry::contact::Candidate::Edges { a: ea, b: eb } => {
-                    polyoracle::geometry::contact::edges(a).contains(ea)
-                        && polyoracle::geometry::contact::edges(b).contains(eb)
+                polyoracle::geometry::Candidate::FaceA(f) => *f < a.faces().len(),
+                polyoracle::geometry::Candidate::FaceB(f) => *f < b.faces().len(),
+                polyoracle::geometry::Candidate::Edges { a: ea, b: eb } => {
+                    polyoracle::geometry::edges(a).contains(ea)
+                        && polyoracle::geometry::edges(b).contains(eb)
                 }
             };
             assert!(ok, "hint {h:?} is not a candidate of the local shapes");
@@ -513,7 +513,7 @@ fn a_grain_crushed_between_plates_breaks_conserving_mass() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let end = polyoracle::dem::file::restore_checkpoint(
+    let end = polyoracle::dem::restore_checkpoint(
         &serde_json::from_str(&std::fs::read_to_string(dir.join("one/final.json")).unwrap())
             .unwrap(),
     )
@@ -522,8 +522,7 @@ fn a_grain_crushed_between_plates_breaks_conserving_mass() {
     let new = parse_scene(&serde_json::from_str(&std::fs::read_to_string(&at).unwrap()).unwrap())
         .unwrap()
         .scene;
-    let active: Vec<&polyoracle::dem::body::Body> =
-        end.bodies.iter().filter(|b| b.active).collect();
+    let active: Vec<&polyoracle::dem::Body> = end.bodies.iter().filter(|b| b.active).collect();
     assert_eq!(new.bodies.len(), active.len());
     assert!(active.len() > 3, "no pieces among the bodies");
     for (n, b) in new.bodies.iter().zip(&active) {

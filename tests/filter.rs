@@ -5,10 +5,10 @@
 //! the boxes contain the exact shapes.
 
 use polyoracle::exact::{Point, Precision, Rotation};
+use polyoracle::geometry::Aabb;
 use polyoracle::geometry::ConvexPolyhedron;
-use polyoracle::geometry::broad_phase::Aabb;
-use polyoracle::geometry::contact::{Candidate, ContactOutcome, contact, edges};
-use polyoracle::geometry::enclosure::{LocalEnclosure, WorldEnclosure, hint_separates};
+use polyoracle::geometry::{Candidate, ContactOutcome, contact, edges};
+use polyoracle::geometry::{LocalEnclosure, WorldEnclosure, hint_separates};
 use rug::Rational;
 
 /// A box of half-sides `h` centred at the origin, or a tetrahedron-ish irregular grain.

@@ -14,7 +14,7 @@
 mod common;
 
 use polyoracle::exact::Precision;
-use polyoracle::exact::rng::Xoshiro256StarStar;
+use polyoracle::exact::Xoshiro256StarStar;
 use serde_json::{Value, json};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
@@ -417,8 +417,7 @@ fn fuzz_case_files_and_eval() {
 #[test]
 fn fuzz_scene_files() {
     campaign("scene", &scene_seeds(), |text| {
-        polyoracle::fs::parse_json(text)
-            .is_ok_and(|v| polyoracle::dem::file::parse_scene(&v).is_ok())
+        polyoracle::fs::parse_json(text).is_ok_and(|v| polyoracle::dem::parse_scene(&v).is_ok())
     });
 }
 
@@ -428,17 +427,17 @@ fn fuzz_checkpoints() {
     let seeds: Vec<Value> = scene_seeds()
         .iter()
         .map(|doc| {
-            let file = polyoracle::dem::file::parse_scene(doc).unwrap();
+            let file = polyoracle::dem::parse_scene(doc).unwrap();
             let mut scene = file.scene.clone();
             for _ in 0..5 {
                 scene.advance().unwrap();
             }
-            polyoracle::dem::file::checkpoint_json(&file, &scene)
+            polyoracle::dem::checkpoint_json(&file, &scene)
         })
         .collect();
     campaign("checkpoint", &seeds, |text| {
         let Ok(Ok(f)) =
-            polyoracle::fs::parse_json(text).map(|v| polyoracle::dem::file::restore_checkpoint(&v))
+            polyoracle::fs::parse_json(text).map(|v| polyoracle::dem::restore_checkpoint(&v))
         else {
             return false;
         };
@@ -454,8 +453,8 @@ fn fuzz_engine_states() {
     let seeds: Vec<Value> = scene_seeds()
         .iter()
         .map(|doc| {
-            let file = polyoracle::dem::file::parse_scene(doc).unwrap();
-            let text = polyoracle::audit::state::engine_state_text(&file.scene).unwrap();
+            let file = polyoracle::dem::parse_scene(doc).unwrap();
+            let text = polyoracle::audit::engine_state_text(&file.scene).unwrap();
             serde_json::from_str(&text).unwrap()
         })
         .collect();
@@ -463,7 +462,7 @@ fn fuzz_engine_states() {
     let path = dir.join("state.json");
     campaign("state", &seeds, |text| {
         std::fs::write(&path, text).unwrap();
-        polyoracle::audit::state::read_state(&path, &mut |_| {}).is_ok()
+        polyoracle::audit::read_state(&path, &mut |_| {}).is_ok()
     });
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -480,7 +479,7 @@ fn fuzz_configurations_and_thresholds() {
     ];
     campaign("config", &seeds, |text| {
         let Ok(Ok((_, cfg))) = polyoracle::fs::parse_json(text)
-            .map(|v| polyoracle::scenario::config::resolve("smoke", Some(("fuzz", &v)), None))
+            .map(|v| polyoracle::scenario::oedometer::resolve("smoke", Some(("fuzz", &v)), None))
         else {
             return false;
         };

@@ -330,12 +330,12 @@ fn voronoi_cells_of_a_set_tile_the_box() {
 fn golden_grains_keep_the_generator_contract() {
     use rug::Rational;
     let q = |v: &Value| -> Rational {
-        polyoracle::exact::num::parse_rational_string(v.as_str().unwrap()).unwrap()
+        polyoracle::exact::parse_rational_string(v.as_str().unwrap()).unwrap()
     };
     let num = |v: &Value| -> Rational {
         match v {
             Value::String(_) => q(v),
-            _ => polyoracle::exact::num::parse_json_number(&v.to_string()).unwrap(),
+            _ => polyoracle::exact::parse_json_number(&v.to_string()).unwrap(),
         }
     };
     let cases = read_json(&golden_dir().join("cases/grain.json"));

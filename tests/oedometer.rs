@@ -32,9 +32,9 @@
 mod common;
 use common::scratch;
 
-use polyoracle::dem::file::{parse_scene, restore_checkpoint};
-use polyoracle::dem::scene::Scene;
-use polyoracle::exact::num::parse_rational_string;
+use polyoracle::dem::Scene;
+use polyoracle::dem::{parse_scene, restore_checkpoint};
+use polyoracle::exact::parse_rational_string;
 use rug::{Float, Rational};
 use serde_json::Value;
 use std::path::{Path, PathBuf};

@@ -4,9 +4,9 @@
 //! strictly inside the cylinder in exact rationals); the staves are make_scene.py's; a cylinder
 //! too small skips grains and says so; bad arguments exit 2 with one line naming the argument.
 
-use polyoracle::dem::file::parse_scene;
-use polyoracle::exact::num::{parse_json_number, parse_rational_string};
+use polyoracle::dem::parse_scene;
 use polyoracle::exact::{Point, Precision};
+use polyoracle::exact::{parse_json_number, parse_rational_string};
 use polyoracle::{ContactOutcome, ConvexPolyhedron, contact};
 use rug::Rational;
 use serde_json::Value;

@@ -291,7 +291,7 @@ mod contact_properties {
     use super::*;
     use polyoracle::Intersection;
     use polyoracle::exact::Precision;
-    use polyoracle::geometry::contact::{ContactOutcome, contact, find_separating_plane};
+    use polyoracle::geometry::{ContactOutcome, contact, find_separating_plane};
 
     /// Two grid grains, B offset on the grid (shared planes, touching faces and edges are
     /// frequent); then either as they are, both turned by one exact rotation (the same
@@ -389,7 +389,7 @@ mod contact_properties {
                     prop_assert_eq!(x.normal_status, y.normal_status);
                     for k in 0..3 {
                         prop_assert!(x.normal[k].is_finite());
-                        if x.normal_status == polyoracle::geometry::contact::NormalStatus::Ok {
+                        if x.normal_status == polyoracle::geometry::NormalStatus::Ok {
                             prop_assert_eq!(x.normal[k].clone(), -y.normal[k].clone());
                         }
                     }
@@ -416,7 +416,7 @@ mod contact_properties {
 mod broad_phase_properties {
     use super::*;
     use polyoracle::Intersection;
-    use polyoracle::geometry::broad_phase::{Aabb, candidate_pairs};
+    use polyoracle::geometry::{Aabb, candidate_pairs};
 
     proptest! {
         #![proptest_config(config(48))]

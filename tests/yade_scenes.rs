@@ -12,7 +12,7 @@
 //! (`scenes`); `scripts/yade/scenes_report.py` makes the same checks with the same tolerances for
 //! the report and for `scripts/yade/run --check`. A missing YADE file fails.
 
-use polyoracle::dem::file::parse_scene;
+use polyoracle::dem::parse_scene;
 use polyoracle::dem::vec::{V3, dot, mat_t_vec, norm, quat_matrix, sub};
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
@@ -239,7 +239,7 @@ fn run_ours(name: &str) -> (Value, Vec<usize>, Run) {
         every_step: true,
         ..Run::default()
     };
-    let record = |s: &polyoracle::dem::scene::Scene, run: &mut Run| {
+    let record = |s: &polyoracle::dem::Scene, run: &mut Run| {
         let rows = s
             .bodies
             .iter()

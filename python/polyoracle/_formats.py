@@ -10,7 +10,7 @@ from ._numbers import Num, _array, _digits_to_int, parse_json, plain, to_fractio
 
 __all__ = [
     "Document",
-    "Polyhedron",
+    "ConvexPolyhedron",
     "Results",
     "Result",
     "Cases",
@@ -95,7 +95,7 @@ class Document(_Node):
         return "<%s %s>" % (type(self).__name__, self.path or "")
 
 
-class Polyhedron(_Node):
+class ConvexPolyhedron(_Node):
     """A polyhedron block (golden/README.md, "Polyhedron block")."""
 
     def vertices(self, exact=False):
@@ -165,12 +165,12 @@ class Result(_Entry):
 
     def block(self, path):
         """The polyhedron block at ``path`` (e.g. ``"below"``, ``"pieces.2"``,
-        ``"intersection"``) as a :class:`Polyhedron`, or None when it is null or absent."""
+        ``"intersection"``) as a :class:`ConvexPolyhedron`, or None when it is null or absent."""
         try:
             node = self.get(path)
         except KeyError:
             return None
-        return None if node is None else Polyhedron(node)
+        return None if node is None else ConvexPolyhedron(node)
 
     @property
     def polyhedron(self):
@@ -242,14 +242,14 @@ class Cases(_Collection):
 
 class Grain(_Node):
     """One grain of a library: ``index``, ``seed``, ``generator`` (parsed JSON) and
-    ``polyhedron`` (a :class:`Polyhedron`)."""
+    ``polyhedron`` (a :class:`ConvexPolyhedron`)."""
 
     def __init__(self, raw):
         super().__init__(raw)
         self.index = _int(raw["index"])
         self.seed = _int(raw["seed"])
         self.generator = raw["generator"]
-        self.polyhedron = Polyhedron(raw["polyhedron"])
+        self.polyhedron = ConvexPolyhedron(raw["polyhedron"])
 
     def __repr__(self):
         return "<Grain %d seed %d>" % (self.index, self.seed)

@@ -133,7 +133,7 @@ def check_exact_f64(check, entries):
                 continue
             check.bits("%s %s" % (label, path), po.to_f64(exact), po.values(node))
         for b in blocks(raw):
-            p = po.Polyhedron(b)
+            p = po.ConvexPolyhedron(b)
             n_blocks += 1
             check.bits(label + " block vertices", po.to_f64(p.vertices(exact=True)), p.vertices())
             check.bits(label + " block volume", po.to_f64(p.volume(exact=True)), p.volume())

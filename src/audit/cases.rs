@@ -46,7 +46,7 @@ pub const CATEGORIES: [&str; 4] = ["smallest", "most_faces", "ill_conditioned", 
 
 /// What the selection saw and took.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Counts {
+pub struct SelectionCounts {
     /// Candidate pairs evaluated (pairs of two fixed bodies are skipped).
     pub pairs: u64,
     /// Exact overlaps among them.
@@ -122,13 +122,13 @@ pub fn contact_cases(
     sel: &Selection,
     precision: Precision,
     progress: &mut dyn FnMut(u64, u64),
-) -> Result<(String, Counts), AuditError> {
+) -> Result<(String, SelectionCounts), AuditError> {
     let boxes: Vec<Aabb> = state.bodies.iter().map(|b| b.aabb).collect();
     let pairs: Vec<(usize, usize)> = candidate_pairs(&boxes)
         .into_iter()
         .filter(|&(i, j)| !(state.bodies[i].fixed && state.bodies[j].fixed))
         .collect();
-    let mut counts = Counts::default();
+    let mut counts = SelectionCounts::default();
     let mut entries = Vec::new();
     let total = pairs.len() as u64;
     for (done, &(i, j)) in pairs.iter().enumerate() {

@@ -1,9 +1,9 @@
-//! The audit of another engine: read its state ([`state`]), recompute every pair whose boxes
+//! The audit of another engine: read its state (`state`), recompute every pair whose boxes
 //! touch exactly, and measure the engine's errors against the exact contact.
 //!
 //! **Pairs.** The pairs audited are the union of the broad-phase candidates (outward-rounded
 //! boxes that touch: no pair with a common point is left out,
-//! [`crate::geometry::broad_phase`]) and the pairs the engine reports. Candidate pairs of two
+//! `crate::geometry::broad_phase`) and the pairs the engine reports. Candidate pairs of two
 //! bodies marked `fixed` that the engine does not report are skipped (engines do not compute
 //! them). Each pair gets the exact [`contact`] (no hint): `overlap` (positive volume),
 //! `touching` (zero volume) or `separated`, decided exactly.
@@ -35,12 +35,19 @@
 //! fixed log-scale histogram, the worst 20 contacts, up to 100 examples of each finding; the
 //! per-contact rows stream to `contacts.csv`.
 
-pub mod cases;
+pub(crate) mod cases;
 mod measure;
-pub mod report;
-pub mod state;
+pub(crate) mod report;
+pub(crate) mod state;
 mod stats;
 mod thresholds;
+
+pub use cases::{CATEGORIES, Selection, SelectionCounts, contact_cases};
+pub use report::write_report;
+pub use state::{
+    EngineContact, EngineForce, ForcesOn, Header, KnRule, NormalFrom, State, StateBody,
+    engine_state_text, read_state, vertices_json,
+};
 
 pub use measure::{CSV_HEAD, Kind, Measured, QUANTITIES, value_text};
 pub use stats::{
@@ -54,7 +61,7 @@ use crate::geometry::broad_phase::{Aabb, candidate_pairs};
 use crate::geometry::{Contact, ContactOutcome, contact};
 use measure::{csv_row, measure, rounded};
 use rug::Rational;
-use state::{EngineContact, State, StateBody, id_text};
+use state::id_text;
 use std::io::Write;
 use thresholds::severity_of;
 

@@ -7,15 +7,15 @@ use super::scene::read_scene_file;
 use super::{progress_bar, read_text};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use polyoracle::audit::cases::{CATEGORIES, Selection, contact_cases};
-use polyoracle::audit::report::write_report;
-use polyoracle::audit::state::{engine_state_text, read_state};
+use polyoracle::audit::write_report;
+use polyoracle::audit::{CATEGORIES, Selection, contact_cases};
 use polyoracle::audit::{
     Options as AuditOptions, Thresholds, audit, exceeded_text, parse_thresholds,
 };
+use polyoracle::audit::{engine_state_text, read_state};
 use polyoracle::exact::Precision;
 use polyoracle::fs::TempFile;
-use polyoracle::io::write_atomically;
+use polyoracle::fs::write_atomically;
 use polyoracle::progress::Progress;
 use std::path::PathBuf;
 use std::time::Instant;

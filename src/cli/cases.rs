@@ -6,12 +6,11 @@ use super::failure::{Failure, OrFailure, Status};
 use super::{emit, read_text};
 use clap::Args;
 use polyoracle::exact::{Point, Precision};
-use polyoracle::geometry::enclosure::{LocalEnclosure, WorldEnclosure};
-use polyoracle::geometry::lazy::{Lazy, Posed, lazy_contact};
-use polyoracle::geometry::plain::{PlainShape, plain_contact};
-use polyoracle::io::{
-    Case, Op, evaluate, evaluate_all, parse_cases, results_text, write_atomically,
-};
+use polyoracle::fs::write_atomically;
+use polyoracle::geometry::{Lazy, Posed, lazy_contact};
+use polyoracle::geometry::{LocalEnclosure, WorldEnclosure};
+use polyoracle::geometry::{PlainShape, plain_contact};
+use polyoracle::io::{Case, Op, evaluate, evaluate_all, parse_cases, results_text};
 use polyoracle::{ContactOutcome, ConvexPolyhedron, Intersection, contact};
 use std::path::{Path, PathBuf};
 use std::time::Instant;

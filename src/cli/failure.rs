@@ -2,9 +2,9 @@
 //! subcommand's `--help` is generated from it and the README's table is checked against it) and
 //! [`Failure`], an exit status with the one line printed on standard error.
 
-use polyoracle::dem::run::RunError;
-use polyoracle::dem::scene::StepError;
-use polyoracle::io::library::LibraryError;
+use polyoracle::dem::RunError;
+use polyoracle::dem::StepError;
+use polyoracle::io::LibraryError;
 use polyoracle::scenario::oedometer::OedometerError;
 use std::fmt::Display;
 use std::process::ExitCode;

@@ -6,12 +6,12 @@ use super::failure::{Failure, OrFailure, Status};
 use super::{labels_for, progress_bar};
 use clap::Args;
 use polyoracle::exact::Precision;
-use polyoracle::exact::num::parse_decimal_exact;
-use polyoracle::geometry::grain::{GrainParams, nuclei};
-use polyoracle::io::library::{LibrarySpec, grain_seed, write_library};
-use polyoracle::io::write_atomically;
-use polyoracle::report::grain_stats::{GrainSet, GrainStat, markdown, read_grains, stats_json};
-use polyoracle::report::plot::{grain_histograms, png_atomically};
+use polyoracle::exact::parse_decimal_exact;
+use polyoracle::fs::write_atomically;
+use polyoracle::geometry::{GrainParams, nuclei};
+use polyoracle::io::{LibrarySpec, grain_seed, write_library};
+use polyoracle::report::{GrainSet, GrainStat, markdown, read_grains, stats_json};
+use polyoracle::report::{grain_histograms, png_atomically};
 use rug::Rational;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -207,7 +207,7 @@ fn grain_params(
 
 /// The `voronoi_cell` cases of a library's grains (exact nuclei as "p/q" strings).
 fn voronoi_case_file(spec: &LibrarySpec) -> String {
-    use polyoracle::exact::num::rational_string;
+    use polyoracle::exact::rational_string;
     let mut lines = Vec::new();
     for i in 0..spec.count {
         let s = grain_seed(spec.seed, i);

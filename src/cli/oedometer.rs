@@ -4,8 +4,8 @@
 use super::failure::{Failure, OrFailure, Status};
 use super::{progress_bar, read_json};
 use clap::Args;
-use polyoracle::io::write_atomically;
-use polyoracle::scenario::config::resolve;
+use polyoracle::fs::write_atomically;
+use polyoracle::scenario::oedometer::resolve;
 use polyoracle::scenario::oedometer::{OedometerError, Options, report, run};
 use std::path::PathBuf;
 use std::time::Instant;

@@ -5,10 +5,10 @@ use super::failure::{Failure, OrFailure, Status};
 use super::scene::read_scene_file;
 use super::{labels_for, per_file};
 use clap::Args;
-use polyoracle::dem::body::Motion;
-use polyoracle::exact::num::parse_decimal_exact;
-use polyoracle::report::plot::{csv_series, line_chart, png_atomically};
-use polyoracle::report::render::{Drawn, Panel, section_png, view_png};
+use polyoracle::dem::Motion;
+use polyoracle::exact::parse_decimal_exact;
+use polyoracle::report::{Drawn, Panel, section_png, view_png};
+use polyoracle::report::{csv_series, line_chart, png_atomically};
 use std::path::PathBuf;
 
 /// Plot columns of CSV files (e.g. a run's bodies.csv beside YADE's) as lines in one PNG.

@@ -5,14 +5,12 @@
 use super::failure::{Failure, OrFailure, Status};
 use super::{progress_bar, read_json};
 use clap::Args;
-use polyoracle::dem::file::{SceneFile, parse_scene, restore_checkpoint, scene_at};
-use polyoracle::dem::run::{Start, run as run_scene};
+use polyoracle::dem::{SceneFile, parse_scene, restore_checkpoint, scene_at};
+use polyoracle::dem::{Start, run as run_scene};
 use polyoracle::fs::parse_json;
-use polyoracle::io::write_atomically;
-use polyoracle::report::grain_stats::read_grains;
-use polyoracle::scenario::placement::{
-    Cylinder, MAX_STAVES, PlacementSpec, SceneParams, place, scene_text,
-};
+use polyoracle::fs::write_atomically;
+use polyoracle::report::read_grains;
+use polyoracle::scenario::{Cylinder, MAX_STAVES, PlacementSpec, SceneParams, place, scene_text};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

@@ -5,14 +5,23 @@
 
 #![allow(clippy::needless_range_loop)] // index loops over 3-vectors read like the formulas
 
-pub mod body;
-pub mod crush;
-pub mod file;
-pub mod integrator;
-pub mod law;
-pub mod params;
-pub mod run;
-pub mod scene;
-pub mod stage;
+pub(crate) mod body;
+pub(crate) mod crush;
+pub(crate) mod file;
+pub(crate) mod integrator;
+pub(crate) mod law;
+pub(crate) mod params;
+pub(crate) mod run;
+pub(crate) mod scene;
+pub(crate) mod stage;
 pub mod vec;
-pub mod vtk;
+pub(crate) mod vtk;
+
+pub use body::{Body, BodyError, Motion, State as BodyState};
+pub use crush::{Breakage, Crushing, PieceRecord};
+pub use file::{SceneFile, checkpoint_json, parse_scene, restore_checkpoint, scene_at};
+pub use integrator::Energy;
+pub use law::{ContactForces, ContactRecord, ContactState, Material, tan_correctly_rounded};
+pub use params::Params;
+pub use run::{RunError, Start, run};
+pub use scene::{Scene, StepError};

@@ -81,7 +81,7 @@ pub struct Scene {
     pub undecided: u64,
     /// How the certified path resolved the pairs since this scene was made or read.
     pub filter_counts: FilterCounts,
-    /// Whether the certified lazy contact runs ([`certified_enabled`]); otherwise every pair the
+    /// Whether the certified lazy contact runs (`certified_enabled`); otherwise every pair the
     /// hint filter leaves goes to the exact path.
     pub certified: bool,
     /// The benchmark baseline ([`crate::geometry::lazy::PLAIN_BASELINE_VAR`]): every pair by the

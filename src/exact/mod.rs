@@ -2,19 +2,22 @@
 //! MPFR precision parameter. Nothing in this layer rounds except [`num::rational_to_f64`] (to
 //! nearest, ties to even) and MPFR computations at an explicit [`mpfr::Precision`].
 
-pub mod f64_interval;
-pub mod interval;
-pub mod mpfr;
-pub mod num;
-pub mod point;
-pub mod predicates;
-pub mod rng;
-pub mod rotation;
+pub(crate) mod f64_interval;
+pub(crate) mod interval;
+pub(crate) mod mpfr;
+pub(crate) mod num;
+pub(crate) mod point;
+pub(crate) mod predicates;
+pub(crate) mod rng;
+pub(crate) mod rotation;
 
 pub use mpfr::{DEFAULT_PRECISION, Precision};
+pub use num::NumberError;
 pub use num::{
-    exact_f64, parse_json_number, parse_rational_string, rational_string, rational_to_f64,
+    exact_f64, parse_decimal_exact, parse_json_number, parse_rational_string, rational_string,
+    rational_to_f64,
 };
 pub use point::{Plane, Point};
 pub use predicates::{orient3d, orient3d_exact};
+pub use rng::Xoshiro256StarStar;
 pub use rotation::Rotation;

@@ -140,7 +140,7 @@ pub fn f64_to_rational(x: f64) -> Option<Rational> {
 /// The exact value of an f64 that is finite by construction (a checked input, a coordinate the
 /// engine computed, a rounded output): the one place where a float becomes an exact rational
 /// without a check. Panics on NaN or an infinity, which would be a bug upstream; input readers
-/// use [`f64_to_rational`] or their own checks and report the field instead.
+/// use `f64_to_rational` or their own checks and report the field instead.
 pub fn exact_f64(x: f64) -> Rational {
     Rational::from_f64(x).expect("an f64 of the engine is finite")
 }

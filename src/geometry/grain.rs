@@ -188,7 +188,7 @@ pub const MAX_NUCLEI: u32 = 10_000;
 pub const MAX_REJECTIONS: u32 = 1_000_000;
 
 impl GrainParams {
-    /// The first parameter outside its range ([`LENGTH_RANGE`]), as (key, why); the key is the
+    /// The first parameter outside its range (`LENGTH_RANGE`), as (key, why); the key is the
     /// `grain` op's (`l_min`, `scale[k]`, `grading`, `max_nuclei`, `max_rejections`).
     pub fn out_of_range(&self) -> Option<(String, String)> {
         let length_ok = |x: &Rational| {

@@ -13,7 +13,7 @@
 //! - any of these scaled by 2^±990 (coordinates near 1e±298).
 //!
 //! A claim of the certified path is checked against [`contact`] on the exact world shapes:
-//! `Empty` must be `Separated`, and a certified separating candidate ([`lazy_separation`],
+//! `Empty` must be `Separated`, and a certified separating candidate (`lazy_separation`,
 //! without a hint and with two) the exact search's; `Overlap` must be an overlap whose correctly rounded V_I,
 //! k_n V_I, centroid and normal have the same bits. `Undecided` claims nothing and is counted.
 

@@ -102,7 +102,7 @@ fn gcd(a: i64, b: i64) -> i64 {
 pub struct SieveSize {
     /// s(P), exact.
     pub size: Rational,
-    /// The first frame (in [`frames`] order) attaining it.
+    /// The first frame (in `frames` order) attaining it.
     pub frame: [i64; 4],
     /// The widths of P along that frame's three rows, ascending (the middle one is `size`).
     pub widths: [Rational; 3],

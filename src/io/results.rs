@@ -143,7 +143,7 @@ impl From<&'static str> for NotOk {
 pub const SPLIT_PIECE_KEYS: [&str; 4] = ["pieces[0]", "pieces[1]", "pieces[2]", "pieces[3]"];
 
 /// The polyhedra a case produces, each under its result key (`polyhedron`; `below` and `above`;
-/// `intersection` for a contact; [`SPLIT_PIECE_KEYS`] for a split that splits, at the default
+/// `intersection` for a contact; `SPLIT_PIECE_KEYS` for a split that splits, at the default
 /// precision), `None` for an empty piece, or why there are none.
 pub fn compute(case: &Case) -> Result<Vec<(&'static str, Option<ConvexPolyhedron>)>, NotOk> {
     match &case.op {

@@ -93,7 +93,7 @@ impl GrainStat {
         }
     }
 
-    /// Whether every quantity is a finite f64 in its report unit ([`QUANTITIES`]); a grain
+    /// Whether every quantity is a finite f64 in its report unit (`QUANTITIES`); a grain
     /// beyond the f64 range (a volume above 1e302 m^3, say) is left out of the summaries and
     /// counted instead.
     pub fn in_f64_range(&self) -> bool {

@@ -80,7 +80,7 @@ fn bins(q: &Quantity, sets: &[GrainSet]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
     Some((edges, fractions))
 }
 
-/// One PNG with a histogram panel per quantity of [`QUANTITIES`], the sets overlaid
+/// One PNG with a histogram panel per quantity of `QUANTITIES`, the sets overlaid
 /// (translucent bars, one colour per set, fractions of each set's grains).
 pub fn grain_histograms(path: &Path, title: &str, sets: &[GrainSet]) -> Result<(), String> {
     let at = |e: String| format!("{}: {e}", path.display());

@@ -1,6 +1,11 @@
 //! Scenarios built from the layers below: the oedometric test of the paper, starting
-//! with the sequential random placement of its grains ([`placement`]).
+//! with the sequential random placement of its grains (`placement`).
 
-pub mod config;
+pub(crate) mod config;
 pub mod oedometer;
-pub mod placement;
+pub(crate) mod placement;
+
+pub use placement::{
+    ContainerBody, Cylinder, MAX_STAVES, Placed, Placement, PlacementSpec, SceneParams, place,
+    scene_text,
+};

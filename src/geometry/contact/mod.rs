@@ -97,7 +97,7 @@ pub enum NormalStatus {
     /// The shell curve is empty or collinear (exact test): fallback normal.
     DegenerateCurve,
     /// The smallest eigenvalue is not certified simple, or its eigenvector's rounding not
-    /// certified, at every level of [`NORMAL_LADDER`]: fallback normal.
+    /// certified, at every level of `NORMAL_LADDER`: fallback normal.
     RepeatedEigenvalue,
 }
 
@@ -133,7 +133,7 @@ pub struct Overlap {
     /// certified from, or the fallback normal).
     pub normal: [Float; 3],
     /// The normal in f64: the certified correctly rounded unit eigenvector
-    /// ([`super::normal`]), or the fallback normal rounded.
+    /// (`super::normal`), or the fallback normal rounded.
     pub normal_f64: [f64; 3],
     /// How the normal was obtained.
     pub normal_status: NormalStatus,

@@ -132,7 +132,7 @@ pub struct CertifiedOverlap {
     pub f_n: f64,
     /// The centroid of A ∩ B.
     pub point: [f64; 3],
-    /// The unit normal from A towards B ([`super::normal`]).
+    /// The unit normal from A towards B (`super::normal`).
     pub normal: [f64; 3],
 }
 
@@ -165,9 +165,9 @@ pub struct FilterCounts {
     pub hint: u64,
     /// Pairs whose intersection was proved empty by the f64 filter.
     pub empty: u64,
-    /// Of those, pairs whose separating candidate was proved ([`lazy_separation`]).
+    /// Of those, pairs whose separating candidate was proved (`lazy_separation`).
     pub separation: u64,
-    /// Overlaps certified at each level of [`LEVELS`].
+    /// Overlaps certified at each level of `LEVELS`.
     pub overlap: [u64; 2],
     /// Pairs left to the exact path after an uncertain side test.
     pub exact_combinatorics: u64,

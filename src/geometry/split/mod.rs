@@ -14,7 +14,7 @@
 //!   A = L sigma (L the lcm of the denominators); the characteristic polynomial of A is monic with
 //!   integer coefficients, so a rational eigenvalue of A is an integer. Repeated eigenvalues are
 //!   found exactly from gcd(p, p') (they are rational); three simple ones are isolated with a Sturm
-//!   chain evaluated exactly at dyadic points (any sign; the machinery of [`super::sturm`], which
+//!   chain evaluated exactly at dyadic points (any sign; the machinery of `super::sturm`, which
 //!   also rounds the principal moments of `mass.rs`), an integer eigenvalue is recognised exactly,
 //!   and an irrational one is rounded by locating it between two adjacent f64s and testing it
 //!   against their midpoint. No tolerance anywhere.
@@ -82,7 +82,7 @@
 //!
 //! What YADE's splitters do, with references to their source: `docs/crushing/yade-splitter.md`.
 //!
-//! See also: [`crate::geometry::mass::jacobi_mpfr`], [`ConvexPolyhedron::clip`].
+//! See also: `crate::geometry::mass::jacobi_mpfr`, [`ConvexPolyhedron::clip`].
 
 mod cut;
 mod decide;
@@ -403,7 +403,7 @@ pub struct Check {
 
 /// The engine's crushing check of a body of exact `volume` under `loads`, with the stress taken
 /// about `reference` (the body's f64 position, within rounding of its exact centroid; module
-/// documentation of [`crate::dem::crush`]): the same certified decision as [`split`], but the
+/// documentation of `crate::dem::crush`): the same certified decision as [`split`], but the
 /// spectrum is that of the load moment M (small numbers: f64 inputs) and every enclosure is
 /// divided by the volume exactly, so the big rational volume and centroid of a rotated or cut
 /// shape never enter the characteristic polynomial. The cuts pass through `reference`; the

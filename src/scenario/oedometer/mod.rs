@@ -8,7 +8,7 @@
 //! restarted, gives the same bytes (tested).
 //!
 //! 1. `prep/placement`: a grain library generated in-process (the `grains` op, ballast A grading)
-//!    and the sequential random placement ([`super::placement`]) in the cylinder of height
+//!    and the sequential random placement (`super::placement`) in the cylinder of height
 //!    `placement.height`; dt from the critical-step estimate of the placed grains (then fixed).
 //! 2. `prep/fall`: gravity `fall.gravity_factor` g, the ballast's friction replaced by
 //!    `fall.friction`, until the unbalanced-force ratio ([`unbalanced`]) is below
@@ -37,11 +37,13 @@ mod prepare;
 mod report;
 mod stage;
 
+pub use crate::scenario::config::{
+    CONFIG_FORMAT, Config, MaterialConfig, PRESETS, SettleConfig, preset, resolve,
+};
 pub use drivers::{LOAD_HEAD, load_at, unbalanced};
 pub use load::AFTER_BREAKAGE;
 pub use report::report;
 
-use super::config::Config;
 use crate::dem::body::Motion;
 use crate::dem::file::{SceneFile, parse_scene, restore_checkpoint};
 use crate::dem::run::RunError;
