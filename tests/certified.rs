@@ -148,9 +148,10 @@ fn scratch(name: &str) -> std::path::PathBuf {
     d
 }
 
-/// Every file under `dir` but the filter counts (which say how pairs were resolved), as bytes.
+/// Every file under `dir` but the filter counts and the ledger (which say how pairs were
+/// resolved), as bytes.
 fn outputs(dir: &std::path::Path) -> Vec<(std::path::PathBuf, Vec<u8>)> {
-    common::files_under(dir, "filter_counts.json")
+    common::files_under(dir, &["filter_counts.json", "ledger.json"])
 }
 
 fn run(scene: &std::path::Path, out: &std::path::Path, exact_only: bool, extra: &[&str]) {

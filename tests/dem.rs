@@ -100,6 +100,10 @@ fn reruns_and_resumption_are_bit_identical() {
     go("cut", &["--stop-after", "100"]);
     assert!(!dir.join("cut/final.json").exists());
     go("cut", &["--resume"]);
+    // The same cut, resumed without the ledger (as a run begun by a version that wrote none).
+    go("bare", &["--stop-after", "100"]);
+    std::fs::remove_file(dir.join("bare/ledger.json")).unwrap();
+    go("bare", &["--resume"]);
     // A stop at the last step is no stop: the run ends as usual, final.json and exit status 0.
     let o = bin()
         .args([
@@ -133,6 +137,47 @@ fn reruns_and_resumption_are_bit_identical() {
             "resumed run differs: {f}"
         );
     }
+    // The ledger: the counters of every step kept, whatever the number of processes; a resumed
+    // run without one counts from its checkpoint.
+    let ledger = |run: &str| -> Value {
+        serde_json::from_str(&read(&format!("{run}/ledger.json"))).unwrap()
+    };
+    let process_counts = |run: &str| -> Value {
+        serde_json::from_str::<Value>(&read(&format!("{run}/filter_counts.json"))).unwrap()["counts"].clone()
+    };
+    let (one, cut, bare) = (ledger("one"), ledger("cut"), ledger("bare"));
+    assert_eq!(one["format"], "polyoracle-ledger/1");
+    assert_eq!(
+        (one["step"].as_u64(), one["from_step"].as_u64()),
+        (Some(160), Some(0))
+    );
+    assert_eq!(one["processes"], 1);
+    assert_eq!(one["counts"], process_counts("one"));
+    assert!(
+        one["counts"]["overlap_128_bits"].as_u64().unwrap() > 0,
+        "{one}"
+    );
+    assert_eq!(
+        (cut["step"].as_u64(), cut["from_step"].as_u64()),
+        (Some(160), Some(0))
+    );
+    assert_eq!(cut["processes"], 2);
+    assert_eq!(
+        cut["counts"], one["counts"],
+        "the two processes' counts do not add up to one run's"
+    );
+    assert_ne!(
+        process_counts("cut"),
+        one["counts"],
+        "the second process ran all the steps"
+    );
+    assert!(cut["wall_seconds"].as_f64().unwrap() > 0.0);
+    assert_eq!(
+        (bare["step"].as_u64(), bare["from_step"].as_u64()),
+        (Some(160), Some(100))
+    );
+    assert_eq!(bare["processes"], 1);
+    assert_eq!(bare["counts"], process_counts("bare"));
     let shear_seen = contacts.lines().skip(1).any(|l| {
         let c: Vec<f64> = l.split(',').skip(12).map(|x| x.parse().unwrap()).collect();
         c.iter().any(|x| *x != 0.0)

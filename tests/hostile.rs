@@ -43,7 +43,7 @@ fn s(p: &Path) -> &str {
 
 /// No `.NAME.tmpPID` file left under `dir`.
 fn no_temporary(dir: &Path) {
-    for (rel, _) in common::files_under(dir, "") {
+    for (rel, _) in common::files_under(dir, &[]) {
         assert!(
             !rel.to_string_lossy().contains(".tmp"),
             "left behind: {}",

@@ -67,9 +67,20 @@ fn json(p: &Path) -> Value {
     serde_json::from_str(&read(p)).unwrap()
 }
 
-/// Every file under `dir` except the wall times, as (relative path, bytes).
+/// Every file under `dir` except the wall times, as (relative path, bytes): `timing.json` left
+/// out, a stage's `ledger.json` as its step and counts (the same for any number of processes).
 fn tree(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
-    common::files_under(dir, "timing.json")
+    let mut files = common::files_under(dir, &["timing.json"]);
+    for (p, bytes) in &mut files {
+        if p.file_name().is_some_and(|n| n == "ledger.json") {
+            let l: Value = serde_json::from_slice(bytes).unwrap();
+            assert_eq!(l["from_step"], 0, "{}: {l}", p.display());
+            *bytes = serde_json::json!([l["step"], l["counts"]])
+                .to_string()
+                .into_bytes();
+        }
+    }
+    files
 }
 
 fn crushable_volume(s: &Scene) -> Rational {

@@ -38,6 +38,7 @@ FORMATS = {
     "polyoracle-grain-vertices/1": ("grain-vertices-1", ""),
     "polyoracle-grain-stats/1": ("grain-stats-1", ""),
     "polyoracle-filter-counts/1": ("filter-counts-1", ""),
+    "polyoracle-ledger/1": ("ledger-1", ""),
     "polyoracle-audit-thresholds/1": ("audit-thresholds-1", ""),
     "polyoracle-audit/1": ("audit-1", ""),
     "polyoracle-oedometer/1": ("oedometer-1", ""),

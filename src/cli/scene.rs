@@ -175,8 +175,9 @@ impl Place {
 
 /// Run a DEM scene (polyoracle-scene/1, golden/README.md): writes series.csv, bodies.csv,
 /// contacts.csv, VTK snapshots (legacy .vtk, and .vtu with the contact network, listed in
-/// snapshots.pvd and contacts.pvd for ParaView), checkpoints and filter_counts.json into
-/// OUTPUT_DIR.
+/// snapshots.pvd and contacts.pvd for ParaView), checkpoints, filter_counts.json and ledger.json
+/// (the wall time and filter counts of every step kept, over all the processes that ran them)
+/// into OUTPUT_DIR.
 ///
 /// Contacts go through the certified path first (the exact path's bits, proved); with the
 /// environment variable POLYORACLE_EXACT_ONLY set, every contact goes through the exact path
@@ -197,7 +198,8 @@ pub struct Run {
     #[arg(long, conflicts_with = "overwrite")]
     resume: bool,
     /// Start over in an OUTPUT_DIR that holds a run: remove that run's outputs first (its CSV
-    /// files, checkpoints, filter_counts.json, the .pvd collections and vtk/*.vtk, vtk/*.vtu).
+    /// files, checkpoints, filter_counts.json, ledger.json, the .pvd collections and vtk/*.vtk,
+    /// vtk/*.vtu).
     /// Without it such a directory is
     /// refused.
     #[arg(long)]

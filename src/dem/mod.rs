@@ -25,3 +25,4 @@ pub use law::{ContactForces, ContactRecord, ContactState, Material, tan_correctl
 pub use params::Params;
 pub use run::{RunError, Start, run};
 pub use scene::{Scene, StepError};
+pub use stage::Ledger;

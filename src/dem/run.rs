@@ -24,7 +24,10 @@
 //! - `filter_counts.json`: how the certified lazy contact ([`crate::geometry::lazy`]) resolved
 //!   the pairs of the steps this process ran: proved separated by the hint, proved empty,
 //!   certified overlaps per precision level, and pairs left to the exact path (health counters:
-//!   they change with the filters, never the other outputs).
+//!   they change with the filters, never the other outputs);
+//! - `ledger.json` (with every checkpoint and at the end, [`super::stage::Ledger`]): the wall
+//!   time and the same counters of every step up to the checkpoint's, summed over the processes
+//!   that ran them (a resumed run's ledger counts the whole run).
 
 use super::file::{SceneFile, restore_checkpoint};
 use super::scene::{Scene, StepError};
@@ -178,12 +181,13 @@ pub enum Start {
     /// Continue the run in the directory from its `checkpoint.json`.
     Resume,
     /// A new run that first removes the outputs of the run the directory holds (only the files
-    /// a run writes: the CSV files, checkpoints, `filter_counts.json` and `vtk/*.vtk`).
+    /// a run writes: the CSV files, checkpoints, `filter_counts.json`, `ledger.json` and
+    /// `vtk/*.vtk`).
     Overwrite,
 }
 
 /// The files a run writes directly in its output directory.
-const RUN_FILES: [&str; 7] = [
+const RUN_FILES: [&str; 8] = [
     "series.csv",
     "bodies.csv",
     "contacts.csv",
@@ -191,6 +195,7 @@ const RUN_FILES: [&str; 7] = [
     "checkpoint.json",
     "final.json",
     "filter_counts.json",
+    "ledger.json",
 ];
 
 /// Removes a previous run's outputs from `out` (the files of [`RUN_FILES`], the collections and
@@ -288,8 +293,8 @@ pub fn run(
         stop_at: stop_after,
     };
     let mut scene = file.scene.clone();
-    stage.open(&scene, resume)?;
-    stage.run(&mut scene, &mut |s: &Scene| {
+    let opened = stage.open(&scene, resume)?;
+    stage.run(&mut scene, &opened, &mut |s: &Scene| {
         progress(s.step, file.steps, s.time)
     })?;
     write_filter_counts(&scene, out)?;

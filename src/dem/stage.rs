@@ -7,6 +7,11 @@
 //! every `checkpoint_every` steps and `final.json` at the end, all written atomically or
 //! appended row by row. Opened from a checkpoint, the tables are cut back to its step and the
 //! breakages rewritten from it, so the stage goes on to the same bytes as an uninterrupted one.
+//!
+//! Beside each checkpoint and `final.json`, `ledger.json` ([`Ledger`]) says what the steps kept
+//! so far cost: wall time and the certified path's counters, summed over the processes that ran
+//! them. A process stopped by a signal loses only the steps after its last checkpoint, which the
+//! next one runs again and counts.
 
 use super::file::{SceneFile, checkpoint_json};
 use super::run::RunError;
@@ -14,8 +19,76 @@ use super::scene::Scene;
 use super::vtk::{Collection, write_snapshot};
 use crate::exact::rational_to_f64;
 use crate::fs::write_atomically;
+use crate::geometry::lazy::FilterCounts;
+use serde_json::{Value, json};
 use std::fmt::Write as _;
 use std::path::Path;
+use std::time::Instant;
+
+/// The file name of a stage's ledger.
+pub const LEDGER: &str = "ledger.json";
+
+/// The format tag of `ledger.json`.
+pub const LEDGER_FORMAT: &str = "polyoracle-ledger/1";
+
+/// What the steps a stage has kept cost (`ledger.json`, golden/README.md "Ledger"): the steps
+/// from `from_step` to `step`, their wall time and how the certified path resolved their pairs.
+/// The counts are a function of the steps (the same in any number of processes); the wall time
+/// is not.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Ledger {
+    /// The last step counted: the step of the checkpoint (or final state) written with it.
+    pub step: u64,
+    /// The step counting began at: the stage's first, or the checkpoint a stage without a
+    /// ledger (begun by a version that wrote none) was resumed from.
+    pub from_step: u64,
+    /// Wall time of the steps counted, summed over the processes that ran them, s.
+    pub wall_seconds: f64,
+    /// Processes that ran some of the steps counted.
+    pub processes: u64,
+    /// The certified path's counters of the steps counted.
+    pub counts: FilterCounts,
+}
+
+impl Ledger {
+    /// The ledger as JSON.
+    pub fn to_json(&self) -> Value {
+        json!({
+            "format": LEDGER_FORMAT,
+            "step": self.step,
+            "from_step": self.from_step,
+            "wall_seconds": self.wall_seconds,
+            "processes": self.processes,
+            "counts": self.counts.to_json(),
+        })
+    }
+
+    /// A ledger from its JSON; None if it is not one.
+    pub fn from_json(v: &Value) -> Option<Ledger> {
+        (v.get("format")?.as_str()? == LEDGER_FORMAT).then_some(())?;
+        let wall_seconds = v.get("wall_seconds")?.as_f64().filter(|w| *w >= 0.0)?;
+        Some(Ledger {
+            step: v.get("step")?.as_u64()?,
+            from_step: v.get("from_step")?.as_u64()?,
+            wall_seconds,
+            processes: v.get("processes")?.as_u64()?,
+            counts: FilterCounts::from_json(v.get("counts")?)?,
+        })
+    }
+
+    /// The ledger in `dir`, if there is a readable one.
+    pub fn read(dir: &Path) -> Option<Ledger> {
+        let text = std::fs::read_to_string(dir.join(LEDGER)).ok()?;
+        Ledger::from_json(&crate::fs::parse_json(&text).ok()?)
+    }
+}
+
+/// A stage opened by [`Stage::open`]: its ledger so far and this process's clock.
+pub struct Opened {
+    base: Ledger,
+    started: Instant,
+    counts: FilterCounts,
+}
 
 /// Columns of `breakages.csv`.
 pub const BREAKAGES_HEAD: &str =
@@ -112,10 +185,28 @@ impl Stage<'_> {
         write_atomically(path, &text).map_err(io(path))
     }
 
+    /// Writes `ledger.json` for `scene`'s step: the ledger the stage was opened with and what
+    /// this process added since.
+    fn write_ledger(&self, opened: &Opened, scene: &Scene) -> Result<(), RunError> {
+        let mut counts = opened.base.counts;
+        counts.add(&scene.filter_counts.since(&opened.counts));
+        let ledger = Ledger {
+            step: scene.step,
+            from_step: opened.base.from_step,
+            wall_seconds: opened.base.wall_seconds + opened.started.elapsed().as_secs_f64(),
+            processes: opened.base.processes + 1,
+            counts,
+        };
+        let path = self.dir.join(LEDGER);
+        let text = serde_json::to_string_pretty(&ledger.to_json()).expect("JSON") + "\n";
+        write_atomically(&path, &text).map_err(io(&path))
+    }
+
     /// Opens the tables for `scene`: from a checkpoint (`resumed`), every table cut back to its
     /// step and `breakages.csv` rewritten from it; else fresh tables with their headers and the
-    /// rows of the starting state.
-    pub fn open(&self, scene: &Scene, resumed: bool) -> Result<(), RunError> {
+    /// rows of the starting state. Returns the stage's ledger so far (resumed: the one written
+    /// with the checkpoint; none or another step's, counting begins afresh at the checkpoint).
+    pub fn open(&self, scene: &Scene, resumed: bool) -> Result<Opened, RunError> {
         std::fs::create_dir_all(self.dir.join("vtk")).map_err(io(self.dir))?;
         let breakages = self.dir.join("breakages.csv");
         if resumed {
@@ -144,14 +235,29 @@ impl Stage<'_> {
                 write_atomically(&breakages, BREAKAGES_HEAD).map_err(io(&breakages))?;
             }
         }
-        Ok(())
+        let base = resumed
+            .then(|| Ledger::read(self.dir))
+            .flatten()
+            .filter(|l| l.step == scene.step)
+            .unwrap_or(Ledger {
+                step: scene.step,
+                from_step: scene.step,
+                ..Ledger::default()
+            });
+        Ok(Opened {
+            base,
+            started: Instant::now(),
+            counts: scene.filter_counts,
+        })
     }
 
     /// Steps `scene` until the driver says done (or [`Stage::stop_at`]), writing rows,
-    /// snapshots and checkpoints; `progress` after every step. Call [`Stage::open`] first.
+    /// snapshots, checkpoints and the ledger; `progress` after every step. `opened` is what
+    /// [`Stage::open`] returned.
     pub fn run(
         &self,
         scene: &mut Scene,
+        opened: &Opened,
         progress: &mut dyn FnMut(&Scene),
     ) -> Result<Ended, RunError> {
         let (dir, driver) = (self.dir, self.driver);
@@ -170,6 +276,7 @@ impl Stage<'_> {
             }
             if self.stop_at == Some(scene.step) {
                 self.write_checkpoint(scene, &ckpt)?;
+                self.write_ledger(opened, scene)?;
                 return Ok(Ended::Stopped);
             }
             driver.before(scene);
@@ -203,6 +310,7 @@ impl Stage<'_> {
             }
             if (scene.step % ck_every == 0 && !done) || (done && self.keep_checkpoint) {
                 self.write_checkpoint(scene, &ckpt)?;
+                self.write_ledger(opened, scene)?;
             }
             progress(scene);
             if done {
@@ -210,6 +318,7 @@ impl Stage<'_> {
             }
         }
         self.write_checkpoint(scene, &dir.join("final.json"))?;
+        self.write_ledger(opened, scene)?;
         if !self.keep_checkpoint {
             let _ = std::fs::remove_file(&ckpt);
         }

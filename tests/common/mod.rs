@@ -53,8 +53,8 @@ pub fn arr<'a>(v: &'a Value, what: &str) -> &'a Vec<Value> {
         .unwrap_or_else(|| panic!("{what}: expected an array"))
 }
 
-/// Every file under `dir` except those named `skip`, as (relative path, bytes), sorted.
-pub fn files_under(dir: &Path, skip: &str) -> Vec<(PathBuf, Vec<u8>)> {
+/// Every file under `dir` except those named in `skip`, as (relative path, bytes), sorted.
+pub fn files_under(dir: &Path, skip: &[&str]) -> Vec<(PathBuf, Vec<u8>)> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -62,7 +62,7 @@ pub fn files_under(dir: &Path, skip: &str) -> Vec<(PathBuf, Vec<u8>)> {
             let p = e.unwrap().path();
             if p.is_dir() {
                 stack.push(p);
-            } else if p.file_name().unwrap() != skip {
+            } else if !skip.iter().any(|s| p.file_name().unwrap() == *s) {
                 out.push((
                     p.strip_prefix(dir).unwrap().to_path_buf(),
                     std::fs::read(&p).unwrap(),
@@ -91,7 +91,7 @@ pub fn scratch(name: &str) -> PathBuf {
 /// or "nan" between the separators of CSV, VTK, JSON and Markdown tables (none of these formats
 /// has words of its own that are those).
 pub fn assert_no_non_finite(dir: &Path) {
-    for (rel, bytes) in files_under(dir, "") {
+    for (rel, bytes) in files_under(dir, &[]) {
         let text = String::from_utf8_lossy(&bytes);
         for (i, line) in text.lines().enumerate() {
             let bad = line

@@ -200,6 +200,37 @@ impl FilterCounts {
         self.exact_separation += o.exact_separation;
     }
 
+    /// The counts added since `earlier` (counters only grow).
+    pub fn since(&self, earlier: &FilterCounts) -> FilterCounts {
+        FilterCounts {
+            hint: self.hint - earlier.hint,
+            empty: self.empty - earlier.empty,
+            separation: self.separation - earlier.separation,
+            overlap: [
+                self.overlap[0] - earlier.overlap[0],
+                self.overlap[1] - earlier.overlap[1],
+            ],
+            exact_combinatorics: self.exact_combinatorics - earlier.exact_combinatorics,
+            exact_construction: self.exact_construction - earlier.exact_construction,
+            exact_separation: self.exact_separation - earlier.exact_separation,
+        }
+    }
+
+    /// The counters from their JSON fields ([`FilterCounts::to_json`]); None if one is missing
+    /// or not a count.
+    pub fn from_json(v: &serde_json::Value) -> Option<FilterCounts> {
+        let n = |k: &str| v.get(k)?.as_u64();
+        Some(FilterCounts {
+            hint: n("hint_separated")?,
+            empty: n("filter_empty")?,
+            separation: n("filter_separating_candidate")?,
+            overlap: [n("overlap_128_bits")?, n("overlap_320_bits")?],
+            exact_combinatorics: n("exact_after_uncertain_sign")?,
+            exact_construction: n("exact_after_uncertain_rounding")?,
+            exact_separation: n("exact_separating_search")?,
+        })
+    }
+
     /// The counters as named JSON fields.
     pub fn to_json(&self) -> serde_json::Value {
         serde_json::json!({

@@ -7,13 +7,12 @@ use super::prepare::{Prep, materials_json};
 use super::stage::{Budget, run_stage, series_head};
 use super::{
     OedometerError, Options, Progress, Res, is_grain, mass_of, read_rows, restore, root_of,
-    steps_for, variant_name, write_json,
+    steps_for, variant_name, write_timing,
 };
 use crate::dem::file::parse_scene;
 use crate::dem::scene::Scene;
 use crate::exact::exact_f64;
 use crate::exact::{rational_string, rational_to_f64};
-use crate::geometry::lazy::FilterCounts;
 use rug::Rational;
 use serde_json::{Value, json};
 use std::path::Path;
@@ -267,20 +266,18 @@ pub(super) fn load_variants(
     } else {
         opts.jobs.clamp(1, cfg.f0.len().max(1))
     };
-    let record_time =
-        |timing: &mut Value, f0: f64, t: std::time::Instant, counts: &FilterCounts| {
-            let key = variant_name(f0);
-            timing[&key] = json!(timing[&key].as_f64().unwrap_or(0.0) + t.elapsed().as_secs_f64());
-            timing["filter_counts"] = counts.to_json();
-            write_json(&out.join("timing.json"), timing)
-        };
+    let record_time = |timing: &mut Value, f0: f64, t: std::time::Instant| {
+        let key = variant_name(f0);
+        timing[&key] = json!(timing[&key].as_f64().unwrap_or(0.0) + t.elapsed().as_secs_f64());
+        write_timing(out, timing)
+    };
     if jobs == 1 {
         let mut variants = Vec::new();
         for &f0 in &cfg.f0 {
             let t = std::time::Instant::now();
             // (the wall time is kept also when the stage stops early)
             let v = load_variant(cfg, out, prep, top, f0, budget, progress);
-            record_time(timing, f0, t, &budget.2)?;
+            record_time(timing, f0, t)?;
             variants.push(v?);
         }
         return Ok(variants);
@@ -288,7 +285,7 @@ pub(super) fn load_variants(
     use std::sync::Mutex;
     use std::sync::atomic::{AtomicUsize, Ordering};
     let next = AtomicUsize::new(0);
-    let shared = Mutex::new((std::mem::take(timing), std::mem::take(&mut budget.2)));
+    let shared = Mutex::new(std::mem::take(timing));
     let results: Vec<Mutex<Option<Res<Value>>>> = cfg.f0.iter().map(|_| Mutex::new(None)).collect();
     let record_time = &record_time;
     std::thread::scope(|sc| {
@@ -301,16 +298,14 @@ pub(super) fn load_variants(
                     let i = next.fetch_add(1, Ordering::SeqCst);
                     let Some(&f0) = cfg.f0.get(i) else { break };
                     let t = std::time::Instant::now();
-                    let mut own = Budget(None, 0, FilterCounts::default());
+                    let mut own = Budget(None, 0);
                     let mut report = |p: Progress| {
                         let _ = tx.send((slot, Some(p)));
                     };
                     let r = load_variant(cfg, out, prep, top, f0, &mut own, &mut report);
                     let _ = tx.send((slot, None));
                     let mut g = shared.lock().unwrap_or_else(|e| e.into_inner());
-                    let (tm, counts) = &mut *g;
-                    counts.add(&own.2);
-                    let recorded = record_time(tm, f0, t, counts);
+                    let recorded = record_time(&mut g, f0, t);
                     let r = r.and_then(|v| recorded.map(|()| v));
                     let failed = r.is_err();
                     *results[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(r);
@@ -342,9 +337,7 @@ pub(super) fn load_variants(
             });
         }
     });
-    let (tm, counts) = shared.into_inner().unwrap_or_else(|e| e.into_inner());
-    *timing = tm;
-    budget.2 = counts;
+    *timing = shared.into_inner().unwrap_or_else(|e| e.into_inner());
     // The first failure in the order of cfg.f0 (variants not started after it have no result).
     let mut variants = Vec::new();
     for r in results {

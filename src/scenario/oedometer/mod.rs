@@ -48,6 +48,7 @@ use crate::dem::body::Motion;
 use crate::dem::file::{SceneFile, parse_scene, restore_checkpoint};
 use crate::dem::run::RunError;
 use crate::dem::scene::Scene;
+use crate::dem::stage::Ledger;
 use crate::error::InputError;
 use crate::exact::exact_f64;
 use crate::exact::rational_to_f64;
@@ -154,6 +155,31 @@ fn read_json(path: &Path) -> Res<Value> {
         .map_err(|e| OedometerError::Failed(format!("{}: not JSON: {e}", path.display())))
 }
 
+/// Writes `timing.json`: `timing`'s wall times, with every stage's ledger under `stages` (the
+/// directories of OUTDIR and of OUTDIR/prep that have one) and the sum of their counters as
+/// `filter_counts`.
+fn write_timing(out: &Path, timing: &mut Value) -> Res<()> {
+    let mut stages = serde_json::Map::new();
+    let mut counts = FilterCounts::default();
+    for parent in [out.to_path_buf(), out.join("prep")] {
+        let Ok(entries) = std::fs::read_dir(&parent) else {
+            continue;
+        };
+        let mut dirs: Vec<_> = entries.flatten().map(|e| e.path()).collect();
+        dirs.sort();
+        for dir in dirs {
+            if let Some(l) = Ledger::read(&dir) {
+                counts.add(&l.counts);
+                let rel = dir.strip_prefix(out).unwrap_or(&dir);
+                stages.insert(rel.to_string_lossy().into_owned(), l.to_json());
+            }
+        }
+    }
+    timing["filter_counts"] = counts.to_json();
+    timing["stages"] = Value::Object(stages);
+    write_json(&out.join("timing.json"), timing)
+}
+
 fn write_json(path: &Path, v: &Value) -> Res<()> {
     let text = serde_json::to_string(v).expect("JSON") + "\n";
     write_atomically(path, &text).map_err(io(path))
@@ -247,12 +273,11 @@ pub fn run(
     write_json(&cfg_path, doc)?;
     let started = std::time::Instant::now();
     let mut timing = read_json(&out.join("timing.json")).unwrap_or_else(|_| json!({}));
-    let mut budget = Budget(opts.stop_after, 0, FilterCounts::default());
+    let mut budget = Budget(opts.stop_after, 0);
     let prep = prepare(cfg, out, &mut budget, progress)?;
     timing["prep"] =
         json!(timing["prep"].as_f64().unwrap_or(0.0) + started.elapsed().as_secs_f64());
-    timing["filter_counts"] = budget.2.to_json();
-    write_json(&out.join("timing.json"), &timing)?;
+    write_timing(out, &mut timing)?;
     let mut record = json!({
         "format": "polyoracle-oedometer-summary/1",
         "name": cfg.name,

@@ -8,7 +8,6 @@ use crate::dem::file::{SceneFile, parse_scene};
 use crate::dem::scene::Scene;
 use crate::dem::stage::{Driver, Ended, Stage};
 use crate::dem::vtk::{Collection, write_snapshot};
-use crate::geometry::lazy::FilterCounts;
 use serde_json::Value;
 use std::path::Path;
 
@@ -18,9 +17,8 @@ pub(super) fn series_head(dir: &Path) -> Option<String> {
     text.split_inclusive('\n').next().map(String::from)
 }
 
-/// Steps left in this process before a requested stop, steps done, and the certified path's
-/// filter counts of the stages this process ran (written to timing.json).
-pub(super) struct Budget(pub Option<u64>, pub u64, pub FilterCounts);
+/// Steps left in this process before a requested stop, and steps done.
+pub(super) struct Budget(pub Option<u64>, pub u64);
 
 /// A stage driver as the engine's loop sees it: one table, `series.csv`; done only after a
 /// step.
@@ -113,13 +111,13 @@ pub(super) fn run_stage(
             .map(|limit| file.scene.step + limit.saturating_sub(budget.1)),
     };
     let mut scene = file.scene.clone();
-    stage.open(&scene, resumed).map_err(OedometerError::Stage)?;
+    let opened = stage.open(&scene, resumed).map_err(OedometerError::Stage)?;
     if !resumed {
         write_snapshot(dir, "start", &scene, name, &mut Collection::default())
             .map_err(|(p, e)| OedometerError::Io(p, e))?;
     }
     let ended = stage
-        .run(&mut scene, &mut |s: &Scene| {
+        .run(&mut scene, &opened, &mut |s: &Scene| {
             progress(Progress {
                 stage: name.into(),
                 phase: driver.phase(s.step - 1),
@@ -130,7 +128,6 @@ pub(super) fn run_stage(
         })
         .map_err(OedometerError::Stage);
     budget.1 += scene.step - file.scene.step;
-    budget.2.add(&scene.filter_counts);
     match ended? {
         Ended::Finished => Ok((file, scene)),
         Ended::Stopped => Err(OedometerError::Interrupted(budget.1)),
