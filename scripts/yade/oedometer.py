@@ -1,10 +1,19 @@
 # The loading stage of the oedometric test in YADE 2023.02a's Polyhedra module,
 # from OUR settled packing: the YADE half of the oedometer comparison.
 #
-#     scripts/yade/oedometer LOAD.json OUT_PREFIX      # the normal way (pinned, logged)
+#     scripts/yade/oedometer LOAD.json OUT_PREFIX      # the normal way (pinned, logged, in segments)
 #     PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py OMP_NUM_THREADS=1 \
-#         /usr/bin/python3.11 scripts/yade/oedometer.py OUT_PREFIX LOAD.json
+#         /usr/bin/python3.11 scripts/yade/oedometer.py OUT_PREFIX LOAD.json [--segment N] [--resume DIR]
 #     yade -n -x -j1 -f2 scripts/yade/oedometer.py OUT_PREFIX LOAD.json   # launcher: another heap
+#
+# One process runs one segment: from the stage's start, or with --resume DIR from the checkpoint
+# in DIR (checkpoint.yade.gz and checkpoint.json, as a segment writes them), to the stage's end
+# or, with --segment N (N > 0), to the next step that is a multiple of N. A segment that ends
+# before the stage's end writes its checkpoint in the working directory (checkpoint.yade.gz:
+# O.save of the scene, binary; checkpoint.json: the load stage's sha256, N, the step, the rows,
+# the breakage records, the counters and the plate's initial pose) and OUT_PREFIX.partial.csv,
+# and exits with status 3; the last one writes the outputs and exits 0. The wrapper chains the
+# segments (its header: what a checkpoint keeps, and why a run's bytes depend on N).
 #
 # Input: a load stage file, polyoracle-scene/1 (golden/README.md, "Scenes"; src/dem/file.rs) with
 # the fixed floor and staves, the free crushable grains, one free body (the "plate") with only z
@@ -39,8 +48,9 @@
 #     body's, or PARENT.yK for a piece: K = 0 the piece that kept the parent's YADE id, 1..3 the
 #     new ids in order; not polyoracle's piece numbering), parent volume, the sorted volumes of all four pieces, which pieces were erased and their volume,
 #     the gap's loss), totals, and the wall time of the stepping (s, and per step).
-#   - OUT_PREFIX.partial.csv while running: the rows so far, rewritten atomically about once a
-#     minute of wall time (a run of the full test takes hours); removed when the CSV is written.
+#     In a run of several segments the stepping seconds are their sum, and wall_time.segments
+#     lists each segment's first and last step and stepping seconds.
+#   - OUT_PREFIX.partial.csv at the end of a segment that is not the last: the rows so far.
 #   Progress lines go to stderr.
 #
 # The mapping (what scripts/yade/scenes.py and crush.py do, golden/yade/README.md):
@@ -75,9 +85,19 @@
 #     with normals normalize(e_max +- e_min), four pieces with 2e-8 m gaps (the paper: sI - sIII/2,
 #     planes at 45 degrees containing sII); results depend on the CGAL version;
 #   - YADE's results depend on heap addresses (CGAL's hull ordering): the driver pins what it can
-#     (scripts/yade/run, "Reproducibility"); a long granular run still diverges from any other.
+#     (scripts/yade/run, "Reproducibility"); a long granular run still diverges from any other;
+#   - a segment that starts from a checkpoint does not continue the previous process's state bit
+#     for bit: O.load keeps each polyhedron's vertices, not its CGAL hull, and rebuilds the hull
+#     (other vertex and facet order; the vertices moved by the recomputed centroid, a few ulp;
+#     the volumes recomputed), the interactions without geometry (pairs of fixed bodies whose
+#     boxes only touch) are not saved and come back at the end of the container, and the
+#     separating-plane caches start empty. The ill-conditioned normals of the overlapping staves
+#     then change by about 1e-4 and, through the shared shear force, the grains' forces by about
+#     1e-5 in the first step (docs/oedometric-test.md, "YADE from our packing").
 # Standard library only, besides YADE.
 
+import hashlib
+import json
 import math
 import os
 import sys
@@ -86,7 +106,8 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
 import common  # noqa: E402  (same directory)
 import scenes  # noqa: E402  (same directory; imports YADE)
-from scenes import O, PolyhedraSplitter, PyRunner, Vector3, libVersions, yade  # noqa: E402
+from scenes import O, PeriodicEngine, PolyhedraSplitter, PyRunner, Vector3, libVersions, yade  # noqa: E402
+from yade.minieigenHP import Quaternion  # noqa: E402
 
 FORMAT = "polyoracle-yade-oedometer/1"
 LOAD_FORMAT = "polyoracle-oedometer-load/1"
@@ -100,8 +121,12 @@ OEDO_KEYS = {"format", "plate", "peak_force", "load_time", "unload_time", "shape
 # YADE's SPLITTER_GAP on each side of a cut: polyoracle's default gap for yade_von_mises.
 # The paper's removal threshold, polyoracle's default min_volume (m^3).
 DEFAULT_MIN_VOLUME = "1/1000000"
-# Wall-time interval (s) between rewrites of OUT_PREFIX.partial.csv.
-PARTIAL_EVERY_SECONDS = 60.0
+# A segment's checkpoint, in the working directory (read back from the directory --resume names).
+CHECKPOINT_FORMAT = "polyoracle-yade-oedometer-checkpoint/1"
+CHECKPOINT_SCENE = "checkpoint.yade.gz"
+CHECKPOINT_STATE = "checkpoint.json"
+# Exit status of a segment that ended before the stage's end (its checkpoint written).
+SEGMENT_DONE = 3
 
 
 def rust_round(x):
@@ -223,26 +248,79 @@ def read(path):
             "plate": plate, "load": {"peak_force": P, "load_time": Tl, "unload_time": Tu}}
 
 
-def run(sc, partial_path):
-    O.reset()
-    mats = common.materials(sc["materials"], sc["f0"] / 1e6)
-    ids, names = [], {}
-    for i, bd in enumerate(sc["bodies"]):
-        b = common.scene_body(mats[bd["material"]], bd, i, sc["name"])
-        if not bd["fixed"] and bd["blocked"]:
-            b.state.blockedDOFs = bd["blocked"]
-        bid = O.bodies.append(b)
-        ids.append(bid)
-        names[bid] = bd["name"]
-    plate = ids[sc["plate"]]
+def sha256_file(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 16), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def read_checkpoint(resume, sc, digest, segment):
+    """The Python state of the checkpoint in the directory `resume` (its scene is loaded later),
+    checked against the load stage and the segment length."""
+    path = os.path.join(resume, CHECKPOINT_STATE)
+    try:
+        with open(path) as fh:
+            state = json.load(fh)
+    except (OSError, ValueError) as e:
+        raise scenes.isolate.InputError("checkpoint %s: %s" % (path, e))
+    if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT:
+        raise scenes.isolate.InputError("checkpoint %s: not a %s file" % (path, CHECKPOINT_FORMAT))
+    if state.get("load_sha256") != digest:
+        raise scenes.isolate.InputError("checkpoint %s: made from another load stage (sha256 %s, this one %s)"
+                                        % (path, state.get("load_sha256"), digest))
+    if state.get("segment") != segment:
+        raise scenes.isolate.InputError("checkpoint %s: made with segments of %r steps, not %d (a run's "
+                                        "results depend on where its segments end)"
+                                        % (path, state.get("segment"), segment))
+    if state.get("yade_version") != yade.config.version:
+        raise scenes.isolate.InputError("checkpoint %s: made by YADE %r, this is %r"
+                                        % (path, state.get("yade_version"), yade.config.version))
+    if not (isinstance(state.get("step"), int) and 0 < state["step"] < sc["steps"]):
+        raise scenes.isolate.InputError("checkpoint %s: step %r is not inside the stage's %d steps"
+                                        % (path, state.get("step"), sc["steps"]))
+    return state
+
+
+def run(sc, segment, resume, digest):
+    """Steps the stage from its start (resume None) or from the checkpoint in the directory
+    `resume`, to its end or to the next multiple of `segment` steps (0: to its end). Returns
+    ("done", csv, info) or ("checkpoint", state)."""
     P, Tl, Tu = sc["load"]["peak_force"], sc["load"]["load_time"], sc["load"]["unload_time"]
     dt = sc["dt"]
+    steps = sc["steps"]
+    min_volume = float(sc["min_volume"])  # GetVolume is a double: compare doubles
+    plate_constant_z = sc["bodies"][sc["plate"]]["force"][2]
+    if resume is None:
+        O.reset()
+        mats = common.materials(sc["materials"], sc["f0"] / 1e6)
+        ids, names = [], {}
+        for i, bd in enumerate(sc["bodies"]):
+            b = common.scene_body(mats[bd["material"]], bd, i, sc["name"])
+            if not bd["fixed"] and bd["blocked"]:
+                b.state.blockedDOFs = bd["blocked"]
+            bid = O.bodies.append(b)
+            ids.append(bid)
+            names[bid] = bd["name"]
+        st = {"load_calls": 0, "last_load_iter": -1, "breakages": [], "removed": 0.0,
+              "erased": 0.0, "gap": 0.0, "erased_count": 0, "applied": {}}
+        drift = {"max_xy": 0.0, "max_angvel": 0.0}
+        segments = []
+    else:
+        state = read_checkpoint(resume, sc, digest, segment)
+        O.load(os.path.join(resume, CHECKPOINT_SCENE))
+        if O.iter != state["step"]:
+            raise RuntimeError("checkpoint: the scene is at iteration %d, its state at step %d"
+                               % (O.iter, state["step"]))
+        ids = state["ids"]
+        names = {int(k): v for k, v in state["names"].items()}
+        st = state["st"]
+        drift = state["drift"]
+        segments = state["segments"]
+    plate = ids[sc["plate"]]
     constant = [(ids[i], Vector3(*bd["force"])) for i, bd in enumerate(sc["bodies"])
                 if not bd["fixed"] and any(bd["force"])]
-    plate_constant_z = sc["bodies"][sc["plate"]]["force"][2]
-    min_volume = float(sc["min_volume"])  # GetVolume is a double: compare doubles
-    st = {"load_calls": 0, "last_load_iter": -1, "before": None, "breakages": [], "removed": 0.0,
-          "erased": 0.0, "gap": 0.0, "erased_count": 0, "applied": {}}
 
     def load():
         n = O.iter
@@ -263,7 +341,7 @@ def run(sc, partial_path):
 
     def after():
         now = polys()
-        was = st["before"]
+        was = st.pop("before")
         changed = sorted(i for i in was if i not in now or now[i] != was[i])
         new = sorted(i for i in now if i not in was)
         if not (changed or new):
@@ -300,18 +378,25 @@ def run(sc, partial_path):
     import builtins
     builtins.oedo_load, builtins.oedo_before, builtins.oedo_after = load, before, after
     check = sc["check"]
-    O.engines = common.engines(
-        sc["damping"], tuple(sc["gravity"]),
-        after_reset=[PyRunner(iterPeriod=1, initRun=True, command="oedo_load()")],
-        before_newton=[PyRunner(iterPeriod=check, firstIterRun=check - 1, command="oedo_before()"),
-                       PolyhedraSplitter(iterPeriod=check, firstIterRun=check - 1),
-                       PyRunner(iterPeriod=check, firstIterRun=check - 1, command="oedo_after()")])
-    O.dt = dt
+    if resume is None:
+        O.engines = common.engines(
+            sc["damping"], tuple(sc["gravity"]),
+            after_reset=[PyRunner(iterPeriod=1, initRun=True, command="oedo_load()")],
+            before_newton=[PyRunner(iterPeriod=check, firstIterRun=check - 1, command="oedo_before()"),
+                           PolyhedraSplitter(iterPeriod=check, firstIterRun=check - 1),
+                           PyRunner(iterPeriod=check, firstIterRun=check - 1, command="oedo_after()")])
+        O.dt = dt
     pstate = O.bodies[plate].state
-    z0 = pstate.pos[2]
-    x0, y0 = pstate.pos[0], pstate.pos[1]
-    q0 = pstate.ori
-    drift = {"max_xy": 0.0, "max_angvel": 0.0}
+    if resume is None:
+        z0 = pstate.pos[2]
+        x0, y0 = pstate.pos[0], pstate.pos[1]
+        q0 = pstate.ori
+        vol0 = polys()
+        initial = {"crushable_bodies": len(vol0), "volume": math.fsum(vol0.values())}
+    else:
+        x0, y0, z0 = state["plate"]["initial_position"]
+        q0 = Quaternion(*state["plate"]["initial_orientation_wxyz"])
+        initial = state["initial"]
 
     def row(step):
         vol = polys()
@@ -328,12 +413,11 @@ def run(sc, partial_path):
                                            len(vol), scenes.num(math.fsum(vol.values())),
                                            len(st["breakages"]), scenes.num(st["removed"]))
 
-    vol0 = polys()
-    rows = [HEAD, row(0)]
+    rows = [row(0)] if resume is None else state["rows"]
+    first = O.iter
+    last = steps if segment == 0 else min(steps, (first // segment + 1) * segment)
     t0 = time.perf_counter()
-    last_partial = t0
-    steps = sc["steps"]
-    for step in range(1, steps + 1):
+    for step in range(first + 1, last + 1):
         O.step()
         drift["max_xy"] = max(drift["max_xy"], math.hypot(pstate.pos[0] - x0, pstate.pos[1] - y0))
         drift["max_angvel"] = max(drift["max_angvel"], pstate.angVel.norm())
@@ -341,19 +425,28 @@ def run(sc, partial_path):
             rows.append(row(step))
             now = time.perf_counter()
             sys.stderr.write("oedometer.py: step %d/%d, %.1f s, %.3g s/step, F %.4g N, displacement %.4g m, "
-                             "%d breakage(s)\n" % (step, steps, now - t0, (now - t0) / step,
+                             "%d breakage(s)\n" % (step, steps, now - t0, (now - t0) / (step - first),
                                                    load_force(step * dt, P, Tl, Tu), z0 - pstate.pos[2],
                                                    len(st["breakages"])))
             sys.stderr.flush()
-            if partial_path and now - last_partial >= PARTIAL_EVERY_SECONDS and step < steps:
-                scenes.write_atomically(partial_path, "".join(rows))
-                last_partial = now
     seconds = time.perf_counter() - t0
+    # Wall times as fixed-width text: the file a segment starts from then has the same length
+    # whatever the clock said (its bytes move YADE's heap).
+    segments.append([first, last, "%.6e" % seconds])
+    if last < steps:
+        return "checkpoint", {
+            "format": CHECKPOINT_FORMAT, "load_sha256": digest, "yade_version": yade.config.version,
+            "segment": segment, "step": last, "steps": steps, "ids": ids,
+            "names": {str(k): v for k, v in sorted(names.items())}, "st": st, "drift": drift,
+            "plate": {"initial_position": [x0, y0, z0],
+                      "initial_orientation_wxyz": scenes.quat(q0)},
+            "initial": initial, "rows": rows, "segments": segments}
     if st["load_calls"] != steps:
         raise RuntimeError("the load ran %d times in %d steps" % (st["load_calls"], steps))
     vol1 = polys()
     vers = libVersions.getAllVersionsCpp()
     dq = pstate.ori * q0.conjugate()
+    total = math.fsum(float(s) for _, _, s in segments)
     info = {"format": FORMAT, "name": sc["name"], "scene_file": sc["file"],
             "yade_version": yade.config.version, "cgal_version": vers.get("cgal", [None, None])[1],
             "steps": steps, "dt": dt, "output_every": sc["every"], "damping": sc["damping"],
@@ -372,31 +465,75 @@ def run(sc, partial_path):
                       "max_xy_drift": scenes.fval(drift["max_xy"]),
                       "max_angular_velocity": scenes.fval(drift["max_angvel"]),
                       "rotation_angle": scenes.fval(rotation_angle(dq))},
-            "initial": {"crushable_bodies": len(vol0), "volume": math.fsum(vol0.values())},
+            "initial": initial,
             "final": {"crushable_bodies": len(vol1), "volume": math.fsum(vol1.values())},
             "totals": {"breakages": len(st["breakages"]), "removed_volume": st["removed"],
                        "erased_pieces": st["erased_count"], "erased_volume": st["erased"],
                        "gap_volume": st["gap"]},
-            "wall_time": {"stepping_seconds": seconds, "seconds_per_step": seconds / steps if steps else None},
+            "wall_time": {"stepping_seconds": total, "seconds_per_step": total / steps if steps else None,
+                          "segments": [{"first_step": a, "last_step": b, "stepping_seconds": float(s)}
+                                       for a, b, s in segments]},
             "breakages": st["breakages"]}
-    return "".join(rows), info, seconds
+    return "done", HEAD + "".join(rows), info
+
+
+def write_checkpoint(state):
+    """The checkpoint in the working directory: YADE's scene (O.save, binary) and the Python
+    state. The clocks that YADE keeps and never reads here are zeroed first (the periodic
+    engines' realLast, the scene's time-stamp tags, the polyhedra's seeds), so that a
+    checkpoint's bytes depend on the run alone, but for the scene's `speed` (iterations per
+    second, read-only); the process ends right after, so nothing of this reaches the stepping."""
+    for e in O.engines:
+        if isinstance(e, PeriodicEngine):
+            e.realLast = 0.0
+    for k in ("isoTime", "id", "d.id", "id.d"):
+        if k in O.tags.keys():
+            O.tags[k] = "0"
+    for b in O.bodies:
+        if b is not None:
+            b.shape.seed = 0  # time(NULL) at its creation; read only when YADE makes a random shape
+    tmp = "checkpoint-tmp.yade.gz"
+    O.save(tmp)
+    os.replace(tmp, CHECKPOINT_SCENE)
+    common.write_atomically(CHECKPOINT_STATE, json.dumps(state, indent=1, ensure_ascii=True,
+                                                         allow_nan=False) + "\n")
 
 
 def main(argv):
-    if len(argv) != 3:
-        sys.stderr.write("usage: %s OUT_PREFIX LOAD.json (YADE's python; see the header)\n" % argv[0])
+    usage = ("usage: %s OUT_PREFIX LOAD.json [--segment N] [--resume DIR] (YADE's python; see the header)\n"
+             % argv[0])
+    args, opts = [], {"--segment": "0", "--resume": None}
+    k = 1
+    while k < len(argv):
+        if argv[k] in opts and k + 1 < len(argv):
+            opts[argv[k]] = argv[k + 1]
+            k += 2
+        else:
+            args.append(argv[k])
+            k += 1
+    if len(args) != 2 or not opts["--segment"].isdigit():
+        sys.stderr.write(usage)
         return 2
-    prefix, src = argv[1], argv[2]
+    prefix, src = args
+    segment = int(opts["--segment"])
     sc = read(src)
-    partial = prefix + ".partial.csv"
-    csv, info, seconds = run(sc, partial)
+    digest = sha256_file(src)
+    result = run(sc, segment, opts["--resume"], digest)
+    if result[0] == "checkpoint":
+        state = result[1]
+        write_checkpoint(state)
+        common.write_atomically(prefix + ".partial.csv", HEAD + "".join(state["rows"]))
+        sys.stderr.write("oedometer.py: %s: checkpoint at step %d of %d (%s and %s)\n"
+                         % (sc["name"], state["step"], sc["steps"], CHECKPOINT_SCENE, CHECKPOINT_STATE))
+        return SEGMENT_DONE
+    _, csv, info = result
     common.write_run(prefix, csv, info)
-    if os.path.exists(partial):
-        os.remove(partial)
-    sys.stderr.write("oedometer.py: %s: %d steps in %.1f s of YADE stepping (%.3g s/step), %d breakage(s), "
-                     "%d piece(s) erased\n" % (sc["name"], sc["steps"], seconds,
-                                               seconds / sc["steps"] if sc["steps"] else 0.0,
-                                               info["totals"]["breakages"], info["totals"]["erased_pieces"]))
+    seconds = info["wall_time"]["stepping_seconds"]
+    sys.stderr.write("oedometer.py: %s: %d steps in %.1f s of YADE stepping (%.3g s/step, %d segment(s)), "
+                     "%d breakage(s), %d piece(s) erased\n"
+                     % (sc["name"], sc["steps"], seconds, seconds / sc["steps"] if sc["steps"] else 0.0,
+                        len(info["wall_time"]["segments"]), info["totals"]["breakages"],
+                        info["totals"]["erased_pieces"]))
     return 0
 
 
