@@ -5,11 +5,11 @@ usage: python3 scripts/oracle/contact.py golden/cases/contact.json OUT.json
 
 Written from the documentation and the paper's definitions alone (Python: fractions, mpmath);
 it shares no code with polyoracle and never reads golden/exact. The exact helpers of
-scripts/gen_cases.py (independent Python) are reused: the canonical hull (gift wrapping on
-integer coordinates: vertices sorted, maximal faces sorted by loop, loops counter-clockwise from
-outside starting at their smallest index, edges as sorted (i, j) pairs, i < j) and the complete
-enumeration of the vertices of A n B (vertices of one grain in the other, crossings of an edge of
-one grain with a face plane of the other).
+scripts/exact_hull.py (independent Python, shared with the case generator) are reused: the
+canonical hull (gift wrapping on integer coordinates: vertices sorted, maximal faces sorted by
+loop, loops counter-clockwise from outside starting at their smallest index, edges as sorted
+(i, j) pairs, i < j) and the complete enumeration of the vertices of A n B (vertices of one grain
+in the other, crossings of an edge of one grain with a face plane of the other).
 
 Per case:
   status       degenerate (a grain has < 4 affinely independent points); else separated when a
@@ -81,7 +81,7 @@ from fractions import Fraction as Fr
 from mpmath import iv, mp
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-import gen_cases as G  # noqa: E402  (independent exact Python: canonical hull, A n B vertices)
+import exact_hull as G  # noqa: E402  (exact, no polyoracle code: canonical hull, A n B vertices)
 
 # Exact values of pieces of crushed grains run to thousands of digits (golden/cases/paper_peak.json).
 sys.set_int_max_str_digits(0)
@@ -273,7 +273,7 @@ def intersection_hull(pts, ha, hb):
         on = [i for i, v in enumerate(vals) if v == 0]
         if len(on) < 3:
             continue
-        poly = G._face_polygon(pts, on, pl[:3])  # strictly convex, CCW seen from outside
+        poly = G.face_polygon(pts, on, pl[:3])  # strictly convex, CCW seen from outside
         if len(poly) >= 3:
             org = planes[pl]
             found.append((pl, poly, "AB" if len(org) == 2 else next(iter(org))))

@@ -8,7 +8,7 @@ Reads the case file and writes `polyoracle-oracle/1` (one result per line) compu
 documented definitions alone: Python's `fractions` for everything exact, `mpmath` interval
 arithmetic (`mpmath.iv`, directed rounding) for what is not. No polyoracle code and no
 golden/exact file is read. The exact hull, volume and centroid of the grain come from
-scripts/gen_cases.py (gift wrapping on integer coordinates, independent of the Rust code).
+scripts/exact_hull.py (gift wrapping on integer coordinates, independent of the Rust code).
 
 What is computed per case, and how it is certified:
 - grain volume and centroid: exact, and their correctly rounded f64 (Python's float(Fraction) is
@@ -58,7 +58,7 @@ from mpmath import iv, libmp, mp
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 sys.dont_write_bytecode = True
-import gen_cases  # noqa: E402  (exact hull, volume and centroid; no polyoracle code)
+import exact_hull  # noqa: E402  (exact hull, volume and centroid; no polyoracle code)
 
 SCHEDULE = [64 << k for k in range(9)]  # 64 .. 16384 bits
 MAX_BITS = SCHEDULE[-1]
@@ -705,7 +705,7 @@ def directions(m, eig):
 
 def primitive(v):
     """A non-zero rational vector as primitive integers (positive rescaling), as strings."""
-    ints = gen_cases.primitive_int(v)
+    ints = exact_hull.primitive_int(v)
     assert ints is not None, "a zero vector"
     return [str(c) for c in ints]
 
@@ -753,9 +753,9 @@ def eval_case(case):
     gap = number(case["gap"], f"{cid}: gap") if "gap" in case else (
         F(0) if criterion == "paper" else YADE_GAP)
     assert gap >= 0
-    if len(pts) < 4 or gen_cases.affine_rank(pts) < 3:
+    if len(pts) < 4 or exact_hull.affine_rank(pts) < 3:
         return {"id": cid, "status": "degenerate"}
-    vol, cen = gen_cases.hull_mass(pts)
+    vol, cen = exact_hull.hull_mass(pts)
     assert vol > 0
     # stress sigma = (1/V) sym(sum l F^T), l = point - centroid
     acc = [[F(0)] * 3 for _ in range(3)]
