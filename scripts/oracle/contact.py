@@ -82,6 +82,7 @@ from mpmath import iv, mp
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import exact_hull as G  # noqa: E402  (exact, no polyoracle code: canonical hull, A n B vertices)
+from common import char_coeffs, convex_chain  # noqa: E402
 
 # Exact values of pieces of crushed grains run to thousands of digits (golden/cases/paper_peak.json).
 sys.set_int_max_str_digits(0)
@@ -237,22 +238,7 @@ def polygon_corners(points):
                 break
         if nrm:
             break
-    k = max(range(3), key=lambda t: abs(nrm[t]))
-    i1, i2 = (k + 1) % 3, (k + 2) % 3
-    P = sorted(pts, key=lambda p: (p[i1], p[i2]))
-
-    def cr(a, b, c):
-        return (b[i1] - a[i1]) * (c[i2] - a[i2]) - (b[i2] - a[i2]) * (c[i1] - a[i1])
-
-    def chain(seq):
-        out = []
-        for p in seq:
-            while len(out) >= 2 and cr(out[-2], out[-1], p) <= 0:
-                out.pop()
-            out.append(p)
-        return out
-
-    return sorted(set(chain(P)[:-1] + chain(P[::-1])[:-1]))
+    return sorted(set(convex_chain(pts, nrm)[0]))
 
 
 def intersection_hull(pts, ha, hb):
@@ -461,12 +447,7 @@ class Curve:
 
 def char_poly(C):
     """Coefficients (a, b, c0) of det(l I - C) = l^3 + a l^2 + b l + c0 (exact)."""
-    t = C[0][0] + C[1][1] + C[2][2]
-    minors = (C[0][0] * C[1][1] - C[0][1] * C[1][0] + C[0][0] * C[2][2] - C[0][2] * C[2][0]
-              + C[1][1] * C[2][2] - C[1][2] * C[2][1])
-    det = (C[0][0] * (C[1][1] * C[2][2] - C[1][2] * C[2][1])
-           - C[0][1] * (C[1][0] * C[2][2] - C[1][2] * C[2][0])
-           + C[0][2] * (C[1][0] * C[2][1] - C[1][1] * C[2][0]))
+    t, minors, det = char_coeffs(C)
     return -t, minors, -det
 
 
@@ -584,25 +565,33 @@ def orient(n, dc):
     return ([fl(-x) if x != 0 else 0.0 for x in n], -1) if neg else (list(n), 1)
 
 
+def rounded_normal(enc, kv, dc, oriented):
+    """The correctly rounded unit vector enclosed by enc (oriented or not), and k_n V_I times the
+    same signed unit vector when kv is given, at the current precision.
+    -> (normal, force or None), or None when either does not round."""
+    n = round_vec(enc)
+    if n is None:
+        return None
+    sgn = 1
+    if oriented:
+        n, sgn = orient(n, dc)
+    force = None
+    if kv is not None:
+        k = iv_frac(kv * sgn)
+        force = round_vec([k * x for x in enc])
+        if force is None:
+            return None
+    return n, force
+
+
 def certify_unit(v, kv, dc, oriented):
     """Correctly rounded v/|v| (oriented or not), and k_n V_I times the same signed unit vector.
     -> (normal, force, bits) or None."""
     for bits in PRECISIONS:
         with precision(bits):
-            enc = unit_iv(v)
-            n = round_vec(enc)
-            if n is None:
-                continue
-            sgn = 1
-            if oriented:
-                n, sgn = orient(n, dc)
-            force = None
-            if kv is not None:
-                k = iv_frac(kv * sgn)
-                force = round_vec([k * x for x in enc])
-                if force is None:
-                    continue
-            return n, force, bits
+            r = rounded_normal(unit_iv(v), kv, dc, oriented)
+            if r is not None:
+                return r[0], r[1], bits
     return None
 
 
@@ -644,17 +633,9 @@ def eigen_normal(curve, dc, kv):
             enc = eigvec_enclosure(C)
             if enc is None:
                 continue
-            n = round_vec(enc)
-            if n is None:
-                continue
-            n, sgn = orient(n, dc)
-            force = None
-            if kv is not None:
-                k = iv_frac(kv * sgn)
-                force = round_vec([k * x for x in enc])
-                if force is None:
-                    continue
-            return ("ok", n, force, bits)
+            r = rounded_normal(enc, kv, dc, True)
+            if r is not None:
+                return ("ok", r[0], r[1], bits)
     return ("uncertified",)
 
 

@@ -58,6 +58,8 @@ import math
 import sys
 from fractions import Fraction as Fr
 
+from common import convex_chain
+
 MASK = (1 << 64) - 1
 ROTATION_SEED_XOR = 0x5EED0F0A7A7105
 GRID = 1 << 24  # nuclei coordinates are 5 k / GRID
@@ -241,22 +243,7 @@ def voronoi_cell(pts):
 def polygon_order(points, nrm):
     """Corners of a strictly convex planar polygon counter-clockwise seen from outside (nrm the
     outward normal)."""
-    k = max(range(3), key=lambda t: abs(nrm[t]))
-    i1, i2 = (k + 1) % 3, (k + 2) % 3
-    P = sorted(points, key=lambda p: (p[i1], p[i2]))
-
-    def cr(o, a, b):
-        return (a[i1] - o[i1]) * (b[i2] - o[i2]) - (a[i2] - o[i2]) * (b[i1] - o[i1])
-
-    def chain(seq):
-        out = []
-        for p in seq:
-            while len(out) >= 2 and cr(out[-2], out[-1], p) <= 0:
-                out.pop()
-            out.append(p)
-        return out
-
-    poly = chain(P)[:-1] + chain(P[::-1])[:-1]
+    poly, k = convex_chain(points, nrm)
     assert len(poly) == len(points), "facet corners not strictly convex"
     if nrm[k] < 0:
         poly.reverse()

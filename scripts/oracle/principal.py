@@ -97,20 +97,21 @@ def pless(a, b):
     return a[0] * b[1] < b[0] * a[1]
 
 
-def pmin(vals):
+def pfirst(vals, before):
+    """The first of vals that no other value comes before."""
     m = vals[0]
     for v in vals[1:]:
-        if pless(v, m):
+        if before(v, m):
             m = v
     return m
+
+
+def pmin(vals):
+    return pfirst(vals, pless)
 
 
 def pmax(vals):
-    m = vals[0]
-    for v in vals[1:]:
-        if pless(m, v):
-            m = v
-    return m
+    return pfirst(vals, lambda a, b: pless(b, a))
 
 
 def pdiv(a, b):
@@ -353,14 +354,16 @@ class Tensor:
                     m = b
             if m is None:
                 m = (lo + hi) / 2
-            sm = self.p_sign(m)
-            if sm == 0:
-                lo = hi = m
-            elif sm == slo:
-                lo = m
-            else:
-                hi = m
+            lo, hi = self.bisect(lo, hi, slo, m)
         return [lo, hi, slo if lo != hi else 0]
+
+    def bisect(self, lo, hi, slo, m):
+        """The half of the root bracket [lo, hi] (p's sign slo at lo) cut at m that holds the
+        root: [m, m] when p(m) = 0."""
+        sm = self.p_sign(m)
+        if sm == 0:
+            return m, m
+        return (m, hi) if sm == slo else (lo, m)
 
     def holds_another(self, a, b, brs, k):
         """Whether [a, b] holds an eigenvalue other than the k-th (brs: isolating brackets of all
@@ -374,14 +377,7 @@ class Tensor:
             while not (hi < a or lo > b):
                 if a < lo and hi < b:
                     return True
-                mid = (lo + hi) / 2
-                sm = self.p_sign(mid)
-                if sm == 0:
-                    lo = hi = mid
-                elif sm == slo:
-                    lo = mid
-                else:
-                    hi = mid
+                lo, hi = self.bisect(lo, hi, slo, (lo + hi) / 2)
             brs[j] = [lo, hi, slo if lo != hi else 0]
         return False
 

@@ -59,6 +59,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 sys.dont_write_bytecode = True
 import exact_hull  # noqa: E402  (exact hull, volume and centroid; no polyoracle code)
+from common import char_coeffs  # noqa: E402
 
 SCHEDULE = [64 << k for k in range(9)]  # 64 .. 16384 bits
 MAX_BITS = SCHEDULE[-1]
@@ -270,12 +271,7 @@ class Eigen:
 
     def __init__(self, m):
         self.m = m
-        t = m[0][0] + m[1][1] + m[2][2]
-        s = (m[0][0] * m[1][1] - m[0][1] * m[1][0] + m[0][0] * m[2][2] - m[0][2] * m[2][0]
-             + m[1][1] * m[2][2] - m[1][2] * m[2][1])
-        d = (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-             - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))
+        t, s, d = char_coeffs(m)
         self.t, self.s, self.d = t, s, d
         self.p = [-d, s, -t, F(1)]  # x^3 - t x^2 + s x - d
         disc = 18 * t * s * d - 4 * t ** 3 * d + t * t * s * s - 4 * s ** 3 - 27 * d * d
@@ -452,6 +448,22 @@ def strength(st, vol, prec):
 # certified scalar quantities
 
 
+def round_on_schedule(bounds, what):
+    """(f64, True) at the first precision of the schedule where the enclosure bounds(prec) = (lo,
+    hi) (None: no enclosure at prec) rounds to one f64; else (the last rounding found, False)."""
+    v = None
+    for prec in SCHEDULE:
+        b = bounds(prec)
+        if b is None:
+            continue
+        w, ok = round_interval(*b)
+        if ok:
+            return w, True
+        v = w if w is not None else v
+    assert v is not None, f"{what} not resolved at the highest precision"
+    return v, False
+
+
 class Quantity:
     """A real value given by an exact rational (when rational) or by enclosures at a precision;
     rounded (certified) at the first precision of the schedule where the enclosure allows."""
@@ -463,15 +475,7 @@ class Quantity:
     def rounded(self):
         if self.exact is not None:
             return f64(self.exact), True
-        v = None
-        for prec in SCHEDULE:
-            lo, hi = self.enclose(prec)
-            w, ok = round_interval(lo, hi)
-            if ok:
-                return w, True
-            v = w if w is not None else v
-        assert v is not None, "value not resolved at the highest precision"
-        return v, False
+        return round_on_schedule(self.enclose, "value")
 
     def json(self):
         v, ok = self.rounded()
@@ -555,18 +559,12 @@ class Comp:
             return 0.0, True
         if self.surd is not None:
             return round_signed_sqrt(*self.surd), True
-        v = None
-        for prec in SCHEDULE:
+
+        def bounds(prec):
             x = self.interval(prec)
-            if x is None:
-                continue
-            lo, hi = ends(x)
-            w, ok = round_interval(lo, hi)
-            if ok:
-                return w, True
-            v = w if w is not None else v
-        assert v is not None, "direction not resolved at the highest precision"
-        return v, False
+            return None if x is None else ends(x)
+
+        return round_on_schedule(bounds, "direction")
 
 
 def comp_sum(a, b, sign):
