@@ -12,6 +12,12 @@ from .geometry import box_corners, matvec, quat_rotation
 from .sampling import rand_cloud, rand_dir, rand_frac, sphere_rational_points
 
 
+def shuffled_case(f, rng, name, pts, note):
+    """The hull case of the points in a random order, its id the name and the number of points."""
+    rng.shuffle(pts)
+    hull_case(f, f"{name}-n{len(pts)}", pts, note)
+
+
 def gen_hull():
     f = File("hull")
     hull_case(f, "hull-unit-cube", box_corners([0, 0, 0], [1, 1, 1]),
@@ -47,11 +53,9 @@ def gen_hull():
             lam = rng.uniform(0.2, 0.9)
             q = [sum(w[j] * fo[j][k] for j in range(len(fo))) / sum(w) for k in range(3)]
             inner.append([cen[k] + lam * (q[k] - cen[k]) for k in range(3)])
-        pts = outer + inner
-        rng.shuffle(pts)
-        hull_case(f, f"hull-interior-{i:03d}-n{len(pts)}", pts,
-                  f"{n_out} outer points plus {n_in} f64 points well inside (convex combinations "
-                  "shrunk towards the centre), shuffled")
+        shuffled_case(f, rng, f"hull-interior-{i:03d}", outer + inner,
+                      f"{n_out} outer points plus {n_in} f64 points well inside (convex "
+                      "combinations shrunk towards the centre), shuffled")
 
     # duplicates, including the same value spelled differently
     rng = Random(1003)
@@ -60,9 +64,8 @@ def gen_hull():
         pts = []
         for p in base:
             pts.extend([p] * rng.randint(1, 3))
-        rng.shuffle(pts)
-        hull_case(f, f"hull-dup-{i:03d}-n{len(pts)}", pts,
-                  f"{n} distinct points, each repeated 1-3 times")
+        shuffled_case(f, rng, f"hull-dup-{i:03d}", pts,
+                      f"{n} distinct points, each repeated 1-3 times")
     pts = [[0.5, 0, 0], ["1/2", "0", "0/7"], ["2/4", 0.0, 0], [0, 0.25, 0], ["1/4", "1/8", 0],
            [0, "0/1", "3/4"], [0, 0, 0.75], ["-0", 0, 0], [-0.0, 0.0, 0.0], [0, "00", "-0/5"]]
     hull_case(f, "hull-dup-spellings", pts,
@@ -86,11 +89,9 @@ def gen_hull():
                 w[rng.randrange(3)] = Fr(0)  # on an edge of that face
             s = sum(w)
             extra.append([(w[0] * a[k] + w[1] * b[k] + w[2] * c[k]) / s for k in range(3)])
-        pts = tet + extra
-        rng.shuffle(pts)
-        hull_case(f, f"hull-coplanar-face-{i:03d}-n{len(pts)}", pts,
-                  f"rational tetrahedron plus {len(extra)} points exactly on one face plane "
-                  "(some on its edges); 4 vertices, 4 faces")
+        shuffled_case(f, rng, f"hull-coplanar-face-{i:03d}", tet + extra,
+                      f"rational tetrahedron plus {len(extra)} points exactly on one face plane "
+                      "(some on its edges); 4 vertices, 4 faces")
     # a prism whose rectangular faces carry coplanar points, f64 but exact (dyadic)
     pts = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [0, 1, 1]]
     pts += [[0.25 * k, 0.0, 0.125 * j] for k in range(1, 4) for j in range(1, 8, 3)]
@@ -126,11 +127,9 @@ def gen_hull():
             p, q = rng.sample(base, 2)
             t = Fr(rng.randint(1, 30), 31)
             extra.append([p[j] + t * (q[j] - p[j]) for j in range(3)])
-        pts = base + extra
-        rng.shuffle(pts)
-        hull_case(f, f"hull-collinear-segments-{i:03d}-n{len(pts)}", pts,
-                  f"{len(base)} rational points plus {len(extra)} rational points on segments "
-                  "between them")
+        shuffled_case(f, rng, f"hull-collinear-segments-{i:03d}", base + extra,
+                      f"{len(base)} rational points plus {len(extra)} rational points on "
+                      "segments between them")
     # collinear on a hull edge in f64: points (t, 0, 0) on the x-axis edge of a tetrahedron
     pts = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]] + [[k / 16, 0.0, 0.0] for k in range(1, 16)]
     hull_case(f, "hull-collinear-axis-edge-f64", pts,

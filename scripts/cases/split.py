@@ -313,6 +313,41 @@ def inward_force(rng, nrm, mag, friction=0.5):
     return [-mag * nrm[k] + fr * t[k] for k in range(3)]
 
 
+def random_grain(rng, kind, nmax):
+    """The hull of 6 to nmax random `kind` points at ballast size (15 to 30 mm; a rational cloud
+    scaled by a rational near the size): (n, size, points, hull or None)."""
+    n = rng.randint(6, nmax)
+    size = rng.uniform(0.015, 0.03)
+    cloud = rand_cloud(rng, n, kind)
+    if kind == "rational":
+        pts = [[c * Fr(size).limit_denominator(1000) for c in p] for p in cloud]
+    else:
+        pts = [[c * size for c in p] for p in cloud]
+    return n, size, pts, canonical_hull(pts)
+
+
+def ball_grain(rng):
+    """The hull of 8 to 24 random points in the ball of radius 20 mm: (n, points, hull)."""
+    n = rng.randint(8, 24)
+    pts = [[c * 0.02 for c in p] for p in rand_cloud(rng, n, "ball")]
+    return n, pts, canonical_hull(pts)
+
+
+def pressing_load(rng, h, nc):
+    """nc random points on the surface of the hull h, each pressed inwards by a force of magnitude
+    0.2 to 1 with friction."""
+    sp = surface_points(rng, h.verts, h.faces, nc)
+    return [(p, inward_force(rng, nrm, rng.uniform(0.2, 1.0))) for p, nrm in sp]
+
+
+def scaled_load(rng, load, ratio):
+    """The load scaled so that a stress ratio, `ratio` for the load as given, becomes a random
+    target in [0.3, 0.9] or [1.1, 3.0]: (target, the scaled load)."""
+    target = rng.choice([rng.uniform(0.3, 0.9), rng.uniform(1.1, 3.0)])
+    s = target / ratio
+    return target, [(p, [s * x for x in fv]) for p, fv in load]
+
+
 def gen_split():
     f = SplitFile("split")
     unit = ([0, 0, 0], [1, 1, 1])
@@ -471,28 +506,18 @@ def gen_split():
     kinds = ["ball", "cube", "sphere", "short", "rational"]
     for i in range(48):
         kind = kinds[i % len(kinds)]
-        n = rng.randint(6, 30)
-        size = rng.uniform(0.015, 0.03)
-        cloud = rand_cloud(rng, n, kind)
-        if kind == "rational":
-            pts = [[c * Fr(size).limit_denominator(1000) for c in p] for p in cloud]
-        else:
-            pts = [[c * size for c in p] for p in cloud]
-        h = canonical_hull(pts)
+        n, size, pts, h = random_grain(rng, kind, 30)
         if h is None:
             continue
         crit = "yade_von_mises" if i % 6 == 5 else None
         nc = rng.randint(2, 8)
-        sp = surface_points(rng, h.verts, h.faces, nc)
-        base = [(p, inward_force(rng, nrm, rng.uniform(0.2, 1.0))) for p, nrm in sp]
+        base = pressing_load(rng, h, nc)
         ratio = float_ratio(pts, base, crit or "paper")
         if not ratio > 0:
             # all contacts on one side (sigma_e <= 0): a tension load instead
             base = [(p, [-x for x in fv]) for p, fv in base]
             ratio = float_ratio(pts, base, crit or "paper")
-        target = rng.choice([rng.uniform(0.3, 0.9), rng.uniform(1.1, 3.0)])
-        s = target / ratio
-        load = [(p, [s * x for x in fv]) for p, fv in base]
+        target, load = scaled_load(rng, base, ratio)
         f.split(f"split-random-{i:03d}-{kind}-n{n}-c{nc}", pts, load,
                 f"hull of {n} random {kind} points ({size:.4f} m), {nc} contacts on its surface "
                 f"pressing inwards with friction, scaled to sigma_e / f_t about {target:.2f}"
@@ -500,9 +525,7 @@ def gen_split():
     # random equilibrated loads: pairs of opposite forces at two surface points
     rng = Random(9002)
     for i in range(8):
-        n = rng.randint(8, 24)
-        pts = [[c * 0.02 for c in p] for p in rand_cloud(rng, n, "ball")]
-        h = canonical_hull(pts)
+        n, pts, h = ball_grain(rng)
         pairs = rng.randint(1, 3)
         sp = surface_points(rng, h.verts, h.faces, 2 * pairs)
         load = []
@@ -512,10 +535,7 @@ def gen_split():
             mag = rng.uniform(0.5, 1.0)
             load.append((p1, [-mag * x for x in d]))
             load.append((p2, [mag * x for x in d]))
-        ratio = float_ratio(pts, load)
-        target = rng.choice([rng.uniform(0.3, 0.9), rng.uniform(1.1, 3.0)])
-        s = target / ratio
-        load = [(p, [s * x for x in fv]) for p, fv in load]
+        target, load = scaled_load(rng, load, float_ratio(pts, load))
         f.split(f"split-equilibrated-{i:03d}-n{n}-pairs{pairs}", pts, load,
                 f"hull of {n} random points, {pairs} pair(s) of opposite forces along the line "
                 f"through two surface points (zero net force and torque), sigma_e / f_t about "
@@ -681,26 +701,15 @@ def gen_split_yade(f, boxes):
     kinds = ["ball", "cube", "sphere", "short", "rational"]
     for i in range(24):
         kind = kinds[i % len(kinds)]
-        n = rng.randint(6, 24)
-        size = rng.uniform(0.015, 0.03)
-        cloud = rand_cloud(rng, n, kind)
-        if kind == "rational":
-            pts = [[c * Fr(size).limit_denominator(1000) for c in pt] for pt in cloud]
-        else:
-            pts = [[c * size for c in pt] for pt in cloud]
-        h = canonical_hull(pts)
+        n, size, pts, h = random_grain(rng, kind, 24)
         nc = rng.randint(2, 8)
-        sp = surface_points(rng, h.verts, h.faces, nc)
-        base = [(pt, inward_force(rng, nrm, rng.uniform(0.2, 1.0))) for pt, nrm in sp]
+        base = pressing_load(rng, h, nc)
         shear = i % 2 == 0
         pull = i % 4 == 3  # forces reversed: tension, sigma_I the largest magnitude
         if pull:
             base = [(pt, [-x for x in fv]) for pt, fv in base]
         which = "tau_shear" if shear else "tau_normal"
-        ratio = float_ratio(pts, base, which)
-        target = rng.choice([rng.uniform(0.3, 0.9), rng.uniform(1.1, 3.0)])
-        sc = target / ratio
-        load = [(pt, [sc * x for x in fv]) for pt, fv in base]
+        target, load = scaled_load(rng, base, float_ratio(pts, base, which))
         kw = {}
         if shear:
             # the shear strength scales with f_n: f_tau = 0.4 f_n; the normal test keeps
@@ -731,15 +740,10 @@ def gen_split_yade(f, boxes):
                 criterion=crit, gap=gap, eig=eig, want="split")
     rng = Random(9004)
     for i in range(6):
-        n = rng.randint(8, 24)
-        pts = [[c * 0.02 for c in pt] for pt in rand_cloud(rng, n, "ball")]
-        h = canonical_hull(pts)
+        n, pts, h = ball_grain(rng)
         nc = rng.randint(3, 7)
-        sp = surface_points(rng, h.verts, h.faces, nc)
-        base = [(pt, inward_force(rng, nrm, rng.uniform(0.2, 1.0))) for pt, nrm in sp]
-        ratio = float_ratio(pts, base, "yade_von_mises")
-        target = rng.choice([rng.uniform(0.3, 0.9), rng.uniform(1.1, 3.0)])
-        load = [(pt, [target / ratio * x for x in fv]) for pt, fv in base]
+        base = pressing_load(rng, h, nc)
+        target, load = scaled_load(rng, base, float_ratio(pts, base, "yade_von_mises"))
         f.split(f"split-vonmises-random-{i:03d}-n{n}-c{nc}", pts, load,
                 f"hull of {n} random points, {nc} contacts, von Mises stress about "
                 f"{target:.2f} f_t, YADE's gap", criterion="yade_von_mises")
