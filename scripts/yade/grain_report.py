@@ -19,7 +19,6 @@ I_3 our largest principal moment):
     relative size eps of the tensor).
 """
 
-import argparse
 import math
 import os
 import sys
@@ -27,9 +26,10 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402  (same directory)
 from common import cross, dot, norm, quantile, sub  # noqa: E402
+import report_common  # noqa: E402  (same directory)
+from report_common import g3  # noqa: E402
 import tolerances  # noqa: E402  (same directory)
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXACT_FORMAT = "polyoracle-results/1"
 YADE_FORMAT = "polyoracle-yade-grain/1"
 EPS = 2.0 ** -52
@@ -56,14 +56,6 @@ fail, load = common.report_io("grain_report.py")
 def line_angle(a, b):
     """Angle between two lines (rad), accurate also for tiny angles."""
     return math.atan2(norm(cross(a, b)), abs(dot(a, b)))
-
-
-def g3(x):
-    if x is None:
-        return "-"
-    if x == 0:
-        return "0"
-    return "%.3g" % x
 
 
 def pairs_of(exact_results, ygrains):
@@ -287,9 +279,8 @@ def section(exact_path, yade_path):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--exact", default=os.path.join(ROOT, "golden/exact/grain.json"))
-    ap.add_argument("--yade", default=os.path.join(ROOT, "golden/yade/grain.json"))
+    ap = report_common.arguments(__doc__, exact="golden/exact/grain.json",
+                                 yade="golden/yade/grain.json")
     args = ap.parse_args()
     sys.stdout.write("\n".join(section(args.exact, args.yade)) + "\n")
     _, results = load(args.exact, EXACT_FORMAT, "results")

@@ -32,7 +32,6 @@ force error with the same orientation. Checked, with the bounds of tests/yade_pa
     contact on either step); the test names the checked-in ones instead.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -41,9 +40,9 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402  (same directory)
 import report  # noqa: E402  (same directory: the per-case metrics and the missing reasons)
+import report_common  # noqa: E402  (same directory)
 import tolerances  # noqa: E402  (same directory)
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXACT_FORMAT = "polyoracle-results/1"
 YADE_FORMAT = "polyoracle-yade-contact/1"
 PREFIX = "paper-peak-"
@@ -261,9 +260,8 @@ def section(exact_path, yade_path):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--exact", default=os.path.join(ROOT, "golden/exact/paper_peak.json"))
-    ap.add_argument("--yade", default=os.path.join(ROOT, "golden/yade/paper_peak.json"))
+    ap = report_common.arguments(__doc__, exact="golden/exact/paper_peak.json",
+                                 yade="golden/yade/paper_peak.json")
     ap.add_argument("--verify", metavar="NEW", help="check NEW only (exit 1 on a failure)")
     ap.add_argument("--checked-in", metavar="OLD",
                     help="with --verify: NEW must have OLD's header and case ids, in order")

@@ -17,7 +17,6 @@ machine names). The definitions, error models and reasons are those of tests/yad
 which checks step 2; golden/yade/README.md explains them.
 """
 
-import argparse
 import math
 import os
 import sys
@@ -26,11 +25,12 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402  (same directory)
 from common import cross, dot, norm, quantile, sub  # noqa: E402
+import report_common  # noqa: E402  (same directory)
+from report_common import g3  # noqa: E402
 import grain_report  # noqa: E402  (same directory)
 import split_report  # noqa: E402  (same directory)
 import tolerances  # noqa: E402  (same directory)
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 EXACT_FORMAT = "polyoracle-results/1"
 YADE_FORMAT = "polyoracle-yade-contact/1"
 
@@ -234,14 +234,6 @@ def step2_verdict(ex, y):
 # statistics and formatting
 
 
-def g3(x):
-    if x is None:
-        return "-"
-    if x == 0:
-        return "0"
-    return "%.3g" % x
-
-
 def dist_row(name, vals, thresholds=True):
     v = sorted(vals)
     if not v:
@@ -317,17 +309,12 @@ def step_section(k, pairs, out):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--exact", default=os.path.join(ROOT, "golden/exact/contact.json"))
-    ap.add_argument("--yade", default=os.path.join(ROOT, "golden/yade/contact.json"))
-    ap.add_argument("--grain-exact", default=os.path.join(ROOT, "golden/exact/grain.json"))
-    ap.add_argument("--grain-yade", default=os.path.join(ROOT, "golden/yade/grain.json"))
-    ap.add_argument("--split-cases", default=os.path.join(ROOT, "golden/cases/split.json"))
-    ap.add_argument("--split-exact", default=os.path.join(ROOT, "golden/exact/split.json"))
-    ap.add_argument("--split-yade", default=os.path.join(ROOT, "golden/yade/split.json"))
-    ap.add_argument("--peak-exact", default=os.path.join(ROOT, "golden/exact/paper_peak.json"))
-    ap.add_argument("--peak-yade", default=os.path.join(ROOT, "golden/yade/paper_peak.json"))
-    ap.add_argument("--out", default=os.path.join(ROOT, "golden/yade/REPORT.md"))
+    ap = report_common.arguments(
+        __doc__, exact="golden/exact/contact.json", yade="golden/yade/contact.json",
+        grain_exact="golden/exact/grain.json", grain_yade="golden/yade/grain.json",
+        split_cases="golden/cases/split.json", split_exact="golden/exact/split.json",
+        split_yade="golden/yade/split.json", peak_exact="golden/exact/paper_peak.json",
+        peak_yade="golden/yade/paper_peak.json", out="golden/yade/REPORT.md")
     args = ap.parse_args()
     import peak_report  # here, not above: it imports this module for its metrics
     _, results = load(args.exact, EXACT_FORMAT, "results")

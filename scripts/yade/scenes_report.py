@@ -506,25 +506,20 @@ def checks(name, m):
             until, tol = t[k]
             v = max(ps[j] for st, ps in m["per_step"].items() if st <= until)
             add("largest %s difference up to step %d (%s)" % (k[6:].replace("_", " "), until, unit), None, None, v, tol)
-    if "mean_height" in t:
-        v, st = m["mean_height"]
-        o, y = m["stats"][st]
-        add("largest difference of the mean height of the free bodies (m; at step %d)" % st, o[0], y[0], v,
-            t["mean_height"])
-    if "kinetic_envelope_rel" in t:
-        v, st = m["kinetic_envelope"]
-        o, y = m["stats"][st]
-        add("largest kinetic energy difference / our peak %s J (at step %d)" % (g(m["kinetic_peak"]), st),
-            o[1], y[1], v, t["kinetic_envelope_rel"])
-    if "contact_count" in t:
-        v, st = m["contact_count"]
-        o, y = m["stats"][st]
-        add("largest difference of the number of contacts (at step %d)" % st, o[2], y[2], v, t["contact_count"])
-    if "load_rel" in t:
-        v, st = m["reaction"]
-        o, y = m["stats"][st]
-        add("largest difference of the load on the fixed bodies / weight (at step %d)" % st, o[3], y[3], v,
-            t["load_rel"])
+    # the largest difference of a column of the step statistics, with the two values at its step
+    for key, col, j, label in (
+            ("mean_height", "mean_height", 0,
+             lambda st: "largest difference of the mean height of the free bodies (m; at step %d)" % st),
+            ("kinetic_envelope_rel", "kinetic_envelope", 1,
+             lambda st: "largest kinetic energy difference / our peak %s J (at step %d)" % (g(m["kinetic_peak"]), st)),
+            ("contact_count", "contact_count", 2,
+             lambda st: "largest difference of the number of contacts (at step %d)" % st),
+            ("load_rel", "reaction", 3,
+             lambda st: "largest difference of the load on the fixed bodies / weight (at step %d)" % st)):
+        if key in t:
+            v, st = m[col]
+            o, y = m["stats"][st]
+            add(label(st), o[j], y[j], v, t[key])
     if "energy_lost_rel" in t:
         lo, ly = m["energy_lost"]
         add("kinetic + gravity potential energy lost by the end (J), relative difference", lo, ly,

@@ -28,16 +28,15 @@ Definitions (those of tests/yade_split.rs):
     matches it against our exact pieces of that plane; here it is only listed.
 """
 
-import argparse
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402  (same directory)
+import report_common  # noqa: E402  (same directory)
 import tolerances  # noqa: E402  (same directory)
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 YADE_FORMAT = "polyoracle-yade-split/1"
 # The tolerances of tests/yade_split.rs, from golden/yade/tolerances.json ("split"), where their
 # units and the measurements they rest on are.
@@ -278,10 +277,8 @@ def section(cases_path, exact_path, yade_path):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--cases", default=os.path.join(ROOT, "golden/cases/split.json"))
-    ap.add_argument("--exact", default=os.path.join(ROOT, "golden/exact/split.json"))
-    ap.add_argument("--yade", default=os.path.join(ROOT, "golden/yade/split.json"))
+    ap = report_common.arguments(__doc__, cases="golden/cases/split.json",
+                                 exact="golden/exact/split.json", yade="golden/yade/split.json")
     ap.add_argument("--verify", metavar="NEW", help="check NEW only (exit 1 on a failure)")
     args = ap.parse_args()
     if args.verify:
