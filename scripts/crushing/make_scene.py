@@ -26,15 +26,12 @@ grain's weight, 1 N, is negligible against the load). Materials and their source
 README.md, "Crushing". Needs target/release/polyoracle. Standard library only.
 """
 import argparse
-import json
 import math
 import os
-import subprocess
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scenes"))
-from make_scene import ROOT, box, exact  # noqa: E402
+from make_scene import box, exact, library, write_scene  # noqa: E402
 from fractions import Fraction as Fr  # noqa: E402
 
 
@@ -83,12 +80,7 @@ def main():
     ap.add_argument("--name", default="crush")
     ap.add_argument("--friction", type=float, default=0.5, help="friction angle (rad) of both materials")
     args = ap.parse_args()
-    with tempfile.TemporaryDirectory() as tmp:
-        lib = os.path.join(tmp, "lib.json")
-        subprocess.run([os.path.join(ROOT, "target/release/polyoracle"), "grains", "--count", "1",
-                        "--seed", str(args.seed), "--quiet", "-o", lib], check=True,
-                       stdout=subprocess.DEVNULL)
-        grain = json.load(open(lib))["grains"][0]
+    grain = library(1, args.seed)[0]
     verts = lay_on_largest_face(grain)
     f = [[float(c) for c in p] for p in verts]
     lo = [min(p[k] for p in f) for k in range(3)]
@@ -113,11 +105,7 @@ def main():
                             "crushable": True},
                            {"name": "steel", "density": 7800, "k_n": 1e12, "k_s": 1e8, "friction": args.friction}],
              "bodies": bodies}
-    with open(args.out, "w", encoding="ascii", newline="\n") as fh:
-        fh.write('{"format": "polyoracle-scene/1",\n')
-        for key in ["name", "dt", "steps", "gravity", "damping", "output", "crushing", "materials"]:
-            fh.write(f' "{key}": {json.dumps(scene[key])},\n')
-        fh.write(' "bodies": [\n  ' + ",\n  ".join(json.dumps(b) for b in bodies) + "\n ]}\n")
+    write_scene(args.out, scene)
 
 
 if __name__ == "__main__":

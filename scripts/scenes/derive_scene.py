@@ -19,6 +19,8 @@ Standard library only.
 import argparse
 import json
 
+from make_scene import write_scene  # same directory
+
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -38,12 +40,7 @@ def main():
         doc["output"] = dict(doc.get("output", {}), every=a.every)
     if a.bodies:
         doc["bodies"] = [doc["bodies"][int(i)] for i in a.bodies.split(",")]
-    keys = [k for k in doc if k not in ("format", "bodies")]
-    with open(a.out, "w", encoding="ascii", newline="\n") as fh:
-        fh.write('{"format": %s,\n' % json.dumps(doc["format"]))
-        for key in keys:
-            fh.write(f' "{key}": {json.dumps(doc[key])},\n')
-        fh.write(' "bodies": [\n  ' + ",\n  ".join(json.dumps(b) for b in doc["bodies"]) + "\n ]}\n")
+    write_scene(a.out, doc)
 
 
 if __name__ == "__main__":

@@ -18,18 +18,9 @@ the contact is oblique. No gravity, no damping; the ballast material of make_sce
 N/m^3, k_s 1e6 N/m, friction 0.5 rad). Needs target/release/polyoracle. Standard library only.
 """
 import argparse
-import json
-import os
-import subprocess
-import tempfile
 from fractions import Fraction as Fr
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-
-
-def exact(x):
-    x = Fr(x)
-    return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
+from make_scene import exact, library, write_scene  # same directory
 
 
 def main():
@@ -44,12 +35,7 @@ def main():
     ap.add_argument("--every", type=int, default=20)
     ap.add_argument("--name", default="oblique")
     args = ap.parse_args()
-    with tempfile.TemporaryDirectory() as tmp:
-        lib = os.path.join(tmp, "lib.json")
-        subprocess.run([os.path.join(ROOT, "target/release/polyoracle"), "grains", "--count", "2",
-                        "--seed", str(args.seed), "--quiet", "-o", lib], check=True,
-                       stdout=subprocess.DEVNULL)
-        grains = json.load(open(lib))["grains"]
+    grains = library(2, args.seed)
     verts = [[[Fr(c) for c in p["exact"]] for p in g["polyhedron"]["vertices"]] for g in grains]
     a_max = max(p[0] for p in verts[0])
     b_min = min(p[0] for p in verts[1])
@@ -65,11 +51,7 @@ def main():
              "output": {"every": args.every, "checkpoint_every": args.steps},
              "materials": [{"name": "ballast", "density": 2600, "k_n": 1e9, "k_s": 1e6, "friction": 0.5}],
              "bodies": bodies}
-    with open(args.out, "w", encoding="ascii", newline="\n") as fh:
-        fh.write('{"format": "polyoracle-scene/1",\n')
-        for key in ["name", "dt", "steps", "gravity", "damping", "output", "materials"]:
-            fh.write(f' "{key}": {json.dumps(scene[key])},\n')
-        fh.write(' "bodies": [\n  ' + ",\n  ".join(json.dumps(b) for b in bodies) + "\n ]}\n")
+    write_scene(args.out, scene)
 
 
 if __name__ == "__main__":

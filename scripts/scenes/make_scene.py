@@ -31,6 +31,28 @@ def exact(x):
     return str(x.numerator) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
 
 
+def library(count, seed):
+    """The grains of `polyoracle grains --count COUNT --seed SEED` (target/release/polyoracle)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        lib = os.path.join(tmp, "lib.json")
+        subprocess.run([os.path.join(ROOT, "target/release/polyoracle"), "grains", "--count", str(count),
+                        "--seed", str(seed), "--quiet", "-o", lib], check=True,
+                       stdout=subprocess.DEVNULL)
+        with open(lib) as fh:
+            return json.load(fh)["grains"]
+
+
+def write_scene(path, scene):
+    """A scene file in the layout of the checked-in scenes: "format" first, then one line per
+    top-level key in the scene's order, then one line per body."""
+    with open(path, "w", encoding="ascii", newline="\n") as fh:
+        fh.write('{"format": %s,\n' % json.dumps(scene["format"]))
+        for key in scene:
+            if key not in ("format", "bodies"):
+                fh.write(f' "{key}": {json.dumps(scene[key])},\n')
+        fh.write(' "bodies": [\n  ' + ",\n  ".join(json.dumps(b) for b in scene["bodies"]) + "\n ]}\n")
+
+
 def box(lo, hi):
     return [[exact(hi[k] if i >> k & 1 else lo[k]) for k in range(3)] for i in range(8)]
 
@@ -74,12 +96,7 @@ def main():
     ap.add_argument("--name")
     args = ap.parse_args()
     n = args.grains
-    with tempfile.TemporaryDirectory() as tmp:
-        lib = os.path.join(tmp, "lib.json")
-        subprocess.run([os.path.join(ROOT, "target/release/polyoracle"), "grains", "--count", str(n),
-                        "--seed", str(args.seed), "--quiet", "-o", lib], check=True,
-                       stdout=subprocess.DEVNULL)
-        grains = json.load(open(lib))["grains"]
+    grains = library(n, args.seed)
     bounds = []
     for g in grains:
         v = [p["f64"] for p in g["polyhedron"]["vertices"]]
@@ -127,11 +144,7 @@ def main():
              "materials": [{"name": "ballast", "density": 2600, "k_n": 1e9, "k_s": 1e6, "friction": 0.5},
                            {"name": "steel", "density": 7800, "k_n": 1e10, "k_s": 1e7, "friction": 0.5}],
              "bodies": bodies}
-    with open(args.out, "w", encoding="ascii", newline="\n") as fh:
-        fh.write('{"format": "polyoracle-scene/1",\n')
-        for key in ["name", "dt", "steps", "gravity", "damping", "output", "materials"]:
-            fh.write(f' "{key}": {json.dumps(scene[key])},\n')
-        fh.write(' "bodies": [\n  ' + ",\n  ".join(json.dumps(b) for b in bodies) + "\n ]}\n")
+    write_scene(args.out, scene)
 
 
 if __name__ == "__main__":
