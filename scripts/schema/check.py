@@ -27,22 +27,10 @@ import referencing.jsonschema
 REPO = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 SCHEMAS = os.path.join(REPO, "golden", "schema")
 
-# format tag -> (schema file, JSON pointer of the subschema; "" for the root)
-FORMATS = {
-    "polyoracle-cases/1": ("cases-1", ""),
-    "polyoracle-results/1": ("results-1", ""),
-    "polyoracle-state/1": ("state-1", ""),
-    "polyoracle-scene/1": ("scene-1", ""),
-    "polyoracle-checkpoint/1": ("checkpoint-1", ""),
-    "polyoracle-grains/1": ("grains-1", ""),
-    "polyoracle-grain-vertices/1": ("grain-vertices-1", ""),
-    "polyoracle-grain-stats/1": ("grain-stats-1", ""),
-    "polyoracle-filter-counts/1": ("filter-counts-1", ""),
-    "polyoracle-audit-thresholds/1": ("audit-thresholds-1", ""),
-    "polyoracle-audit/1": ("audit-1", ""),
-    "polyoracle-oedometer/1": ("oedometer-1", ""),
-    "polyoracle-oedometer-summary/1": ("oedometer-summary-1", ""),
-}
+# format tag "polyoracle-NAME/1" -> (schema file NAME-1, JSON pointer of the subschema: the root)
+FORMATS = {f"polyoracle-{name}/1": (f"{name}-1", "") for name in (
+    "cases", "results", "state", "scene", "checkpoint", "grains", "grain-vertices", "grain-stats",
+    "filter-counts", "audit-thresholds", "audit", "oedometer", "oedometer-summary")}
 
 # Files known by their path (glob on the path relative to the repository or to a run's output
 # directory, or on the base name), first match wins. A configuration file for --config holds only
