@@ -193,26 +193,26 @@ struct Case {
 
 static std::string qid(const std::string& s) { return json(s).dump(); }
 
-static P3 parse_point(const json& v, const std::string& id, const std::string& field) {
-  if (!v.is_array() || v.size() != 3)
-    throw BadInput("case " + qid(id) + ": field " + field + ": expected [x, y, z]");
-  P3 p;
-  for (int k = 0; k < 3; ++k)
+// An array of N input numbers (P3 or Pl); `shape` names its entries in the error message.
+template <class A>
+static A parse_numbers(const json& v, const std::string& id, const std::string& field,
+                       const char* shape) {
+  A p;
+  if (!v.is_array() || v.size() != p.size())
+    throw BadInput("case " + qid(id) + ": field " + field + ": expected " + shape);
+  for (size_t k = 0; k < p.size(); ++k)
     if (!json_to_rational(v[k], p[k]))
       throw BadInput("case " + qid(id) + ": field " + field + "[" + std::to_string(k) +
                      "]: expected a finite number or a \"p\" / \"p/q\" string");
   return p;
 }
 
+static P3 parse_point(const json& v, const std::string& id, const std::string& field) {
+  return parse_numbers<P3>(v, id, field, "[x, y, z]");
+}
+
 static Pl parse_plane(const json& v, const std::string& id, const std::string& field) {
-  if (!v.is_array() || v.size() != 4)
-    throw BadInput("case " + qid(id) + ": field " + field + ": expected [a, b, c, d]");
-  Pl p;
-  for (int k = 0; k < 4; ++k)
-    if (!json_to_rational(v[k], p[k]))
-      throw BadInput("case " + qid(id) + ": field " + field + "[" + std::to_string(k) +
-                     "]: expected a finite number or a \"p\" / \"p/q\" string");
-  return p;
+  return parse_numbers<Pl>(v, id, field, "[a, b, c, d]");
 }
 
 static std::vector<P3> parse_points(const json& c, const std::string& id, const char* key) {
@@ -604,7 +604,9 @@ static ojson vec_json(const P3& p) {
   return o;
 }
 
-static ojson block_json(const Block& b) {
+// A block's vertices, faces (plane, loop and, when `origin` is given, the face's origin), volume
+// and centroid.
+static ojson shape_json(const Block& b, const std::vector<std::string>* origin) {
   ojson o;
   ojson vs = ojson::array();
   for (const P3& p : b.vertices) vs.push_back(vec_json(p));
@@ -615,11 +617,17 @@ static ojson block_json(const Block& b) {
     face["plane"] = ojson::array();
     for (const Z& z : b.face_planes[f]) face["plane"].push_back(z.str());
     face["loop"] = b.loops[f];
+    if (origin) face["origin"] = (*origin)[f];
     fs.push_back(face);
   }
   o["faces"] = fs;
   o["volume"] = exact_f64(b.volume);
   o["centroid"] = vec_json(b.centroid);
+  return o;
+}
+
+static ojson block_json(const Block& b) {
+  ojson o = shape_json(b, nullptr);
   ojson ie = ojson::array(), i64 = ojson::array();
   for (int r = 0; r < 3; ++r) {
     ie.push_back(ojson::array({q_str(b.inertia[r][0]), q_str(b.inertia[r][1]), q_str(b.inertia[r][2])}));
@@ -1031,23 +1039,7 @@ static bool find_separator(const Grain& A, const Grain& B, bool strict, Pl& out)
 }
 
 static ojson intersection_json(const Block& b, const std::vector<std::string>& origin) {
-  ojson o;
-  ojson vs = ojson::array();
-  for (const P3& p : b.vertices) vs.push_back(vec_json(p));
-  o["vertices"] = vs;
-  ojson fs = ojson::array();
-  for (size_t f = 0; f < b.loops.size(); ++f) {
-    ojson face;
-    face["plane"] = ojson::array();
-    for (const Z& z : b.face_planes[f]) face["plane"].push_back(z.str());
-    face["loop"] = b.loops[f];
-    face["origin"] = origin[f];
-    fs.push_back(face);
-  }
-  o["faces"] = fs;
-  o["volume"] = exact_f64(b.volume);
-  o["centroid"] = vec_json(b.centroid);
-  return o;
+  return shape_json(b, &origin);
 }
 
 static ojson op_contact(const Case& c) {
