@@ -8,7 +8,7 @@ Reads the case file and writes `polyoracle-oracle/1` (one result per line) compu
 documented definitions alone: Python's `fractions` for everything exact, `mpmath` interval
 arithmetic (`mpmath.iv`, directed rounding) for what is not. No polyoracle code and no
 golden/exact file is read. The exact hull, volume and centroid of the grain come from
-scripts/gen_cases.py (gift wrapping on integer coordinates, independent of the Rust code).
+scripts/exact_hull.py (gift wrapping on integer coordinates, independent of the Rust code).
 
 What is computed per case, and how it is certified:
 - grain volume and centroid: exact, and their correctly rounded f64 (Python's float(Fraction) is
@@ -58,7 +58,8 @@ from mpmath import iv, libmp, mp
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 sys.dont_write_bytecode = True
-import gen_cases  # noqa: E402  (exact hull, volume and centroid; no polyoracle code)
+import exact_hull  # noqa: E402  (exact hull, volume and centroid; no polyoracle code)
+from common import char_coeffs  # noqa: E402
 
 SCHEDULE = [64 << k for k in range(9)]  # 64 .. 16384 bits
 MAX_BITS = SCHEDULE[-1]
@@ -270,12 +271,7 @@ class Eigen:
 
     def __init__(self, m):
         self.m = m
-        t = m[0][0] + m[1][1] + m[2][2]
-        s = (m[0][0] * m[1][1] - m[0][1] * m[1][0] + m[0][0] * m[2][2] - m[0][2] * m[2][0]
-             + m[1][1] * m[2][2] - m[1][2] * m[2][1])
-        d = (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-             - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))
+        t, s, d = char_coeffs(m)
         self.t, self.s, self.d = t, s, d
         self.p = [-d, s, -t, F(1)]  # x^3 - t x^2 + s x - d
         disc = 18 * t * s * d - 4 * t ** 3 * d + t * t * s * s - 4 * s ** 3 - 27 * d * d
@@ -452,6 +448,22 @@ def strength(st, vol, prec):
 # certified scalar quantities
 
 
+def round_on_schedule(bounds, what):
+    """(f64, True) at the first precision of the schedule where the enclosure bounds(prec) = (lo,
+    hi) (None: no enclosure at prec) rounds to one f64; else (the last rounding found, False)."""
+    v = None
+    for prec in SCHEDULE:
+        b = bounds(prec)
+        if b is None:
+            continue
+        w, ok = round_interval(*b)
+        if ok:
+            return w, True
+        v = w if w is not None else v
+    assert v is not None, f"{what} not resolved at the highest precision"
+    return v, False
+
+
 class Quantity:
     """A real value given by an exact rational (when rational) or by enclosures at a precision;
     rounded (certified) at the first precision of the schedule where the enclosure allows."""
@@ -463,15 +475,7 @@ class Quantity:
     def rounded(self):
         if self.exact is not None:
             return f64(self.exact), True
-        v = None
-        for prec in SCHEDULE:
-            lo, hi = self.enclose(prec)
-            w, ok = round_interval(lo, hi)
-            if ok:
-                return w, True
-            v = w if w is not None else v
-        assert v is not None, "value not resolved at the highest precision"
-        return v, False
+        return round_on_schedule(self.enclose, "value")
 
     def json(self):
         v, ok = self.rounded()
@@ -555,18 +559,12 @@ class Comp:
             return 0.0, True
         if self.surd is not None:
             return round_signed_sqrt(*self.surd), True
-        v = None
-        for prec in SCHEDULE:
+
+        def bounds(prec):
             x = self.interval(prec)
-            if x is None:
-                continue
-            lo, hi = ends(x)
-            w, ok = round_interval(lo, hi)
-            if ok:
-                return w, True
-            v = w if w is not None else v
-        assert v is not None, "direction not resolved at the highest precision"
-        return v, False
+            return None if x is None else ends(x)
+
+        return round_on_schedule(bounds, "direction")
 
 
 def comp_sum(a, b, sign):
@@ -705,7 +703,7 @@ def directions(m, eig):
 
 def primitive(v):
     """A non-zero rational vector as primitive integers (positive rescaling), as strings."""
-    ints = gen_cases.primitive_int(v)
+    ints = exact_hull.primitive_int(v)
     assert ints is not None, "a zero vector"
     return [str(c) for c in ints]
 
@@ -753,9 +751,9 @@ def eval_case(case):
     gap = number(case["gap"], f"{cid}: gap") if "gap" in case else (
         F(0) if criterion == "paper" else YADE_GAP)
     assert gap >= 0
-    if len(pts) < 4 or gen_cases.affine_rank(pts) < 3:
+    if len(pts) < 4 or exact_hull.affine_rank(pts) < 3:
         return {"id": cid, "status": "degenerate"}
-    vol, cen = gen_cases.hull_mass(pts)
+    vol, cen = exact_hull.hull_mass(pts)
     assert vol > 0
     # stress sigma = (1/V) sym(sum l F^T), l = point - centroid
     acc = [[F(0)] * 3 for _ in range(3)]
