@@ -32,7 +32,9 @@ use super::vec::{V3, add, cross, sub};
 use crate::exact::rational_to_f64;
 use crate::geometry::ConvexPolyhedron;
 use crate::geometry::broad_phase::{Aabb, candidate_pairs};
-use crate::geometry::contact::{Candidate, ContactError, ContactOutcome, contact};
+use crate::geometry::contact::{
+    Candidate, ContactError, ContactOutcome, IndexMaps, Towards, contact,
+};
 use crate::geometry::enclosure::{LocalEnclosure, WorldEnclosure, hint_separates};
 use crate::geometry::lazy::{
     FilterCounts, Lazy, Posed, certified_enabled, lazy_contact, lazy_separation, plain_baseline,
@@ -96,22 +98,15 @@ pub struct Scene {
 #[derive(Clone, Debug)]
 struct WorldShape {
     shape: ConvexPolyhedron,
-    vmap: Vec<usize>,
-    fmap: Vec<usize>,
-    vinv: Vec<usize>,
-    finv: Vec<usize>,
+    maps: IndexMaps,
 }
 
 impl WorldShape {
     fn of(b: &Body) -> WorldShape {
         let (shape, vmap, fmap) = b.world_shape_mapped();
-        let (vinv, finv) = (inverse(&vmap), inverse(&fmap));
         WorldShape {
             shape,
-            vmap,
-            fmap,
-            vinv,
-            finv,
+            maps: IndexMaps::new(vmap, fmap),
         }
     }
 }
@@ -140,33 +135,6 @@ fn filter_of(b: &Body) -> (LocalEnclosure, Option<WorldEnclosure>) {
         .then(|| world_enclosure(b, &local, 0).ok())
         .flatten();
     (local, world)
-}
-
-/// A candidate with its vertex and face indices mapped through (vertex map, face map) of A and
-/// of B; edges re-sorted.
-fn map_candidate(c: &Candidate, a: (&[usize], &[usize]), b: (&[usize], &[usize])) -> Candidate {
-    let edge = |m: &[usize], e: (usize, usize)| {
-        let (x, y) = (m[e.0], m[e.1]);
-        (x.min(y), x.max(y))
-    };
-    match c {
-        Candidate::FaceA(f) => Candidate::FaceA(a.1[*f]),
-        Candidate::FaceB(f) => Candidate::FaceB(b.1[*f]),
-        Candidate::Edges { a: ea, b: eb } => Candidate::Edges {
-            a: edge(a.0, *ea),
-            b: edge(b.0, *eb),
-        },
-    }
-}
-
-fn inverse(m: &[usize]) -> Vec<usize> {
-    let mut inv = vec![usize::MAX; m.len()];
-    for (i, &j) in m.iter().enumerate() {
-        if j < inv.len() {
-            inv[j] = i;
-        }
-    }
-    inv
 }
 
 /// What the pairs of one step add up to.
@@ -453,9 +421,8 @@ impl Scene {
             let hint = self
                 .hints
                 .get(&(i, j))
-                .map(|h| map_candidate(h, (&wi.vmap, &wi.fmap), (&wj.vmap, &wj.fmap)));
-            let to_local =
-                |c: &Candidate| map_candidate(c, (&wi.vinv, &wi.finv), (&wj.vinv, &wj.finv));
+                .map(|h| h.mapped(&wi.maps, &wj.maps, Towards::World));
+            let to_local = |c: &Candidate| c.mapped(&wi.maps, &wj.maps, Towards::Local);
             // A hint that names no candidate (only possible from an edited or foreign
             // checkpoint: motions keep the combinatorics) is dropped, not fatal.
             let c = match contact(shapes[0], shapes[1], hint, self.params.precision) {

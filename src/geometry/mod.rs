@@ -20,8 +20,8 @@ pub(crate) mod voronoi;
 
 pub use broad_phase::{Aabb, candidate_pairs};
 pub use contact::{
-    Candidate, FaceOrigin, NormalStatus, Overlap, SeparatingPlane, TouchKind, edges,
-    find_separating_plane,
+    Candidate, FaceOrigin, IndexMaps, NormalStatus, Overlap, SeparatingPlane, TouchKind, Towards,
+    edges, find_separating_plane,
 };
 pub use enclosure::{LocalEnclosure, WorldEnclosure, hint_separates};
 pub use grain::{Grain, GrainError, GrainParams, nuclei};

@@ -9,12 +9,14 @@
 //! interval arithmetic ([`crate::exact::interval`]) or reported as not certified.
 
 mod curve;
+mod hints;
 mod overlap;
 mod separation;
 #[cfg(test)]
 mod tests;
 
 pub use curve::covariance_rounded;
+pub use hints::{IndexMaps, Towards};
 pub use separation::{candidate_count, edges, find_separating_plane};
 
 use super::halfspace::Intersection;
