@@ -7,6 +7,8 @@
 
 use rug::float::Round;
 use rug::{Float, Integer, Rational};
+use serde_json::Value;
+use std::borrow::Borrow;
 
 /// Why a number in an input file could not be read.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -105,6 +107,25 @@ pub fn parse_rational_string(s: &str) -> Result<Rational, NumberError> {
 /// The canonical output form `"p/q"`: lowest terms, sign on the numerator, `q` always written.
 pub fn rational_string(q: &Rational) -> String {
     format!("{}/{}", q.numer(), q.denom())
+}
+
+/// `q` as a JSON string in the form of [`rational_string`].
+pub fn rational_json(q: &Rational) -> Value {
+    Value::String(rational_string(q))
+}
+
+/// Exact points (vertices, nuclei) as JSON, `[[x, y, z], ...]`, every coordinate written by
+/// `coord`: [`rational_json`] for scene files and checkpoints, a format's own rule elsewhere.
+pub fn points_json(
+    points: impl IntoIterator<Item = impl Borrow<[Rational; 3]>>,
+    coord: impl Fn(&Rational) -> Value,
+) -> Value {
+    Value::Array(
+        points
+            .into_iter()
+            .map(|p| Value::Array(p.borrow().iter().map(&coord).collect()))
+            .collect(),
+    )
 }
 
 /// The f64 nearest to `q`, ties to even, with IEEE subnormals and overflow to infinity.

@@ -242,36 +242,11 @@ impl Ctx<'_> {
         Ok(p)
     }
 
-    fn pair(&self, v: Option<&Value>, path: &str) -> Result<(usize, usize), InputError> {
-        let a = v
-            .and_then(Value::as_array)
-            .ok_or_else(|| self.err(path, "expected [i, j]"))?;
-        if a.len() != 2 {
-            return Err(self.err(path, format!("expected 2 indices, found {}", a.len())));
-        }
-        Ok((
-            self.index(a.first(), &format!("{path}[0]"))?,
-            self.index(a.get(1), &format!("{path}[1]"))?,
-        ))
-    }
-
     fn hint(&self, obj: &Value) -> Result<Option<Candidate>, InputError> {
         let Some(h) = obj.get("hint") else {
             return Ok(None);
         };
-        let kind = h
-            .get("kind")
-            .and_then(Value::as_str)
-            .ok_or_else(|| self.err("hint.kind", "expected \"face_a\", \"face_b\" or \"edges\""))?;
-        Ok(Some(match kind {
-            "face_a" => Candidate::FaceA(self.index(h.get("face"), "hint.face")?),
-            "face_b" => Candidate::FaceB(self.index(h.get("face"), "hint.face")?),
-            "edges" => Candidate::Edges {
-                a: self.pair(h.get("edge_a"), "hint.edge_a")?,
-                b: self.pair(h.get("edge_b"), "hint.edge_b")?,
-            },
-            other => return Err(self.err("hint.kind", format!("unknown kind \"{other}\""))),
-        }))
+        Candidate::from_json(h, |field, m| self.err(&format!("hint.{field}"), m)).map(Some)
     }
 
     /// `contacts`: an array of `{"point": [x, y, z], "force": [fx, fy, fz]}` (no other keys).

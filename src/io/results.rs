@@ -2,10 +2,10 @@
 
 use super::cases::{Case, Op};
 use crate::error::{InputError, Place};
-use crate::exact::num::rational_string;
+use crate::exact::num::{rational_json, rational_string};
 use crate::exact::{Plane, Point, Precision, rational_to_f64};
 use crate::geometry::contact::{
-    Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind, covariance_rounded,
+    Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind, covariance_rounded,
 };
 use crate::geometry::grain::{Grain, grain};
 use crate::geometry::split::{Criterion, Decision, Reported, SplitAnalysis, split};
@@ -37,10 +37,7 @@ fn exact_and_f64(q: &Rational) -> Result<Value, Overflow> {
 }
 
 fn triple(qs: &[Rational; 3]) -> Result<Value, Overflow> {
-    let exact: Vec<Value> = qs
-        .iter()
-        .map(|q| Value::String(rational_string(q)))
-        .collect();
+    let exact: Vec<Value> = qs.iter().map(rational_json).collect();
     let f: Result<Vec<Value>, Overflow> = qs.iter().map(f64_value).collect();
     Ok(json!({"exact": exact, "f64": f?}))
 }
@@ -81,11 +78,7 @@ pub fn block(p: &ConvexPolyhedron, prec: Precision) -> Result<Value, Overflow> {
     let mut inertia_exact = Vec::new();
     let mut inertia_f64 = Vec::new();
     for row in &m.inertia {
-        inertia_exact.push(Value::Array(
-            row.iter()
-                .map(|q| Value::String(rational_string(q)))
-                .collect(),
-        ));
+        inertia_exact.push(Value::Array(row.iter().map(rational_json).collect()));
         inertia_f64.push(Value::Array(
             row.iter().map(f64_value).collect::<Result<_, _>>()?,
         ));
@@ -323,13 +316,7 @@ pub fn evaluate(case: &Case, prec: Precision) -> Result<Value, InputError> {
 }
 
 fn candidate_json(sp: &SeparatingPlane) -> Value {
-    let mut o = match &sp.candidate {
-        Candidate::FaceA(i) => json!({"kind": "face_a", "face": i}),
-        Candidate::FaceB(j) => json!({"kind": "face_b", "face": j}),
-        Candidate::Edges { a, b } => {
-            json!({"kind": "edges", "edge_a": [a.0, a.1], "edge_b": [b.0, b.1]})
-        }
-    };
+    let mut o = sp.candidate.to_json();
     o["plane"] = plane_strings(&sp.plane);
     o
 }
@@ -389,11 +376,7 @@ fn contact_json(
             );
             out.insert("contact_point".into(), triple(&o.contact_point)?);
             let segments: Vec<Value> = o.shell_curve.iter().map(|&(i, j)| json!([i, j])).collect();
-            let l2: Vec<Value> = o
-                .length_squared
-                .iter()
-                .map(|q| Value::String(rational_string(q)))
-                .collect();
+            let l2: Vec<Value> = o.length_squared.iter().map(rational_json).collect();
             out.insert(
                 "shell_curve".into(),
                 json!({"segments": segments, "length_squared": l2}),
@@ -454,11 +437,7 @@ fn reported_json(r: &Reported) -> Result<Value, Overflow> {
 fn matrix_json(m: &[[Rational; 3]; 3]) -> Result<Value, Overflow> {
     let exact: Vec<Value> = m
         .iter()
-        .map(|row| {
-            row.iter()
-                .map(|q| Value::String(rational_string(q)))
-                .collect()
-        })
+        .map(|row| row.iter().map(rational_json).collect())
         .collect();
     let f: Vec<Value> = m
         .iter()

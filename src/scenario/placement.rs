@@ -29,7 +29,7 @@
 
 use crate::exact::Point;
 use crate::exact::exact_f64;
-use crate::exact::num::rational_string;
+use crate::exact::num::{points_json, rational_json, rational_string};
 use crate::exact::rng::Xoshiro256StarStar;
 use crate::exact::rotation::Rotation;
 use crate::geometry::broad_phase::Aabb;
@@ -273,14 +273,6 @@ impl Default for SceneParams {
     }
 }
 
-fn vertices_json(v: &[[Rational; 3]]) -> serde_json::Value {
-    json!(
-        v.iter()
-            .map(|c| c.iter().map(rational_string).collect::<Vec<_>>())
-            .collect::<Vec<_>>()
-    )
-}
-
 /// The placement as a `polyoracle-scene/1` (golden/README.md, "Scenes"), one body per line:
 /// the floor and staves (steel, fixed), then the placed grains as exact library vertices with
 /// their exact offsets (ballast, free, at rest). Gravity 5 g downwards (the paper's free fall),
@@ -298,18 +290,14 @@ pub fn scene_text(
     for b in spec.cylinder.bodies() {
         bodies.push(
             json!({"name": b.name, "material": "steel", "motion": "fixed",
-            "shape": {"vertices": vertices_json(&b.vertices)}}),
+            "shape": {"vertices": points_json(&b.vertices, rational_json)}}),
         );
     }
     for p in &placement.placed {
-        let v: Vec<[Rational; 3]> = grains[p.grain]
-            .vertices()
-            .iter()
-            .map(Point::coords)
-            .collect();
+        let v = grains[p.grain].vertices().iter().map(Point::coords);
         bodies.push(
             json!({"name": format!("grain{}", p.grain), "material": "ballast",
-            "shape": {"vertices": vertices_json(&v),
+            "shape": {"vertices": points_json(v, rational_json),
                       "offset": p.offset.iter().map(rational_string).collect::<Vec<_>>()}}),
         );
     }

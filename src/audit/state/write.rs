@@ -5,7 +5,8 @@ use super::STATE_FORMAT;
 use crate::dem::body::{Body, Motion};
 use crate::dem::law::pair_props;
 use crate::dem::scene::{Scene, StepError};
-use crate::exact::{rational_string, rational_to_f64};
+use crate::exact::num::{points_json, rational_json};
+use crate::exact::{Point, rational_to_f64};
 use crate::geometry::ConvexPolyhedron;
 use rug::Rational;
 use serde_json::{Value, json};
@@ -18,7 +19,7 @@ pub fn exact_json(q: &Rational) -> Value {
     if f.is_finite() && Rational::from_f64(f).is_some_and(|r| &r == q) {
         json!(f)
     } else {
-        Value::String(rational_string(q))
+        rational_json(q)
     }
 }
 
@@ -90,10 +91,5 @@ pub fn engine_state_text(scene: &Scene) -> Result<String, StepError> {
 /// The exact world vertices of a body as JSON (for case files): numbers where exact f64s,
 /// else `"p/q"`.
 pub fn vertices_json(p: &ConvexPolyhedron) -> Value {
-    Value::Array(
-        p.vertices()
-            .iter()
-            .map(|v| Value::Array(v.coords().iter().map(exact_json).collect()))
-            .collect(),
-    )
+    points_json(p.vertices().iter().map(Point::coords), exact_json)
 }

@@ -8,46 +8,10 @@ use crate::dem::crush::{Breakage, PieceRecord};
 use crate::dem::scene::Scene;
 use crate::error::InputError;
 use crate::exact::Point;
+use crate::exact::num::{points_json, rational_json};
 use crate::geometry::ConvexPolyhedron;
 use crate::geometry::contact::Candidate;
 use serde_json::{Value, json};
-
-/// Vertices as exact "p/q" strings (scene files and checkpoints).
-fn exact_vertices(points: &[crate::exact::Point]) -> Vec<Vec<String>> {
-    points
-        .iter()
-        .map(|v| {
-            v.coords()
-                .iter()
-                .map(crate::exact::rational_string)
-                .collect()
-        })
-        .collect()
-}
-
-fn candidate_json(c: &Candidate) -> Value {
-    match c {
-        Candidate::FaceA(i) => json!({"kind": "face_a", "face": i}),
-        Candidate::FaceB(i) => json!({"kind": "face_b", "face": i}),
-        Candidate::Edges { a, b } => {
-            json!({"kind": "edges", "edge_a": [a.0, a.1], "edge_b": [b.0, b.1]})
-        }
-    }
-}
-
-fn candidate_from(v: &Value) -> Option<Candidate> {
-    let idx = |x: &Value| x.as_u64().map(|x| x as usize);
-    let pair = |x: &Value| Some((idx(x.get(0)?)?, idx(x.get(1)?)?));
-    Some(match v.get("kind")?.as_str()? {
-        "face_a" => Candidate::FaceA(idx(v.get("face")?)?),
-        "face_b" => Candidate::FaceB(idx(v.get("face")?)?),
-        "edges" => Candidate::Edges {
-            a: pair(v.get("edge_a")?)?,
-            b: pair(v.get("edge_b")?)?,
-        },
-        _ => return None,
-    })
-}
 
 /// The checkpoint of `scene` (run from `file`): everything that changes, f64 values as shortest
 /// round-trip decimals (read back bit for bit).
@@ -68,14 +32,14 @@ pub fn checkpoint_json(file: &SceneFile, scene: &Scene) -> Value {
     let hints: Vec<Value> = scene
         .hints
         .iter()
-        .map(|(p, c)| json!({"pair": [p.0, p.1], "hint": candidate_json(c)}))
+        .map(|(p, c)| json!({"pair": [p.0, p.1], "hint": c.to_json()}))
         .collect();
     let e = &scene.energy;
     let pieces: Vec<Value> = scene
         .pieces
         .iter()
         .map(|p| {
-            json!({"name": p.name, "material": p.material, "vertices": exact_vertices(&p.vertices)})
+            json!({"name": p.name, "material": p.material, "vertices": points_json(p.vertices.iter().map(Point::coords), rational_json)})
         })
         .collect();
     let breakages: Vec<Value> = scene
@@ -128,7 +92,7 @@ pub fn scene_at(file: &SceneFile, scene: &Scene, steps: u64) -> Value {
         let mut b = source.get(i).cloned().unwrap_or_else(
             || json!({"name": body.name, "material": scene.materials[body.material].name}),
         );
-        b["shape"] = json!({"vertices": exact_vertices(body.world_shape().vertices())});
+        b["shape"] = json!({"vertices": points_json(body.world_shape().vertices().iter().map(Point::coords), rational_json)});
         b["velocity"] = json!(body.state.vel);
         b["angular_velocity"] = json!(body.state.angvel);
         bodies.push(b);
@@ -329,12 +293,14 @@ pub fn restore_checkpoint(doc: &Value) -> Result<SceneFile, InputError> {
     for (k, h) in entries(doc, "hints") {
         let f = format!("hints[{k}]");
         let p = pair(h, &format!("{f}.pair"))?;
-        let c = h.get("hint").and_then(candidate_from).ok_or_else(|| {
+        let bad = || {
             ctx.err(
                 &format!("{f}.hint"),
                 "expected a separating-plane candidate",
             )
-        })?;
+        };
+        let c = h.get("hint").ok_or_else(bad)?;
+        let c = Candidate::from_json(c, |_, _| bad())?;
         let (a, b) = (&s.bodies[p.0].local, &s.bodies[p.1].local);
         let edge = |e: (usize, usize), n: usize| e.0 < e.1 && e.1 < n;
         let fits = match &c {

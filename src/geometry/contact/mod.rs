@@ -23,6 +23,7 @@ use crate::exact::{Plane, Point, Precision};
 use overlap::overlap_quantities;
 use rug::{Float, Rational};
 use separation::check_hint;
+use serde_json::{Value, json};
 
 /// A separating-plane candidate (indices into the canonical hulls of A and B).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -38,6 +39,61 @@ pub enum Candidate {
         /// Edge of B.
         b: (usize, usize),
     },
+}
+
+impl Candidate {
+    /// The candidate as case files, results and checkpoints write it: `{"kind": "face_a", "face":
+    /// i}`, `{"kind": "face_b", "face": j}` or `{"kind": "edges", "edge_a": [i, j], "edge_b": [k,
+    /// l]}`.
+    pub fn to_json(&self) -> Value {
+        match self {
+            Candidate::FaceA(i) => json!({"kind": "face_a", "face": i}),
+            Candidate::FaceB(j) => json!({"kind": "face_b", "face": j}),
+            Candidate::Edges { a, b } => {
+                json!({"kind": "edges", "edge_a": [a.0, a.1], "edge_b": [b.0, b.1]})
+            }
+        }
+    }
+
+    /// The candidate read from the form [`Candidate::to_json`] writes (other keys ignored). A
+    /// problem is reported by `err(field, message)`, the field below the candidate (`kind`,
+    /// `face`, `edge_a[1]`); whether the indices fit the grains is the caller's to check.
+    pub fn from_json<E>(v: &Value, err: impl Fn(&str, String) -> E) -> Result<Candidate, E> {
+        let index = |x: Option<&Value>, field: &str| -> Result<usize, E> {
+            let x = x.ok_or_else(|| err(field, "missing".into()))?;
+            x.as_u64()
+                .and_then(|x| usize::try_from(x).ok())
+                .ok_or_else(|| err(field, "expected a non-negative integer".into()))
+        };
+        let pair = |field: &str| -> Result<(usize, usize), E> {
+            let a = v
+                .get(field)
+                .and_then(Value::as_array)
+                .ok_or_else(|| err(field, "expected [i, j]".into()))?;
+            if a.len() != 2 {
+                return Err(err(field, format!("expected 2 indices, found {}", a.len())));
+            }
+            Ok((
+                index(a.first(), &format!("{field}[0]"))?,
+                index(a.get(1), &format!("{field}[1]"))?,
+            ))
+        };
+        let kind = v.get("kind").and_then(Value::as_str).ok_or_else(|| {
+            err(
+                "kind",
+                "expected \"face_a\", \"face_b\" or \"edges\"".into(),
+            )
+        })?;
+        Ok(match kind {
+            "face_a" => Candidate::FaceA(index(v.get("face"), "face")?),
+            "face_b" => Candidate::FaceB(index(v.get("face"), "face")?),
+            "edges" => Candidate::Edges {
+                a: pair("edge_a")?,
+                b: pair("edge_b")?,
+            },
+            other => return Err(err("kind", format!("unknown kind \"{other}\""))),
+        })
+    }
 }
 
 /// An approved candidate: A lies in `plane <= 0`, B in `plane >= 0`.
