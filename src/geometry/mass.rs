@@ -204,7 +204,12 @@ fn tree_sum(mut v: Vec<Rational>) -> Rational {
 /// candidates: every answer is certified by exact sign evaluations. An eigenvalue above
 /// f64::MAX (the only way out of the f64 range for non-negative ones) is reported as infinity.
 pub fn eigenvalues_rounded(m: &[[Rational; 3]; 3]) -> [f64; 3] {
-    match Characteristic::of(m).eigenvalues {
+    rounded_eigenvalues(m, Characteristic::of(m).eigenvalues)
+}
+
+/// [`eigenvalues_rounded`] of `m` with its eigenvalues by multiplicity already known.
+fn rounded_eigenvalues(m: &[[Rational; 3]; 3], eigenvalues: Eigenvalues) -> [f64; 3] {
+    match eigenvalues {
         Eigenvalues::Distinct(counter) => {
             let mut guess = approximate_eigenvalues(m);
             guess.sort_by(f64::total_cmp);
@@ -295,7 +300,9 @@ impl MassProperties {
     /// Axes are ordered like the moments; each is made to have a positive first non-zero f64
     /// component. For a repeated moment the axes are one orthonormal basis of its eigenspace.
     pub fn principal(&self, prec: Precision) -> Principal {
-        let moments = eigenvalues_rounded(&self.inertia);
+        let eigenvalues = Characteristic::of(&self.inertia).eigenvalues;
+        let distinct = matches!(eigenvalues, Eigenvalues::Distinct(_));
+        let moments = rounded_eigenvalues(&self.inertia, eigenvalues);
         let (vals, mut vecs) = jacobi_mpfr(&self.inertia, prec);
         let mut order = [0usize, 1, 2];
         order.sort_by(|&x, &y| {
@@ -308,10 +315,7 @@ impl MassProperties {
         // (decided exactly, `zero_eigenvector_components`) are set to zero and the rest
         // renormalised, so that no rounding residue stands for an exact zero (and decides the
         // sign rule below).
-        if matches!(
-            Characteristic::of(&self.inertia).eigenvalues,
-            Eigenvalues::Distinct(_)
-        ) {
+        if distinct {
             let zero = zero_eigenvector_components(&self.inertia);
             let p = prec.bits();
             for (rank, &col) in order.iter().enumerate() {
