@@ -21,15 +21,33 @@ pub fn png_atomically(
     tmp.commit().map_err(at)
 }
 
-/// Colours of the sets, in order.
-const COLOURS: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(255, 127, 14),
-    RGBColor(140, 86, 75),
-];
+/// Colours of the sets, in order: the pictures' palette ([`super::render::PALETTE`]) in the
+/// charts' order.
+const COLOURS: [RGBColor; 6] = {
+    use super::render::PALETTE as P;
+    [P[0], P[3], P[2], P[4], P[1], P[5]]
+};
+
+/// The legend mark of a set drawn as bars of `colour`.
+fn swatch(colour: RGBColor, (x, y): (i32, i32)) -> Rectangle<(i32, i32)> {
+    Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.mix(0.6).filled())
+}
+
+/// The legend of `chart`'s labelled series at `position`, in the one style of these charts.
+fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    font_size: u32,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font_size))
+        .position(position)
+        .draw()
+        .map_err(|e| e.to_string())
+}
 
 /// Bins of one quantity over all sets: (edges, per set the fraction of its grains in each bin).
 fn bins(q: &Quantity, sets: &[GrainSet]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
@@ -130,20 +148,11 @@ pub fn grain_histograms(path: &Path, title: &str, sets: &[GrainSet]) -> Result<(
             if i == 0 {
                 series
                     .label(format!("{} (n = {})", set.label, set.stats.len()))
-                    .legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.mix(0.6).filled())
-                    });
+                    .legend(move |p| swatch(colour, p));
             }
         }
         if i == 0 {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 14))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(|e| at(e.to_string()))?;
+            draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 14).map_err(at)?;
         }
     }
     root.present().map_err(|e| at(e.to_string()))
@@ -231,13 +240,7 @@ fn draw_lines<DB: DrawingBackend>(
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
             });
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()
-        .map_err(|e| at(e.to_string()))?;
+    draw_legend(&mut chart, SeriesLabelPosition::MiddleRight, 14)?;
     root.present().map_err(|e| at(e.to_string()))
 }
 
@@ -376,9 +379,7 @@ pub fn log_histograms(path: &Path, title: &str, panels: &[HistogramPanel]) -> Re
                 )
                 .map_err(|e| at(e.to_string()))?
                 .label(format!("{} (n = {}, 0 or tiny: {})", s.0, s.2, s.3))
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.mix(0.6).filled())
-                });
+                .legend(move |p| swatch(colour, p));
         }
         if let Some(l) = p.limit.filter(|l| *l > 0.0) {
             let x = l.log10();
@@ -391,14 +392,7 @@ pub fn log_histograms(path: &Path, title: &str, panels: &[HistogramPanel]) -> Re
                 .label(format!("limit {l:e}"))
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED.stroke_width(2)));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(|e| at(e.to_string()))?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 13).map_err(at)?;
     }
     root.present().map_err(|e| at(e.to_string()))
 }

@@ -37,7 +37,8 @@ pub struct Panel<'a> {
     pub bodies: Vec<Drawn<'a>>,
 }
 
-const PALETTE: [RGBColor; 10] = [
+/// The palette of the pictures (and, reordered, of the charts).
+pub(super) const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
