@@ -220,6 +220,7 @@ pub fn rotation_enclosure(q: [f64; 4]) -> Option<[[F64Interval; 3]; 3]> {
 mod tests {
     use super::*;
     use crate::exact::Rotation;
+    use crate::exact::rotation::TEST_QUATERNIONS;
 
     fn contains(iv: F64Interval, q: &Rational) -> bool {
         Rational::from_f64(iv.lo).is_none_or(|lo| lo <= *q)
@@ -242,18 +243,13 @@ mod tests {
 
     #[test]
     fn rotation_enclosure_contains_the_exact_rotation() {
-        for q in [
-            [1.0, 0.0, 0.0, 0.0],
-            [0.9, 0.1, -0.3, 0.2],
-            [1e-300, 3.0, 1e10, -7.5],
-            [0.5, 0.5, 0.5, 0.5],
-            [
-                std::f64::consts::FRAC_1_SQRT_2,
-                0.0,
-                0.7071067811865475,
-                1e-17,
-            ],
-        ] {
+        let quarter_turn_about_y = [
+            std::f64::consts::FRAC_1_SQRT_2,
+            0.0,
+            0.7071067811865475,
+            1e-17,
+        ];
+        for q in TEST_QUATERNIONS.into_iter().chain([quarter_turn_about_y]) {
             let exact = Rotation::from_f64_quaternion(q).unwrap().matrix();
             let enc = rotation_enclosure(q).unwrap();
             for i in 0..3 {

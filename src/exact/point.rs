@@ -260,13 +260,15 @@ impl Plane {
     }
 }
 
+/// The point with integer coordinates `(x, y, z)` (the tests' shorthand).
+#[cfg(test)]
+pub(crate) fn pt(x: i64, y: i64, z: i64) -> Point {
+    Point::from_rationals(&[Rational::from(x), Rational::from(y), Rational::from(z)])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn pt(x: i64, y: i64, z: i64) -> Point {
-        Point::from_rationals(&[Rational::from(x), Rational::from(y), Rational::from(z)])
-    }
 
     #[test]
     fn canonical_homogeneous() {

@@ -77,27 +77,29 @@ mod tests {
     /// Reference vectors from an independent Python implementation of the published algorithms.
     #[test]
     fn reference_vectors() {
-        let mut g = Xoshiro256StarStar::seed_from_u64(0);
-        let v: Vec<u64> = (0..4).map(|_| g.next_u64()).collect();
-        assert_eq!(
-            v,
-            [
-                0x99ec5f36cb75f2b4,
-                0xbf6e1f784956452a,
-                0x1a5f849d4933e6e0,
-                0x6aa594f1262d2d2c
-            ]
-        );
-        let mut g = Xoshiro256StarStar::seed_from_u64(42);
-        let v: Vec<u64> = (0..4).map(|_| g.next_u64()).collect();
-        assert_eq!(
-            v,
-            [
-                0x15780b2e0c2ec716,
-                0x6104d9866d113a7e,
-                0xae17533239e499a1,
-                0xecb8ad4703b360a1
-            ]
-        );
+        for (seed, first) in [
+            (
+                0,
+                [
+                    0x99ec5f36cb75f2b4,
+                    0xbf6e1f784956452a,
+                    0x1a5f849d4933e6e0,
+                    0x6aa594f1262d2d2c,
+                ],
+            ),
+            (
+                42,
+                [
+                    0x15780b2e0c2ec716,
+                    0x6104d9866d113a7e,
+                    0xae17533239e499a1,
+                    0xecb8ad4703b360a1,
+                ],
+            ),
+        ] {
+            let mut g = Xoshiro256StarStar::seed_from_u64(seed);
+            let v: Vec<u64> = (0..4).map(|_| g.next_u64()).collect();
+            assert_eq!(v, first, "seed {seed}");
+        }
     }
 }

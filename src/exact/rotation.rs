@@ -134,18 +134,23 @@ impl Rotation {
     }
 }
 
+/// Quaternions the tests rotate by: the identity, a generic one, one of wildly unequal
+/// components, and the 120-degree turn about (1, 1, 1).
+#[cfg(test)]
+pub(crate) const TEST_QUATERNIONS: [[f64; 4]; 4] = [
+    [1.0, 0.0, 0.0, 0.0],
+    [0.9, 0.1, -0.3, 0.2],
+    [1e-300, 3.0, 1e10, -7.5],
+    [0.5, 0.5, 0.5, 0.5],
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn f64_quaternions_give_exactly_orthogonal_rotations() {
-        for q in [
-            [1.0, 0.0, 0.0, 0.0],
-            [0.9, 0.1, -0.3, 0.2],
-            [1e-300, 3.0, 1e10, -7.5],
-            [0.5, 0.5, 0.5, 0.5],
-        ] {
+        for q in TEST_QUATERNIONS {
             let r = Rotation::from_f64_quaternion(q).unwrap().matrix();
             for i in 0..3 {
                 for j in 0..3 {

@@ -337,14 +337,19 @@ mod tests {
         v.map(Rational::from)
     }
 
-    #[test]
-    fn statuses() {
-        let tet = [
+    /// The unit tetrahedron x, y, z >= 0, x + y + z <= 1 as half-spaces.
+    fn tet() -> [[Rational; 4]; 4] {
+        [
             q([-1, 0, 0, 0]),
             q([0, -1, 0, 0]),
             q([0, 0, -1, 0]),
             q([1, 1, 1, -1]),
-        ];
+        ]
+    }
+
+    #[test]
+    fn statuses() {
+        let tet = tet();
         let t = ConvexPolyhedron::from_halfspaces(&tet).unwrap();
         t.validate().unwrap();
         assert_eq!(t.vertices().len(), 4);
@@ -395,12 +400,7 @@ mod tests {
 
     #[test]
     fn clip_cases() {
-        let tet = [
-            q([-1, 0, 0, 0]),
-            q([0, -1, 0, 0]),
-            q([0, 0, -1, 0]),
-            q([1, 1, 1, -1]),
-        ];
+        let tet = tet();
         let t = ConvexPolyhedron::from_halfspaces(&tet).unwrap();
         let p = |c: [i64; 4]| Plane::from_integers(c.map(Integer::from)).unwrap();
         // Through a vertex and the opposite edge's midpoint.

@@ -144,11 +144,8 @@ fn initial_simplex(pts: &[Point]) -> Option<[usize; 4]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::exact::point::pt;
     use rug::Rational;
-
-    fn pt(x: i64, y: i64, z: i64) -> Point {
-        Point::from_rationals(&[Rational::from(x), Rational::from(y), Rational::from(z)])
-    }
 
     #[test]
     fn lattice_cube_and_degenerate_inputs() {

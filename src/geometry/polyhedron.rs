@@ -302,11 +302,7 @@ pub(crate) fn convex_loop(plane: &Plane, pts: &[&Point]) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rug::Rational;
-
-    fn pt(x: i64, y: i64, z: i64) -> Point {
-        Point::from_rationals(&[Rational::from(x), Rational::from(y), Rational::from(z)])
-    }
+    use crate::exact::point::pt;
 
     #[test]
     fn convex_loop_drops_inner_and_collinear_points() {

@@ -564,71 +564,42 @@ mod tests {
     #[test]
     fn exactly_zero_eigenvector_components_are_found() {
         let q = |n: i64, d: i64| Rational::from((n, d));
-        // diag(1, 2, 3): every axis is a coordinate axis; ascending ranks 0, 1, 2.
-        let d3 = [
-            [q(1, 1), q(0, 1), q(0, 1)],
-            [q(0, 1), q(2, 1), q(0, 1)],
-            [q(0, 1), q(0, 1), q(3, 1)],
+        let int = |m: [[i64; 3]; 3]| m.map(|row| row.map(|x| q(x, 1)));
+        let (t, f) = (true, false);
+        let cases = [
+            // diag(1, 2, 3): every axis is a coordinate axis; ascending ranks 0, 1, 2.
+            (
+                int([[1, 0, 0], [0, 2, 0], [0, 0, 3]]),
+                [[f, t, t], [t, f, t], [t, t, f]],
+            ),
+            // Eigenvalues 1, 3 (axes (1, -1, 0), (1, 1, 0)/sqrt 2) and 5 (z), all rational.
+            (
+                int([[2, 1, 0], [1, 2, 0], [0, 0, 5]]),
+                [[f, f, t], [f, f, t], [t, t, f]],
+            ),
+            // Irrational eigenvalues 2 -+ sqrt 2 in the xy block (z components exactly zero), 7
+            // along z.
+            (
+                int([[1, 1, 0], [1, 3, 0], [0, 0, 7]]),
+                [[f, f, t], [f, f, t], [t, t, f]],
+            ),
+            // The same with 7 replaced by 2: the rational eigenvalue is in the middle.
+            (
+                int([[1, 1, 0], [1, 3, 0], [0, 0, 2]]),
+                [[f, f, t], [t, t, f], [f, f, t]],
+            ),
+            // A generic matrix: no zero component.
+            (
+                [
+                    [q(4, 1), q(1, 1), q(2, 1)],
+                    [q(1, 1), q(3, 1), q(1, 3)],
+                    [q(2, 1), q(1, 3), q(1, 1)],
+                ],
+                [[f; 3]; 3],
+            ),
         ];
-        let z = super::zero_eigenvector_components(&d3);
-        assert_eq!(
-            z,
-            [
-                [false, true, true],
-                [true, false, true],
-                [true, true, false]
-            ]
-        );
-        // [[2, 1, 0], [1, 2, 0], [0, 0, 5]]: eigenvalues 1, 3 (axes (1, -1, 0), (1, 1, 0)/sqrt 2)
-        // and 5 (z), all rational.
-        let b = [
-            [q(2, 1), q(1, 1), q(0, 1)],
-            [q(1, 1), q(2, 1), q(0, 1)],
-            [q(0, 1), q(0, 1), q(5, 1)],
-        ];
-        let z = super::zero_eigenvector_components(&b);
-        assert_eq!(
-            z,
-            [
-                [false, false, true],
-                [false, false, true],
-                [true, true, false]
-            ]
-        );
-        // [[1, 1, 0], [1, 3, 0], [0, 0, 7]]: irrational eigenvalues 2 -+ sqrt 2 in the xy block
-        // (z components exactly zero), 7 along z.
-        let c = [
-            [q(1, 1), q(1, 1), q(0, 1)],
-            [q(1, 1), q(3, 1), q(0, 1)],
-            [q(0, 1), q(0, 1), q(7, 1)],
-        ];
-        let z = super::zero_eigenvector_components(&c);
-        assert_eq!(
-            z,
-            [
-                [false, false, true],
-                [false, false, true],
-                [true, true, false]
-            ]
-        );
-        // The same with 7 replaced by 2: the rational eigenvalue is in the middle.
-        let mut c2 = c.clone();
-        c2[2][2] = q(2, 1);
-        let z = super::zero_eigenvector_components(&c2);
-        assert_eq!(
-            z,
-            [
-                [false, false, true],
-                [true, true, false],
-                [false, false, true]
-            ]
-        );
-        // A generic matrix: no zero component.
-        let g = [
-            [q(4, 1), q(1, 1), q(2, 1)],
-            [q(1, 1), q(3, 1), q(1, 3)],
-            [q(2, 1), q(1, 3), q(1, 1)],
-        ];
-        assert_eq!(super::zero_eigenvector_components(&g), [[false; 3]; 3]);
+        for (m, zero) in cases {
+            assert_eq!(super::zero_eigenvector_components(&m), zero, "{m:?}");
+        }
     }
 }
