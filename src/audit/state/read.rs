@@ -348,7 +348,11 @@ impl<'de> Visitor<'de> for Root<'_, '_> {
                         )));
                     }
                     sink.bodies = Some(Vec::new());
-                    map.next_value_seed(Bodies(&mut *sink))?;
+                    map.next_value_seed(Elements {
+                        sink: &mut *sink,
+                        expecting: "an array of bodies",
+                        add: add_body,
+                    })?;
                 }
                 "contacts" => {
                     if sink.contacts.is_some() {
@@ -362,7 +366,11 @@ impl<'de> Visitor<'de> for Root<'_, '_> {
                         )));
                     }
                     sink.contacts = Some(Vec::new());
-                    map.next_value_seed(Contacts(&mut *sink))?;
+                    map.next_value_seed(Elements {
+                        sink: &mut *sink,
+                        expecting: "an array of contacts",
+                        add: add_contact,
+                    })?;
                 }
                 _ => {
                     let v: Value = map.next_value_seed(StrictValue::root())?;
@@ -376,69 +384,60 @@ impl<'de> Visitor<'de> for Root<'_, '_> {
     }
 }
 
-struct Bodies<'s, 'a>(&'s mut Sink<'a>);
+/// A streamed array of the state (`bodies`, `contacts`): each element checked and kept by `add`
+/// as soon as it is read.
+struct Elements<'s, 'a> {
+    sink: &'s mut Sink<'a>,
+    expecting: &'static str,
+    add: fn(&mut Sink<'a>, &Value) -> Result<(), InputError>,
+}
 
-impl<'de> DeserializeSeed<'de> for Bodies<'_, '_> {
+impl<'de> DeserializeSeed<'de> for Elements<'_, '_> {
     type Value = ();
     fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
         d.deserialize_seq(self)
     }
 }
 
-impl<'de> Visitor<'de> for Bodies<'_, '_> {
+impl<'de> Visitor<'de> for Elements<'_, '_> {
     type Value = ();
     fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        f.write_str("an array of bodies")
+        f.write_str(self.expecting)
     }
     fn visit_seq<S: SeqAccess<'de>>(self, mut seq: S) -> Result<(), S::Error> {
-        let sink = self.0;
         while let Some(v) = seq.next_element_seed(StrictValue::root())? {
-            let position = sink.bodies.as_ref().map_or(0, Vec::len);
-            let body = match parse_body(&v, position) {
-                Ok(b) => b,
-                Err(e) => return Err(sink.fail(e)),
-            };
-            let key = serde_json::to_string(&body.body.id).expect("JSON");
-            if let Some(&first) = sink.ids.get(&key) {
-                return Err(sink.fail(err(
-                    &format!("body {}", id_text(&body.body.id)),
-                    "id",
-                    format!("duplicate id (also body #{first})"),
-                )));
+            if let Err(e) = (self.add)(self.sink, &v) {
+                return Err(self.sink.fail(e));
             }
-            sink.ids.insert(key, position);
-            sink.bodies.as_mut().expect("started").push(body);
         }
         Ok(())
     }
 }
 
-struct Contacts<'s, 'a>(&'s mut Sink<'a>);
-
-impl<'de> DeserializeSeed<'de> for Contacts<'_, '_> {
-    type Value = ();
-    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        d.deserialize_seq(self)
+/// The next body: parsed, its id unique.
+fn add_body(sink: &mut Sink, v: &Value) -> Result<(), InputError> {
+    let position = sink.bodies.as_ref().map_or(0, Vec::len);
+    let body = parse_body(v, position)?;
+    let key = serde_json::to_string(&body.body.id).expect("JSON");
+    if let Some(&first) = sink.ids.get(&key) {
+        return Err(err(
+            &format!("body {}", id_text(&body.body.id)),
+            "id",
+            format!("duplicate id (also body #{first})"),
+        ));
     }
+    sink.ids.insert(key, position);
+    sink.bodies.as_mut().expect("started").push(body);
+    Ok(())
 }
 
-impl<'de> Visitor<'de> for Contacts<'_, '_> {
-    type Value = ();
-    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-        f.write_str("an array of contacts")
-    }
-    fn visit_seq<S: SeqAccess<'de>>(self, mut seq: S) -> Result<(), S::Error> {
-        let sink = self.0;
-        while let Some(v) = seq.next_element_seed(StrictValue::root())? {
-            let ordinal = sink.contacts.as_ref().map_or(0, Vec::len);
-            match parse_contact(&v, ordinal, &sink.ids) {
-                Ok(c) => sink.contacts.as_mut().expect("started").push(c),
-                Err(e) => return Err(sink.fail(e)),
-            }
-            (sink.progress)(ordinal + 1);
-        }
-        Ok(())
-    }
+/// The next contact: parsed against the bodies; progress counted.
+fn add_contact(sink: &mut Sink, v: &Value) -> Result<(), InputError> {
+    let ordinal = sink.contacts.as_ref().map_or(0, Vec::len);
+    let c = parse_contact(v, ordinal, &sink.ids)?;
+    sink.contacts.as_mut().expect("started").push(c);
+    (sink.progress)(ordinal + 1);
+    Ok(())
 }
 
 fn header_of(h: &Map<String, Value>) -> Result<Header, InputError> {
