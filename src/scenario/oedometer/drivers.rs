@@ -2,8 +2,9 @@
 //! friction, the plate's load), when a stage is over, and its `series.csv` rows; the
 //! unbalanced-force ratio and the haversine load.
 
-use super::BALLAST;
+use super::super::config::SettleConfig;
 use super::is_grain;
+use super::{BALLAST, steps_for};
 use crate::dem::body::Motion;
 use crate::dem::scene::Scene;
 use crate::dem::vec::{add, norm, scale};
@@ -106,18 +107,37 @@ fn prep_row(scene: &Scene, phase: &str) -> String {
     )
 }
 
-/// Ends on a low unbalanced force after a minimum number of steps.
-fn settled(scene: &Scene, from: u64, min: u64, max: u64, threshold: f64) -> bool {
-    let s = scene.step;
-    s >= from + max || (s >= from + min && unbalanced(scene).is_some_and(|u| u < threshold))
+/// When a settling phase is over, in steps from its start: on an unbalanced-force ratio below
+/// `threshold` after at least `min` steps, at the latest after `max`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Settling {
+    pub(super) min: u64,
+    pub(super) max: u64,
+    pub(super) threshold: f64,
+}
+
+impl Settling {
+    /// The settling of a phase's configuration in steps of `dt`.
+    pub(super) fn of(c: &SettleConfig, dt: f64) -> Settling {
+        Settling {
+            min: steps_for(c.min_time, dt),
+            max: steps_for(c.max_time, dt),
+            threshold: c.unbalanced,
+        }
+    }
+
+    /// Is the phase begun at step `from` over?
+    fn over(&self, scene: &Scene, from: u64) -> bool {
+        let s = scene.step;
+        s >= from + self.max
+            || (s >= from + self.min && unbalanced(scene).is_some_and(|u| u < self.threshold))
+    }
 }
 
 pub(super) struct Fall {
     pub(super) gravity: f64,
     pub(super) friction: f64,
-    pub(super) min: u64,
-    pub(super) max: u64,
-    pub(super) threshold: f64,
+    pub(super) settling: Settling,
 }
 
 impl StageDriver for Fall {
@@ -129,10 +149,10 @@ impl StageDriver for Fall {
         scene.materials[BALLAST].friction = self.friction;
     }
     fn done(&self, scene: &Scene) -> bool {
-        settled(scene, 0, self.min, self.max, self.threshold)
+        self.settling.over(scene, 0)
     }
     fn max_steps(&self) -> u64 {
-        self.max
+        self.settling.max
     }
     fn head(&self) -> &'static str {
         PREP_HEAD
@@ -148,9 +168,14 @@ pub(super) struct Vibrate {
     pub(super) acceleration: f64,
     pub(super) vertical: f64,
     pub(super) settle_gravity: f64,
-    pub(super) min: u64,
-    pub(super) max: u64,
-    pub(super) threshold: f64,
+    pub(super) settling: Settling,
+}
+
+impl Vibrate {
+    /// The steps of the vibration, before the settling.
+    pub(super) fn vibration_steps(&self) -> u64 {
+        self.interval * self.intervals
+    }
 }
 
 impl StageDriver for Vibrate {
@@ -172,16 +197,10 @@ impl StageDriver for Vibrate {
         };
     }
     fn done(&self, scene: &Scene) -> bool {
-        settled(
-            scene,
-            self.interval * self.intervals,
-            self.min,
-            self.max,
-            self.threshold,
-        )
+        self.settling.over(scene, self.vibration_steps())
     }
     fn max_steps(&self) -> u64 {
-        self.interval * self.intervals + self.max
+        self.vibration_steps() + self.settling.max
     }
     fn head(&self) -> &'static str {
         PREP_HEAD

@@ -3,7 +3,7 @@
 
 use super::super::config::Config;
 use super::super::placement::{Cylinder, Placement, PlacementSpec, SceneParams, place, scene_text};
-use super::drivers::{Fall, StageDriver, Vibrate};
+use super::drivers::{Fall, Settling, StageDriver, Vibrate};
 use super::stage::{Budget, run_stage};
 use super::{OedometerError, Progress, Res, io, read_json, read_rows, steps_for, write_json};
 use crate::dem::body::Motion;
@@ -76,13 +76,13 @@ pub(super) struct Prep {
 /// A settling stage's record: where it ended, the unbalanced-force ratio of its last step (from
 /// its last CSV row: a restored checkpoint holds no contact forces) and whether it ended on the
 /// threshold (else on its time limit).
-fn stage_record(dir: &Path, scene: &Scene, min: u64, threshold: f64) -> Res<Value> {
+fn stage_record(dir: &Path, scene: &Scene, from: u64, s: &Settling) -> Res<Value> {
     let rows = read_rows(&dir.join("series.csv"))?;
     let u = rows.last().and_then(|r| r.get("unbalanced").copied());
+    let reached = scene.step >= from + s.min && u.is_some_and(|u| u < s.threshold);
     Ok(
         json!({"steps": scene.step, "time": scene.time, "unbalanced": u,
-              "reached_threshold": scene.step >= min && u.is_some_and(|u| u < threshold),
-              "kinetic": scene.kinetic_energy()}),
+              "reached_threshold": reached, "kinetic": scene.kinetic_energy()}),
     )
 }
 
@@ -157,21 +157,16 @@ pub(super) fn prepare(
         .params
         .dt;
     // 2. Fall.
-    let (min, max) = (
-        steps_for(cfg.fall.min_time, dt),
-        steps_for(cfg.fall.max_time, dt),
-    );
+    let settling = Settling::of(&cfg.fall, dt);
     let mut fall_doc = placed.clone();
     fall_doc["dt"] = json!(dt);
-    fall_doc["steps"] = json!(max);
+    fall_doc["steps"] = json!(settling.max);
     fall_doc["output"] =
         json!({"every": cfg.output_every, "checkpoint_every": cfg.checkpoint_every});
     let fall = Fall {
         gravity: cfg.fall.gravity_factor * cfg.g,
         friction: cfg.fall_friction,
-        min,
-        max,
-        threshold: cfg.fall.unbalanced,
+        settling,
     };
     let (ffile, fscene) = run_stage(
         "fall",
@@ -181,7 +176,7 @@ pub(super) fn prepare(
         budget,
         progress,
     )?;
-    let fall_rec = stage_record(&prep.join("fall"), &fscene, min, cfg.fall.unbalanced)?;
+    let fall_rec = stage_record(&prep.join("fall"), &fscene, 0, &settling)?;
     // 3. Removal above the height limit (exact).
     let limit = exact_f64(cfg.removal_height);
     let mut trimmed = scene_at(&ffile, &fscene, 0);
@@ -215,21 +210,13 @@ pub(super) fn prepare(
     let removal_rec = json!({"height": cfg.removal_height, "removed": removed, "kept": kept,
                              "removed_mass": removed_mass});
     // 4. Vibration and settling, full friction.
-    let interval = steps_for(cfg.interval, dt);
-    let intervals = 4 * u64::from(cfg.cycles);
-    let (smin, smax) = (
-        steps_for(cfg.settle.min_time, dt),
-        steps_for(cfg.settle.max_time, dt),
-    );
     let vib = Vibrate {
-        interval,
-        intervals,
+        interval: steps_for(cfg.interval, dt),
+        intervals: 4 * u64::from(cfg.cycles),
         acceleration: cfg.acceleration_factor * cfg.g,
         vertical: cfg.vibration_gravity_factor * cfg.g,
         settle_gravity: cfg.settle.gravity_factor * cfg.g,
-        min: smin,
-        max: smax,
-        threshold: cfg.settle.unbalanced,
+        settling: Settling::of(&cfg.settle, dt),
     };
     trimmed["name"] = json!(format!("{}-vibrate", cfg.name));
     trimmed["materials"] = materials_json(cfg, false);
@@ -246,10 +233,10 @@ pub(super) fn prepare(
     let mut vib_rec = stage_record(
         &prep.join("vibrate"),
         &vscene,
-        interval * intervals + smin,
-        cfg.settle.unbalanced,
+        vib.vibration_steps(),
+        &vib.settling,
     )?;
-    vib_rec["vibration_steps"] = json!(interval * intervals);
+    vib_rec["vibration_steps"] = json!(vib.vibration_steps());
     // 5. The settled packing: the load stages' common start.
     let mut settled = scene_at(&vfile, &vscene, 0);
     settled["name"] = json!(format!("{}-settled", cfg.name));
