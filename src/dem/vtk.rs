@@ -163,15 +163,6 @@ impl Array {
     }
 }
 
-/// The head of a `.vtu` file: the XML declaration, the time and step as field data.
-fn vtu_head(out: &mut String, scene: &Scene, comment: &str) {
-    let _ = write!(
-        out,
-        "<?xml version=\"1.0\"?>\n<!-- {comment} -->\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <UnstructuredGrid>\n    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{:e}</DataArray>\n      <DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n    </FieldData>\n",
-        scene.time, scene.step
-    );
-}
-
 /// The text of a data array: its values, or one space for none (an empty element reads as no
 /// text at all in some XML readers, meshio's among them).
 fn content(values: &str) -> &str {
@@ -181,17 +172,25 @@ fn content(values: &str) -> &str {
     }
 }
 
-/// The rest of a `.vtu` file after its head: the piece of `counts` = (points, cells), its
-/// points, its cell arrays (type, name, values) and its cell data (`attributes`: the active
-/// arrays), and the closing tags.
-fn piece(
-    out: &mut String,
+/// A `.vtu` file of `scene`'s time and step: the XML declaration and `comment`, the time and
+/// step as field data, the piece of `counts` = (points, cells), its points, its cell arrays
+/// (type, name, values) and its cell data (`attributes`: the active arrays), and the closing
+/// tags.
+fn vtu(
+    scene: &Scene,
+    comment: &str,
     (points, cells): (usize, usize),
     coordinates: &str,
     topology: &[(&str, &str, &str)],
     attributes: &str,
     arrays: &[Array],
-) {
+) -> String {
+    let mut out = String::new();
+    let _ = write!(
+        out,
+        "<?xml version=\"1.0\"?>\n<!-- {comment} -->\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n  <UnstructuredGrid>\n    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{:e}</DataArray>\n      <DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n    </FieldData>\n",
+        scene.time, scene.step
+    );
     let _ = write!(
         out,
         "    <Piece NumberOfPoints=\"{points}\" NumberOfCells=\"{cells}\">\n      <Points>\n        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">{}</DataArray>\n      </Points>\n      <Cells>\n",
@@ -206,9 +205,10 @@ fn piece(
     }
     let _ = writeln!(out, "      </Cells>\n      <CellData {attributes}>");
     for a in arrays {
-        a.xml(out);
+        a.xml(&mut out);
     }
     out.push_str("      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
+    out
 }
 
 /// Body i's parent (the body it was cut from) and generation (0: an original body).
@@ -341,17 +341,12 @@ pub fn vtu_bodies(scene: &Scene, title: &str) -> String {
         .map(|(k, m)| format!("{k} {}", m.name.replace("--", "- -")))
         .collect();
     let title = title.replace("--", "- -");
-    let mut out = String::new();
-    vtu_head(
-        &mut out,
+    vtu(
         scene,
         &format!(
             "polyoracle {title}: bodies; materials: {}",
             materials.join(", ")
         ),
-    );
-    piece(
-        &mut out,
         (np, nc),
         &points,
         &[
@@ -363,8 +358,7 @@ pub fn vtu_bodies(scene: &Scene, title: &str) -> String {
         ],
         "Scalars=\"body_id\" Vectors=\"velocity\" Tensors=\"stress\"",
         &arrays,
-    );
-    out
+    )
 }
 
 /// `STEM_contacts.vtu`: every contact of the last step as a line from body a to body b (a < b):
@@ -403,14 +397,9 @@ pub fn vtu_contacts(scene: &Scene, title: &str) -> String {
         a_fsm.float(super::vec::norm(f.shear));
     }
     let n = scene.last_contacts.len();
-    let mut out = String::new();
-    vtu_head(
-        &mut out,
+    vtu(
         scene,
         &format!("polyoracle {}: contact network", title.replace("--", "- -")),
-    );
-    piece(
-        &mut out,
         (2 * n, n),
         &points,
         &[
@@ -420,8 +409,7 @@ pub fn vtu_contacts(scene: &Scene, title: &str) -> String {
         ],
         "Scalars=\"normal_force\" Vectors=\"normal\"",
         &arrays,
-    );
-    out
+    )
 }
 
 /// The `.vtu` snapshots of a directory and their times, for the ParaView collections.
