@@ -250,6 +250,16 @@ impl Plane {
         self.c[..3].iter().all(|x| *x == 0)
     }
 
+    /// The bit length of the normal's largest coefficient (0 for a zero normal): the shift that
+    /// brings the normal into (-1, 1) without changing its direction.
+    pub fn normal_bits(&self) -> u32 {
+        self.c[..3]
+            .iter()
+            .map(|x| x.significant_bits())
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Largest absolute coefficient.
     pub fn max_abs_coefficient(&self) -> Integer {
         self.c

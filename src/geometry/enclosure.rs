@@ -64,11 +64,7 @@ impl LocalEnclosure {
             .map(|f| {
                 let c = f.plane.coefficients();
                 // Scaled by 2^-bits (positive: same direction) so huge integers stay in range.
-                let bits = c[..3]
-                    .iter()
-                    .map(|x| x.significant_bits())
-                    .max()
-                    .unwrap_or(0);
+                let bits = f.plane.normal_bits();
                 let n = std::array::from_fn(|k| {
                     F64Interval::from_rational(&(Rational::from(&c[k]) >> bits))
                 });

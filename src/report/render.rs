@@ -86,12 +86,7 @@ fn faces_f64(p: &ConvexPolyhedron) -> Vec<FaceF64> {
         .iter()
         .map(|f| {
             let k = f.plane.coefficients();
-            let scale = k[..3]
-                .iter()
-                .map(|x| x.significant_bits())
-                .max()
-                .unwrap_or(0)
-                .saturating_sub(60);
+            let scale = f.plane.normal_bits().saturating_sub(60);
             let n = [0, 1, 2].map(|i| (k[i].clone() >> scale).to_f64());
             (f.corners.iter().map(|&i| v[i]).collect(), unit(n))
         })
