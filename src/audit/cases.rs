@@ -24,6 +24,7 @@ use crate::exact::{Precision, rational_to_f64};
 use crate::geometry::ContactOutcome;
 use crate::geometry::broad_phase::{Aabb, candidate_pairs};
 use crate::geometry::contact::{NormalStatus, Overlap};
+use crate::io::cases::case_file_text;
 use rug::Rational;
 use serde_json::{Map, Value, json};
 use std::cmp::Ordering;
@@ -195,11 +196,7 @@ pub fn contact_cases(
         }
         counts.taken[k] = picked.len();
     }
-    let text = format!(
-        "{{\"format\": \"polyoracle-cases/1\", \"cases\": [\n{}\n]}}\n",
-        lines.join(",\n")
-    );
-    Ok((text, counts))
+    Ok((case_file_text(&lines), counts))
 }
 
 fn case_json(
@@ -226,22 +223,37 @@ fn case_json(
             String::new()
         }
     );
+    let k_n = state.pair_k_n(reported(state, e.pair), i, j);
+    Value::Object(contact_case(
+        format!("{prefix}-{category}-{rank:03}"),
+        note,
+        k_n.as_ref(),
+        state,
+        e.pair,
+    ))
+}
+
+/// The `contact` case of bodies `a` and `b` of `state` (their exact world vertices) with `k_n`
+/// when known; its keys in the order the case files show them.
+pub(super) fn contact_case(
+    id: String,
+    note: String,
+    k_n: Option<&Rational>,
+    state: &State,
+    (a, b): (usize, usize),
+) -> Map<String, Value> {
     let mut case = Map::new();
-    case.insert("id".into(), json!(format!("{prefix}-{category}-{rank:03}")));
+    case.insert("id".into(), json!(id));
     case.insert("op".into(), json!("contact"));
     case.insert("note".into(), json!(note));
-    if let Some(k) = state.pair_k_n(reported(state, e.pair), i, j) {
-        case.insert("k_n".into(), exact_json(&k));
+    if let Some(k) = k_n {
+        case.insert("k_n".into(), exact_json(k));
     }
-    case.insert(
-        "a".into(),
-        json!({"vertices": vertices_json(&state.bodies[i].shape)}),
-    );
-    case.insert(
-        "b".into(),
-        json!({"vertices": vertices_json(&state.bodies[j].shape)}),
-    );
-    Value::Object(case)
+    for (key, body) in [("a", a), ("b", b)] {
+        let vertices = vertices_json(&state.bodies[body].shape);
+        case.insert(key.into(), json!({ "vertices": vertices }));
+    }
+    case
 }
 
 #[cfg(test)]

@@ -2,12 +2,14 @@
 //! `worst/NN.json`, one `polyoracle-cases/1` file per worst contact that `polyoracle eval`
 //! reproduces. Every file is written atomically.
 
-use super::state::{ForcesOn, NormalFrom, State, exact_json, id_text, vertices_json};
+use super::cases::contact_case;
+use super::state::{ForcesOn, NormalFrom, State, id_text};
 use super::{
     BINS_PER_DECADE, Distribution, Group, LOWEST_EXPONENT, Measured, QUANTITIES, Summary,
     Thresholds, Top,
 };
 use crate::fs::write_atomically;
+use crate::io::cases::case_file_text;
 use crate::report::plot::{HistogramPanel, log_histograms};
 use serde_json::{Map, Number, Value, json};
 use std::fmt::Write as _;
@@ -501,26 +503,15 @@ pub fn case_file(state_file: &str, state: &State, rank: usize, m: &Measured) -> 
         id_text(&state.bodies[b].id),
         m.worst_quantity
     );
-    let mut case = Map::new();
-    case.insert("id".into(), json!(format!("audit-{rank:02}")));
-    case.insert("op".into(), json!("contact"));
-    case.insert("note".into(), json!(note));
-    if let Some(k) = &m.k_n {
-        case.insert("k_n".into(), exact_json(k));
-    }
-    case.insert(
-        "a".into(),
-        json!({"vertices": vertices_json(&state.bodies[a].shape)}),
-    );
-    case.insert(
-        "b".into(),
-        json!({"vertices": vertices_json(&state.bodies[b].shape)}),
+    let mut case = contact_case(
+        format!("audit-{rank:02}"),
+        note,
+        m.k_n.as_ref(),
+        state,
+        m.pair,
     );
     case.insert("audit".into(), measured_json(state, m));
-    format!(
-        "{{\"format\": \"polyoracle-cases/1\", \"cases\": [\n{}\n]}}\n",
-        Value::Object(case)
-    )
+    case_file_text(&[Value::Object(case).to_string()])
 }
 
 fn panel(

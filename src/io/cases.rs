@@ -14,6 +14,14 @@ use std::collections::HashSet;
 /// The format tag of a case file.
 pub const CASES_FORMAT: &str = "polyoracle-cases/1";
 
+/// The text of a case file of `cases` (each one JSON object), one case a line.
+pub fn case_file_text(cases: &[String]) -> String {
+    format!(
+        "{{\"format\": \"{CASES_FORMAT}\", \"cases\": [\n{}\n]}}\n",
+        cases.join(",\n")
+    )
+}
+
 /// An operation and its inputs.
 #[derive(Clone, Debug)]
 pub enum Op {
