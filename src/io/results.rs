@@ -32,6 +32,20 @@ fn f64_json(x: f64) -> Result<Value, Overflow> {
     Number::from_f64(x).map(Value::Number).ok_or(Overflow)
 }
 
+/// f64 values as a JSON array.
+fn f64s(xs: &[f64]) -> Result<Value, Overflow> {
+    Ok(Value::Array(
+        xs.iter().map(|&x| f64_json(x)).collect::<Result<_, _>>()?,
+    ))
+}
+
+/// Rows of three f64 values (a matrix, axes) as a JSON array of arrays.
+fn f64_rows(rows: &[[f64; 3]]) -> Result<Value, Overflow> {
+    Ok(Value::Array(
+        rows.iter().map(|r| f64s(r)).collect::<Result<_, _>>()?,
+    ))
+}
+
 fn exact_and_f64(q: &Rational) -> Result<Value, Overflow> {
     Ok(json!({"exact": rational_string(q), "f64": f64_value(q)?}))
 }
@@ -84,21 +98,8 @@ pub fn block(p: &ConvexPolyhedron, prec: Precision) -> Result<Value, Overflow> {
         ));
     }
     let pr = m.principal(prec);
-    let moments: Vec<Value> = pr
-        .moments
-        .iter()
-        .map(|&x| f64_json(x))
-        .collect::<Result<_, _>>()?;
-    let axes: Vec<Value> = pr
-        .axes
-        .iter()
-        .map(|a| {
-            a.iter()
-                .map(|&x| f64_json(x))
-                .collect::<Result<Vec<_>, _>>()
-                .map(Value::Array)
-        })
-        .collect::<Result<_, _>>()?;
+    let moments = f64s(&pr.moments)?;
+    let axes = f64_rows(&pr.axes)?;
     Ok(json!({
         "vertices": vertices?,
         "faces": faces,
@@ -383,18 +384,15 @@ fn contact_json(
             );
             // Correctly rounded where certified (always, in the golden data), else the rounded
             // midpoint of the working-precision enclosure.
-            let (cov, correctly_rounded): (Vec<Value>, bool) = match covariance_rounded(o, prec) {
-                Some(m) => (
-                    m.iter()
-                        .map(|row| row.iter().map(|&x| f64_json(x)).collect::<Result<_, _>>())
-                        .collect::<Result<_, _>>()?,
-                    true,
-                ),
+            let (cov, correctly_rounded) = match covariance_rounded(o, prec) {
+                Some(m) => (f64_rows(&m)?, true),
                 None => (
-                    o.covariance
-                        .iter()
-                        .map(|row| float_f64s(row))
-                        .collect::<Result<_, _>>()?,
+                    Value::Array(
+                        o.covariance
+                            .iter()
+                            .map(|row| float_f64s(row))
+                            .collect::<Result<_, _>>()?,
+                    ),
                     false,
                 ),
             };
@@ -406,7 +404,7 @@ fn contact_json(
             out.insert(
                 "normal".into(),
                 json!({"status": o.normal_status.label(), "precision_bits": prec.bits(),
-                       "f64": o.normal_f64.iter().map(|&x| f64_json(x)).collect::<Result<Vec<_>, _>>()?}),
+                       "f64": f64s(&o.normal_f64)?}),
             );
             if let Some(k) = k_n {
                 let kv = Rational::from(k * &o.volume);
@@ -463,18 +461,8 @@ fn split_json(
         json!({"volume": exact_and_f64(&a.volume)?, "centroid": triple(&a.centroid)?}),
     );
     out.insert("stress".into(), matrix_json(&a.stress)?);
-    let values: Vec<Value> = a
-        .principal
-        .values
-        .iter()
-        .map(|&x| f64_json(x))
-        .collect::<Result<_, _>>()?;
-    let directions: Vec<Value> = a
-        .principal
-        .directions
-        .iter()
-        .map(|d| d.iter().map(|&x| f64_json(x)).collect::<Result<_, _>>())
-        .collect::<Result<_, _>>()?;
+    let values = f64s(&a.principal.values)?;
+    let directions = f64_rows(&a.principal.directions)?;
     out.insert(
         "principal".into(),
         json!({"values": values, "directions": directions,
