@@ -25,7 +25,7 @@
 use crate::exact::exact_f64;
 use crate::exact::{Precision, Rotation, rational_to_f64};
 use crate::geometry::ConvexPolyhedron;
-use crate::geometry::mass::jacobi_mpfr;
+use crate::geometry::mass::{columns_by_value, jacobi_mpfr};
 use rug::{Float, Rational};
 
 /// Which degrees of freedom the integrator moves.
@@ -102,8 +102,7 @@ impl std::error::Error for BodyError {}
 pub fn principal_quaternion(inertia: &[[Rational; 3]; 3], prec: Precision) -> [f64; 4] {
     let p = prec.bits();
     let (vals, vecs) = jacobi_mpfr(inertia, prec);
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| vals[a].partial_cmp(&vals[b]).unwrap().then(a.cmp(&b)));
+    let order = columns_by_value(&vals, false);
     // Columns of the body-to-world matrix: the eigenvectors, ascending.
     let mut m: [[Float; 3]; 3] =
         std::array::from_fn(|i| std::array::from_fn(|j| vecs[i][order[j]].clone()));

@@ -290,6 +290,17 @@ pub fn jacobi_mpfr_floats(
     (vals, v)
 }
 
+/// The columns of Jacobi's eigenvalues `vals` ordered by value, ascending or `descending`;
+/// equal (or unordered) values keep their column order.
+pub(crate) fn columns_by_value(vals: &[Float; 3], descending: bool) -> [usize; 3] {
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&x, &y| {
+        let o = vals[x].partial_cmp(&vals[y]).unwrap_or(Ordering::Equal);
+        if descending { o.reverse() } else { o }
+    });
+    order
+}
+
 /// Maximum number of Jacobi sweeps in [`jacobi_mpfr`].
 pub const JACOBI_MAX_SWEEPS: usize = 50;
 
@@ -304,13 +315,7 @@ impl MassProperties {
         let distinct = matches!(eigenvalues, Eigenvalues::Distinct(_));
         let moments = rounded_eigenvalues(&self.inertia, eigenvalues);
         let (vals, mut vecs) = jacobi_mpfr(&self.inertia, prec);
-        let mut order = [0usize, 1, 2];
-        order.sort_by(|&x, &y| {
-            vals[x]
-                .partial_cmp(&vals[y])
-                .unwrap_or(Ordering::Equal)
-                .then(x.cmp(&y))
-        });
+        let order = columns_by_value(&vals, false);
         // Three distinct eigenvalues: the components of their eigenvectors that are exactly zero
         // (decided exactly, `zero_eigenvector_components`) are set to zero and the rest
         // renormalised, so that no rounding residue stands for an exact zero (and decides the

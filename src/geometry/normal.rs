@@ -32,7 +32,7 @@
 //! Anything not proved returns `None`; callers escalate the precision and, at their last level,
 //! report the normal as not certified (the documented fallback normal). No tolerance is involved.
 
-use super::mass::jacobi_mpfr_floats;
+use super::mass::{columns_by_value, jacobi_mpfr_floats};
 use crate::exact::Precision;
 use crate::exact::interval::Interval;
 use rug::Float;
@@ -101,8 +101,7 @@ pub enum Approximation {
 /// (l1, l2, v) from Jacobi: the two smallest approximate eigenvalues and l1's eigenvector.
 fn jacobi_smallest(mid: [[Float; 3]; 3], prec: Precision) -> Option<(Float, Float, [Float; 3])> {
     let (vals, vecs) = jacobi_mpfr_floats(mid, prec);
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&x, &y| vals[x].partial_cmp(&vals[y]).unwrap_or(Ordering::Equal));
+    let order = columns_by_value(&vals, false);
     let (l1, l2) = (&vals[order[0]], &vals[order[1]]);
     if l1 >= l2 {
         return None;

@@ -6,12 +6,11 @@ use super::{OutOfRange, PrincipalStresses, Repeated, Reported};
 use crate::exact::Precision;
 use crate::exact::interval::Interval;
 use crate::exact::num::rational_to_f64;
-use crate::geometry::mass::jacobi_mpfr;
+use crate::geometry::mass::{columns_by_value, jacobi_mpfr};
 use crate::geometry::sturm::{
     Characteristic, Dyadic, Eigenvalues, Root, RootCounter, zero_eigenvector_components,
 };
 use rug::{Float, Integer, Rational};
-use std::cmp::Ordering;
 
 /// The principal stresses of a symmetric rational matrix ([`crate::geometry::split`]): correctly
 /// rounded values, descending; directions in MPFR at `prec`.
@@ -206,13 +205,7 @@ pub(super) fn principal_of(
     let mut dirs: [[Float; 3]; 3] = match spectrum.repeated {
         Repeated::None => {
             let (vals, vecs) = jacobi_mpfr(sigma, prec);
-            let mut order = [0usize, 1, 2];
-            order.sort_by(|&x, &y| {
-                vals[y]
-                    .partial_cmp(&vals[x])
-                    .unwrap_or(Ordering::Equal)
-                    .then(x.cmp(&y))
-            });
+            let order = columns_by_value(&vals, true);
             let jacobi: [[Float; 3]; 3] =
                 order.map(|col| std::array::from_fn(|row| vecs[row][col].clone()));
             // Exact where exactness is available (the kernel's documentation, "Directions"): a
