@@ -98,15 +98,23 @@ fn bins(q: &Quantity, sets: &[GrainSet]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
     Some((edges, fractions))
 }
 
+/// A white PNG picture of `size` pixels at `path` under `title`: the area below the title.
+fn titled_png<'a>(
+    path: &'a Path,
+    size: (u32, u32),
+    title: &str,
+) -> Result<DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>, String> {
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    root.titled(title, ("sans-serif", 26))
+        .map_err(|e| e.to_string())
+}
+
 /// One PNG with a histogram panel per quantity of [`QUANTITIES`], the sets overlaid
 /// (translucent bars, one colour per set, fractions of each set's grains).
 pub fn grain_histograms(path: &Path, title: &str, sets: &[GrainSet]) -> Result<(), String> {
     let at = |e: String| format!("{}: {e}", path.display());
-    let root = BitMapBackend::new(path, (1600, 1000)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| at(e.to_string()))?;
-    let root = root
-        .titled(title, ("sans-serif", 26))
-        .map_err(|e| at(e.to_string()))?;
+    let root = titled_png(path, (1600, 1000), title).map_err(at)?;
     let panels = root.split_evenly((2, 4));
     for (i, (q, area)) in QUANTITIES.iter().zip(panels.iter()).enumerate() {
         let Some((edges, fractions)) = bins(q, sets) else {
@@ -304,11 +312,7 @@ pub struct HistogramPanel {
 /// or below the bins are counted in the legend, not drawn.
 pub fn log_histograms(path: &Path, title: &str, panels: &[HistogramPanel]) -> Result<(), String> {
     let at = |e: String| format!("{}: {e}", path.display());
-    let root = BitMapBackend::new(path, (1800, 1000)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| at(e.to_string()))?;
-    let root = root
-        .titled(title, ("sans-serif", 26))
-        .map_err(|e| at(e.to_string()))?;
+    let root = titled_png(path, (1800, 1000), title).map_err(at)?;
     let areas = root.split_evenly((2, 3));
     for (p, area) in panels.iter().zip(areas.iter()) {
         let bpd = f64::from(p.bins_per_decade.max(1));
