@@ -98,6 +98,17 @@ fn bins(q: &Quantity, sets: &[GrainSet]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
     Some((edges, fractions))
 }
 
+/// The top of a histogram's fraction axis: the largest fraction and 15 % room above it.
+fn fraction_axis_top(fractions: &[Vec<f64>]) -> f64 {
+    fractions
+        .iter()
+        .flatten()
+        .copied()
+        .fold(0.0, f64::max)
+        .max(1e-9)
+        * 1.15
+}
+
 /// A white PNG picture of `size` pixels at `path` under `title`: the area below the title.
 fn titled_png<'a>(
     path: &'a Path,
@@ -120,13 +131,7 @@ pub fn grain_histograms(path: &Path, title: &str, sets: &[GrainSet]) -> Result<(
         let Some((edges, fractions)) = bins(q, sets) else {
             continue;
         };
-        let ymax = fractions
-            .iter()
-            .flatten()
-            .copied()
-            .fold(0.0, f64::max)
-            .max(1e-9)
-            * 1.15;
+        let ymax = fraction_axis_top(&fractions);
         let mut chart = ChartBuilder::on(area)
             .margin(12)
             .x_label_area_size(40)
@@ -343,13 +348,7 @@ pub fn log_histograms(path: &Path, title: &str, panels: &[HistogramPanel]) -> Re
                 s.1.iter().map(|&c| c as f64 / n).collect()
             })
             .collect();
-        let ymax = fractions
-            .iter()
-            .flatten()
-            .copied()
-            .fold(0.0, f64::max)
-            .max(1e-9)
-            * 1.15;
+        let ymax = fraction_axis_top(&fractions);
         let mut chart = ChartBuilder::on(area)
             .caption(&p.title, ("sans-serif", 16))
             .margin(12)
