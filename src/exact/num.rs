@@ -114,7 +114,7 @@ pub fn rational_json(q: &Rational) -> Value {
     Value::String(rational_string(q))
 }
 
-/// Exact points (vertices, nuclei) as JSON, `[[x, y, z], ...]`, every coordinate written by
+/// Exact points (vertices) as JSON, `[[x, y, z], ...]`, every coordinate written by
 /// `coord`: [`rational_json`] for scene files and checkpoints, a format's own rule elsewhere.
 pub fn points_json(
     points: impl IntoIterator<Item = impl Borrow<[Rational; 3]>>,

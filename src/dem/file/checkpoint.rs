@@ -39,7 +39,8 @@ pub fn checkpoint_json(file: &SceneFile, scene: &Scene) -> Value {
         .pieces
         .iter()
         .map(|p| {
-            json!({"name": p.name, "material": p.material, "vertices": points_json(p.vertices.iter().map(Point::coords), rational_json)})
+            let vertices = points_json(p.vertices.iter().map(Point::coords), rational_json);
+            json!({"name": p.name, "material": p.material, "vertices": vertices})
         })
         .collect();
     let breakages: Vec<Value> = scene
@@ -92,7 +93,9 @@ pub fn scene_at(file: &SceneFile, scene: &Scene, steps: u64) -> Value {
         let mut b = source.get(i).cloned().unwrap_or_else(
             || json!({"name": body.name, "material": scene.materials[body.material].name}),
         );
-        b["shape"] = json!({"vertices": points_json(body.world_shape().vertices().iter().map(Point::coords), rational_json)});
+        let shape = body.world_shape();
+        let vertices = points_json(shape.vertices().iter().map(Point::coords), rational_json);
+        b["shape"] = json!({ "vertices": vertices });
         b["velocity"] = json!(body.state.vel);
         b["angular_velocity"] = json!(body.state.angvel);
         bodies.push(b);

@@ -42,9 +42,9 @@ pub enum Candidate {
 }
 
 impl Candidate {
-    /// The candidate as case files, results and checkpoints write it: `{"kind": "face_a", "face":
-    /// i}`, `{"kind": "face_b", "face": j}` or `{"kind": "edges", "edge_a": [i, j], "edge_b": [k,
-    /// l]}`.
+    /// The candidate as case files, results and checkpoints write it:
+    /// `{"kind": "face_a", "face": i}`, `{"kind": "face_b", "face": j}` or
+    /// `{"kind": "edges", "edge_a": [i, j], "edge_b": [k, l]}`.
     pub fn to_json(&self) -> Value {
         match self {
             Candidate::FaceA(i) => json!({"kind": "face_a", "face": i}),
