@@ -250,6 +250,16 @@ impl Plane {
         self.c[..3].iter().all(|x| *x == 0)
     }
 
+    /// The bit length of the normal's largest coefficient (0 for a zero normal): the shift that
+    /// brings the normal into (-1, 1) without changing its direction.
+    pub fn normal_bits(&self) -> u32 {
+        self.c[..3]
+            .iter()
+            .map(|x| x.significant_bits())
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Largest absolute coefficient.
     pub fn max_abs_coefficient(&self) -> Integer {
         self.c
@@ -260,13 +270,15 @@ impl Plane {
     }
 }
 
+/// The point with integer coordinates `(x, y, z)` (the tests' shorthand).
+#[cfg(test)]
+pub(crate) fn pt(x: i64, y: i64, z: i64) -> Point {
+    Point::from_rationals(&[Rational::from(x), Rational::from(y), Rational::from(z)])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn pt(x: i64, y: i64, z: i64) -> Point {
-        Point::from_rationals(&[Rational::from(x), Rational::from(y), Rational::from(z)])
-    }
 
     #[test]
     fn canonical_homogeneous() {

@@ -204,7 +204,12 @@ fn tree_sum(mut v: Vec<Rational>) -> Rational {
 /// candidates: every answer is certified by exact sign evaluations. An eigenvalue above
 /// f64::MAX (the only way out of the f64 range for non-negative ones) is reported as infinity.
 pub fn eigenvalues_rounded(m: &[[Rational; 3]; 3]) -> [f64; 3] {
-    match Characteristic::of(m).eigenvalues {
+    rounded_eigenvalues(m, Characteristic::of(m).eigenvalues)
+}
+
+/// [`eigenvalues_rounded`] of `m` with its eigenvalues by multiplicity already known.
+fn rounded_eigenvalues(m: &[[Rational; 3]; 3], eigenvalues: Eigenvalues) -> [f64; 3] {
+    match eigenvalues {
         Eigenvalues::Distinct(counter) => {
             let mut guess = approximate_eigenvalues(m);
             guess.sort_by(f64::total_cmp);
@@ -285,6 +290,17 @@ pub fn jacobi_mpfr_floats(
     (vals, v)
 }
 
+/// The columns of Jacobi's eigenvalues `vals` ordered by value, ascending or `descending`;
+/// equal (or unordered) values keep their column order.
+pub(crate) fn columns_by_value(vals: &[Float; 3], descending: bool) -> [usize; 3] {
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&x, &y| {
+        let o = vals[x].partial_cmp(&vals[y]).unwrap_or(Ordering::Equal);
+        if descending { o.reverse() } else { o }
+    });
+    order
+}
+
 /// Maximum number of Jacobi sweeps in [`jacobi_mpfr`].
 pub const JACOBI_MAX_SWEEPS: usize = 50;
 
@@ -295,23 +311,16 @@ impl MassProperties {
     /// Axes are ordered like the moments; each is made to have a positive first non-zero f64
     /// component. For a repeated moment the axes are one orthonormal basis of its eigenspace.
     pub fn principal(&self, prec: Precision) -> Principal {
-        let moments = eigenvalues_rounded(&self.inertia);
+        let eigenvalues = Characteristic::of(&self.inertia).eigenvalues;
+        let distinct = matches!(eigenvalues, Eigenvalues::Distinct(_));
+        let moments = rounded_eigenvalues(&self.inertia, eigenvalues);
         let (vals, mut vecs) = jacobi_mpfr(&self.inertia, prec);
-        let mut order = [0usize, 1, 2];
-        order.sort_by(|&x, &y| {
-            vals[x]
-                .partial_cmp(&vals[y])
-                .unwrap_or(Ordering::Equal)
-                .then(x.cmp(&y))
-        });
+        let order = columns_by_value(&vals, false);
         // Three distinct eigenvalues: the components of their eigenvectors that are exactly zero
         // (decided exactly, `zero_eigenvector_components`) are set to zero and the rest
         // renormalised, so that no rounding residue stands for an exact zero (and decides the
         // sign rule below).
-        if matches!(
-            Characteristic::of(&self.inertia).eigenvalues,
-            Eigenvalues::Distinct(_)
-        ) {
+        if distinct {
             let zero = zero_eigenvector_components(&self.inertia);
             let p = prec.bits();
             for (rank, &col) in order.iter().enumerate() {

@@ -2,10 +2,10 @@
 
 use super::cases::{Case, Op};
 use crate::error::{InputError, Place};
-use crate::exact::num::rational_string;
+use crate::exact::num::{rational_json, rational_string};
 use crate::exact::{Plane, Point, Precision, rational_to_f64};
 use crate::geometry::contact::{
-    Candidate, Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind, covariance_rounded,
+    Contact, ContactOutcome, FaceOrigin, SeparatingPlane, TouchKind, covariance_rounded,
 };
 use crate::geometry::grain::{Grain, grain};
 use crate::geometry::split::{Criterion, Decision, Reported, SplitAnalysis, split};
@@ -32,15 +32,26 @@ fn f64_json(x: f64) -> Result<Value, Overflow> {
     Number::from_f64(x).map(Value::Number).ok_or(Overflow)
 }
 
+/// f64 values as a JSON array.
+fn f64s(xs: &[f64]) -> Result<Value, Overflow> {
+    Ok(Value::Array(
+        xs.iter().map(|&x| f64_json(x)).collect::<Result<_, _>>()?,
+    ))
+}
+
+/// Rows of three f64 values (a matrix, axes) as a JSON array of arrays.
+fn f64_rows(rows: &[[f64; 3]]) -> Result<Value, Overflow> {
+    Ok(Value::Array(
+        rows.iter().map(|r| f64s(r)).collect::<Result<_, _>>()?,
+    ))
+}
+
 fn exact_and_f64(q: &Rational) -> Result<Value, Overflow> {
     Ok(json!({"exact": rational_string(q), "f64": f64_value(q)?}))
 }
 
 fn triple(qs: &[Rational; 3]) -> Result<Value, Overflow> {
-    let exact: Vec<Value> = qs
-        .iter()
-        .map(|q| Value::String(rational_string(q)))
-        .collect();
+    let exact: Vec<Value> = qs.iter().map(rational_json).collect();
     let f: Result<Vec<Value>, Overflow> = qs.iter().map(f64_value).collect();
     Ok(json!({"exact": exact, "f64": f?}))
 }
@@ -81,31 +92,14 @@ pub fn block(p: &ConvexPolyhedron, prec: Precision) -> Result<Value, Overflow> {
     let mut inertia_exact = Vec::new();
     let mut inertia_f64 = Vec::new();
     for row in &m.inertia {
-        inertia_exact.push(Value::Array(
-            row.iter()
-                .map(|q| Value::String(rational_string(q)))
-                .collect(),
-        ));
+        inertia_exact.push(Value::Array(row.iter().map(rational_json).collect()));
         inertia_f64.push(Value::Array(
             row.iter().map(f64_value).collect::<Result<_, _>>()?,
         ));
     }
     let pr = m.principal(prec);
-    let moments: Vec<Value> = pr
-        .moments
-        .iter()
-        .map(|&x| f64_json(x))
-        .collect::<Result<_, _>>()?;
-    let axes: Vec<Value> = pr
-        .axes
-        .iter()
-        .map(|a| {
-            a.iter()
-                .map(|&x| f64_json(x))
-                .collect::<Result<Vec<_>, _>>()
-                .map(Value::Array)
-        })
-        .collect::<Result<_, _>>()?;
+    let moments = f64s(&pr.moments)?;
+    let axes = f64_rows(&pr.axes)?;
     Ok(json!({
         "vertices": vertices?,
         "faces": faces,
@@ -323,13 +317,7 @@ pub fn evaluate(case: &Case, prec: Precision) -> Result<Value, InputError> {
 }
 
 fn candidate_json(sp: &SeparatingPlane) -> Value {
-    let mut o = match &sp.candidate {
-        Candidate::FaceA(i) => json!({"kind": "face_a", "face": i}),
-        Candidate::FaceB(j) => json!({"kind": "face_b", "face": j}),
-        Candidate::Edges { a, b } => {
-            json!({"kind": "edges", "edge_a": [a.0, a.1], "edge_b": [b.0, b.1]})
-        }
-    };
+    let mut o = sp.candidate.to_json();
     o["plane"] = plane_strings(&sp.plane);
     o
 }
@@ -389,29 +377,22 @@ fn contact_json(
             );
             out.insert("contact_point".into(), triple(&o.contact_point)?);
             let segments: Vec<Value> = o.shell_curve.iter().map(|&(i, j)| json!([i, j])).collect();
-            let l2: Vec<Value> = o
-                .length_squared
-                .iter()
-                .map(|q| Value::String(rational_string(q)))
-                .collect();
+            let l2: Vec<Value> = o.length_squared.iter().map(rational_json).collect();
             out.insert(
                 "shell_curve".into(),
                 json!({"segments": segments, "length_squared": l2}),
             );
             // Correctly rounded where certified (always, in the golden data), else the rounded
             // midpoint of the working-precision enclosure.
-            let (cov, correctly_rounded): (Vec<Value>, bool) = match covariance_rounded(o, prec) {
-                Some(m) => (
-                    m.iter()
-                        .map(|row| row.iter().map(|&x| f64_json(x)).collect::<Result<_, _>>())
-                        .collect::<Result<_, _>>()?,
-                    true,
-                ),
+            let (cov, correctly_rounded) = match covariance_rounded(o, prec) {
+                Some(m) => (f64_rows(&m)?, true),
                 None => (
-                    o.covariance
-                        .iter()
-                        .map(|row| float_f64s(row))
-                        .collect::<Result<_, _>>()?,
+                    Value::Array(
+                        o.covariance
+                            .iter()
+                            .map(|row| float_f64s(row))
+                            .collect::<Result<_, _>>()?,
+                    ),
                     false,
                 ),
             };
@@ -423,7 +404,7 @@ fn contact_json(
             out.insert(
                 "normal".into(),
                 json!({"status": o.normal_status.label(), "precision_bits": prec.bits(),
-                       "f64": o.normal_f64.iter().map(|&x| f64_json(x)).collect::<Result<Vec<_>, _>>()?}),
+                       "f64": f64s(&o.normal_f64)?}),
             );
             if let Some(k) = k_n {
                 let kv = Rational::from(k * &o.volume);
@@ -454,11 +435,7 @@ fn reported_json(r: &Reported) -> Result<Value, Overflow> {
 fn matrix_json(m: &[[Rational; 3]; 3]) -> Result<Value, Overflow> {
     let exact: Vec<Value> = m
         .iter()
-        .map(|row| {
-            row.iter()
-                .map(|q| Value::String(rational_string(q)))
-                .collect()
-        })
+        .map(|row| row.iter().map(rational_json).collect())
         .collect();
     let f: Vec<Value> = m
         .iter()
@@ -484,18 +461,8 @@ fn split_json(
         json!({"volume": exact_and_f64(&a.volume)?, "centroid": triple(&a.centroid)?}),
     );
     out.insert("stress".into(), matrix_json(&a.stress)?);
-    let values: Vec<Value> = a
-        .principal
-        .values
-        .iter()
-        .map(|&x| f64_json(x))
-        .collect::<Result<_, _>>()?;
-    let directions: Vec<Value> = a
-        .principal
-        .directions
-        .iter()
-        .map(|d| d.iter().map(|&x| f64_json(x)).collect::<Result<_, _>>())
-        .collect::<Result<_, _>>()?;
+    let values = f64s(&a.principal.values)?;
+    let directions = f64_rows(&a.principal.directions)?;
     out.insert(
         "principal".into(),
         json!({"values": values, "directions": directions,

@@ -21,15 +21,33 @@ pub fn png_atomically(
     tmp.commit().map_err(at)
 }
 
-/// Colours of the sets, in order.
-const COLOURS: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(255, 127, 14),
-    RGBColor(140, 86, 75),
-];
+/// Colours of the sets, in order: the pictures' palette ([`super::render::PALETTE`]) in the
+/// charts' order.
+const COLOURS: [RGBColor; 6] = {
+    use super::render::PALETTE as P;
+    [P[0], P[3], P[2], P[4], P[1], P[5]]
+};
+
+/// The legend mark of a set drawn as bars of `colour`.
+fn swatch(colour: RGBColor, (x, y): (i32, i32)) -> Rectangle<(i32, i32)> {
+    Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.mix(0.6).filled())
+}
+
+/// The legend of `chart`'s labelled series at `position`, in the one style of these charts.
+fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    font_size: u32,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font_size))
+        .position(position)
+        .draw()
+        .map_err(|e| e.to_string())
+}
 
 /// Bins of one quantity over all sets: (edges, per set the fraction of its grains in each bin).
 fn bins(q: &Quantity, sets: &[GrainSet]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
@@ -80,27 +98,40 @@ fn bins(q: &Quantity, sets: &[GrainSet]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
     Some((edges, fractions))
 }
 
+/// The top of a histogram's fraction axis: the largest fraction and 15 % room above it.
+fn fraction_axis_top(fractions: &[Vec<f64>]) -> f64 {
+    fractions
+        .iter()
+        .flatten()
+        .copied()
+        .fold(0.0, f64::max)
+        .max(1e-9)
+        * 1.15
+}
+
+/// A white PNG picture of `size` pixels at `path` under `title`: the area below the title.
+fn titled_png<'a>(
+    path: &'a Path,
+    size: (u32, u32),
+    title: &str,
+) -> Result<DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>, String> {
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    root.titled(title, ("sans-serif", 26))
+        .map_err(|e| e.to_string())
+}
+
 /// One PNG with a histogram panel per quantity of `QUANTITIES`, the sets overlaid
 /// (translucent bars, one colour per set, fractions of each set's grains).
 pub fn grain_histograms(path: &Path, title: &str, sets: &[GrainSet]) -> Result<(), String> {
     let at = |e: String| format!("{}: {e}", path.display());
-    let root = BitMapBackend::new(path, (1600, 1000)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| at(e.to_string()))?;
-    let root = root
-        .titled(title, ("sans-serif", 26))
-        .map_err(|e| at(e.to_string()))?;
+    let root = titled_png(path, (1600, 1000), title).map_err(at)?;
     let panels = root.split_evenly((2, 4));
     for (i, (q, area)) in QUANTITIES.iter().zip(panels.iter()).enumerate() {
         let Some((edges, fractions)) = bins(q, sets) else {
             continue;
         };
-        let ymax = fractions
-            .iter()
-            .flatten()
-            .copied()
-            .fold(0.0, f64::max)
-            .max(1e-9)
-            * 1.15;
+        let ymax = fraction_axis_top(&fractions);
         let mut chart = ChartBuilder::on(area)
             .margin(12)
             .x_label_area_size(40)
@@ -130,20 +161,11 @@ pub fn grain_histograms(path: &Path, title: &str, sets: &[GrainSet]) -> Result<(
             if i == 0 {
                 series
                     .label(format!("{} (n = {})", set.label, set.stats.len()))
-                    .legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.mix(0.6).filled())
-                    });
+                    .legend(move |p| swatch(colour, p));
             }
         }
         if i == 0 {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 14))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(|e| at(e.to_string()))?;
+            draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 14).map_err(at)?;
         }
     }
     root.present().map_err(|e| at(e.to_string()))
@@ -231,13 +253,7 @@ fn draw_lines<DB: DrawingBackend>(
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
             });
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
-        .draw()
-        .map_err(|e| at(e.to_string()))?;
+    draw_legend(&mut chart, SeriesLabelPosition::MiddleRight, 14)?;
     root.present().map_err(|e| at(e.to_string()))
 }
 
@@ -301,11 +317,7 @@ pub struct HistogramPanel {
 /// or below the bins are counted in the legend, not drawn.
 pub fn log_histograms(path: &Path, title: &str, panels: &[HistogramPanel]) -> Result<(), String> {
     let at = |e: String| format!("{}: {e}", path.display());
-    let root = BitMapBackend::new(path, (1800, 1000)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| at(e.to_string()))?;
-    let root = root
-        .titled(title, ("sans-serif", 26))
-        .map_err(|e| at(e.to_string()))?;
+    let root = titled_png(path, (1800, 1000), title).map_err(at)?;
     let areas = root.split_evenly((2, 3));
     for (p, area) in panels.iter().zip(areas.iter()) {
         let bpd = f64::from(p.bins_per_decade.max(1));
@@ -336,13 +348,7 @@ pub fn log_histograms(path: &Path, title: &str, panels: &[HistogramPanel]) -> Re
                 s.1.iter().map(|&c| c as f64 / n).collect()
             })
             .collect();
-        let ymax = fractions
-            .iter()
-            .flatten()
-            .copied()
-            .fold(0.0, f64::max)
-            .max(1e-9)
-            * 1.15;
+        let ymax = fraction_axis_top(&fractions);
         let mut chart = ChartBuilder::on(area)
             .caption(&p.title, ("sans-serif", 16))
             .margin(12)
@@ -376,9 +382,7 @@ pub fn log_histograms(path: &Path, title: &str, panels: &[HistogramPanel]) -> Re
                 )
                 .map_err(|e| at(e.to_string()))?
                 .label(format!("{} (n = {}, 0 or tiny: {})", s.0, s.2, s.3))
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 6), (x + 16, y + 6)], colour.mix(0.6).filled())
-                });
+                .legend(move |p| swatch(colour, p));
         }
         if let Some(l) = p.limit.filter(|l| *l > 0.0) {
             let x = l.log10();
@@ -391,14 +395,7 @@ pub fn log_histograms(path: &Path, title: &str, panels: &[HistogramPanel]) -> Re
                 .label(format!("limit {l:e}"))
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RED.stroke_width(2)));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(|e| at(e.to_string()))?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 13).map_err(at)?;
     }
     root.present().map_err(|e| at(e.to_string()))
 }

@@ -37,7 +37,8 @@ pub struct Panel<'a> {
     pub bodies: Vec<Drawn<'a>>,
 }
 
-const PALETTE: [RGBColor; 10] = [
+/// The palette of the pictures (and, reordered, of the charts).
+pub(super) const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -85,12 +86,7 @@ fn faces_f64(p: &ConvexPolyhedron) -> Vec<FaceF64> {
         .iter()
         .map(|f| {
             let k = f.plane.coefficients();
-            let scale = k[..3]
-                .iter()
-                .map(|x| x.significant_bits())
-                .max()
-                .unwrap_or(0)
-                .saturating_sub(60);
+            let scale = f.plane.normal_bits().saturating_sub(60);
             let n = [0, 1, 2].map(|i| (k[i].clone() >> scale).to_f64());
             (f.corners.iter().map(|&i| v[i]).collect(), unit(n))
         })
