@@ -207,22 +207,19 @@ fn grain_params(
 
 /// The `voronoi_cell` cases of a library's grains (exact nuclei as "p/q" strings).
 fn voronoi_case_file(spec: &LibrarySpec) -> String {
-    use polyoracle::exact::rational_string;
-    let mut lines = Vec::new();
-    for i in 0..spec.count {
-        let s = grain_seed(spec.seed, i);
-        let nuclei: Vec<Vec<String>> = nuclei(s, &spec.params)
-            .iter()
-            .map(|c| c.iter().map(rational_string).collect())
-            .collect();
-        let case = serde_json::json!({"id": format!("grain-{i}-voronoi"), "op": "voronoi_cell",
-            "nuclei": nuclei, "index": 0, "box": [[0, 0, 0], [5, 5, 5]]});
-        lines.push(case.to_string());
-    }
-    format!(
-        "{{\"format\": \"polyoracle-cases/1\", \"cases\": [\n{}\n]}}\n",
-        lines.join(",\n")
-    )
+    use polyoracle::exact::{points_json, rational_json};
+    let cases: Vec<String> = (0..spec.count)
+        .map(|i| {
+            let nuclei = points_json(
+                nuclei(grain_seed(spec.seed, i), &spec.params),
+                rational_json,
+            );
+            serde_json::json!({"id": format!("grain-{i}-voronoi"), "op": "voronoi_cell",
+                "nuclei": nuclei, "index": 0, "box": [[0, 0, 0], [5, 5, 5]]})
+            .to_string()
+        })
+        .collect();
+    polyoracle::io::case_file_text(&cases)
 }
 
 /// Prints the statistics table and writes stats.md, stats.json and histograms.png into `dir`.

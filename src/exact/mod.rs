@@ -14,8 +14,8 @@ pub(crate) mod rotation;
 pub use mpfr::{DEFAULT_PRECISION, Precision};
 pub use num::NumberError;
 pub use num::{
-    exact_f64, parse_decimal_exact, parse_json_number, parse_rational_string, rational_string,
-    rational_to_f64,
+    exact_f64, parse_decimal_exact, parse_json_number, parse_rational_string, points_json,
+    rational_json, rational_string, rational_to_f64,
 };
 pub use point::{Plane, Point};
 pub use predicates::{orient3d, orient3d_exact};

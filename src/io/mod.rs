@@ -4,6 +4,6 @@ pub(crate) mod cases;
 pub(crate) mod library;
 pub(crate) mod results;
 
-pub use cases::{CASES_FORMAT, Case, Op, parse_cases};
+pub use cases::{CASES_FORMAT, Case, Op, case_file_text, parse_cases};
 pub use library::{LibraryError, LibrarySpec, grain_seed, write_library};
 pub use results::{NotOk, RESULTS_FORMAT, compute, evaluate, evaluate_all, results_text};
