@@ -77,7 +77,7 @@ struct Category {
 const PINNED: [(&str, usize, usize); 4] = [
     ("smallest", 60, 60),
     ("most_faces", 50, 49),
-    ("ill_conditioned", 50, 49),
+    ("ill_conditioned", 50, 48),
     ("pieces", 60, 60),
 ];
 
@@ -121,12 +121,13 @@ fn categories() -> &'static [Category] {
 
 /// The overlaps YADE never established in the checked-in run (no contact on step 1, so step 2
 /// was again a first evaluation), exactly these; they are also its only step-1 misses. Large
-/// contacts, not cutoffs: V_I = 3.2e-7 and 6.5e-7 m^3, 4 % and 6 % of the grains. Over the ten
-/// runs the first is missed in all, the second in nine, `paper-peak-ill_conditioned-037` in
-/// three: 1 to 3 misses (the fallback check allows 8).
-const NEVER_ESTABLISHED: [&str; 2] = [
+/// contacts, not cutoffs: V_I = 3.2e-7, 6.5e-7 and 5.3e-8 m^3, 4 %, 6 % and 0.6 % of the
+/// grains. Over the ten runs measured for the bounds the first is missed in all, the second in
+/// nine, the third in three: 1 to 3 misses (the fallback check allows 8).
+const NEVER_ESTABLISHED: [&str; 3] = [
     "paper-peak-most_faces-034",
     "paper-peak-ill_conditioned-033",
+    "paper-peak-ill_conditioned-037",
 ];
 
 /// YADE gives no geometry to an intersection with V <= this (m^3).
@@ -703,7 +704,8 @@ fn perturbation_a_new_miss_changes_the_named_set() {
     }
     let out = evaluate(exact, &y);
     assert!(
-        out.never_established.contains(&id) && out.never_established.len() == 3,
+        out.never_established.contains(&id)
+            && out.never_established.len() == NEVER_ESTABLISHED.len() + 1,
         "a planted never-established {id} is not seen: {:?}",
         out.never_established
     );

@@ -13,7 +13,7 @@ from .sampling import rand_cloud, rand_dir, rand_frac, sphere_rational_points
 def gen_clip():
     f = File("clip")
     clip_case(f, "clip-tetra", [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], [1, 0, 0, "-1/2"],
-              "README example: corner tetrahedron cut by x = 1/2")
+              "worked example: corner tetrahedron cut by x = 1/2")
     cube = box_corners([0, 0, 0], [1, 1, 1])
     # planes through vertices / edges / faces of the unit cube
     clip_case(f, "clip-cube-corner-tetra", cube, [1, 1, 1, -1],

@@ -305,7 +305,7 @@ def gen_contact():
 
     f.contact("contact-cube-corner", cube,
               [[0.9, 0.9, 0.9], [2, 0.9, 0.9], [0.9, 2, 0.9], [0.9, 0.9, 2]],
-              "README example: unit cube and an f64 tetrahedron over its corner (1,1,1)",
+              "worked example: unit cube and an f64 tetrahedron over its corner (1,1,1)",
               want="overlap", hint={"kind": "face_a", "face": 2})
 
     # ---- coplanar faces in contact (flush sides), overlapping

@@ -20,7 +20,7 @@ def gen_halfspaces():
     O = [Fr(0)] * 3
 
     hs_case(f, "hs-tetra", [[-1, 0, 0, 0], [0, -1, 0, 0], [0, 0, -1, 0], [1, 1, 1, -1]],
-            "corner tetrahedron (README example)", "ok", witness=[Fr(1, 8)] * 3)
+            "corner tetrahedron (worked example)", "ok", witness=[Fr(1, 8)] * 3)
     hs_case(f, "hs-box-unit", box_planes([0, 0, 0], [1, 1, 1]), "unit box", "ok",
             witness=[Fr(1, 2)] * 3)
     hs_case(f, "hs-box-rational", box_planes([Fr(-1, 3), Fr(2, 7), Fr(-5, 2)],

@@ -21,7 +21,7 @@ def shuffled_case(f, rng, name, pts, note):
 def gen_hull():
     f = File("hull")
     hull_case(f, "hull-unit-cube", box_corners([0, 0, 0], [1, 1, 1]),
-              "unit cube corners (README example); 8 vertices, 6 faces (squares)")
+              "unit cube corners (worked example); 8 vertices, 6 faces (squares)")
     hull_case(f, "hull-tetra-basic", [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]],
               "corner tetrahedron; 4 vertices, 4 faces")
 

@@ -11,7 +11,7 @@ from .sampling import rand_cloud, rand_frac, sphere_rational_points
 def gen_mass():
     f = File("mass")
     mass_case(f, "mass-tetra", [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, "1/3"]],
-              "README example: volume 1/18")
+              "worked example: volume 1/18")
     mass_case(f, "mass-tetra-unit", [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]],
               "volume 1/6, centroid (1/4,1/4,1/4)")
     mass_case(f, "mass-tetra-regular", [[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]],

@@ -46,6 +46,38 @@ def entry(main, name, input_error):
     os._exit(rc)
 
 
+def quiet():
+    """What the launcher's -f2 does: log errors only. Otherwise every new contact logs "Unhandled
+    switch case:0" (do_intersect has no previous separating plane yet) and the collider warns
+    that verletDist is 0 without spheres."""
+    import yade.log
+    yade.log.setLevel("Default", 2)
+
+
+def real(x):
+    """A YADE Real as a JSON-safe float (None for NaN/inf: JSON has no such numbers)."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def vec(v):
+    """A YADE Vector3 as three JSON-safe floats."""
+    return [real(v[0]), real(v[1]), real(v[2])]
+
+
+def max_vertex_shift(body, given):
+    """The largest distance of a YADE world-frame vertex of `body` (position + orientation x
+    local vertex) from the nearest of the `given` vertices: the rounding of moving the centroid
+    to the body position and rotating to principal axes, or a vertex YADE moved (face merge)."""
+    pos, ori = body.state.pos, body.state.ori
+    shift = 0.0
+    for vl in body.shape.v:
+        w = pos + ori * vl
+        shift = max(shift, min(math.sqrt((w[0] - g[0]) ** 2 + (w[1] - g[1]) ** 2 + (w[2] - g[2]) ** 2)
+                               for g in given))
+    return shift
+
+
 def render(doc, key):
     """The JSON of `doc` with one item of doc[key] per line, so that diffs show which changed."""
     lines = [json.dumps(c, ensure_ascii=True, allow_nan=False, separators=(",", ":")) for c in doc[key]]

@@ -36,14 +36,10 @@
 # "p/q" string goes through fractions.Fraction, then float() (correctly rounded).
 # Standard library only, besides YADE.
 
-import gc
 import json
 import math
 import os
-import shutil
-import signal
 import sys
-import traceback
 from fractions import Fraction
 
 # `from yade import *` rebinds __name__ (to "yade"): remember first whether this file was
@@ -53,15 +49,13 @@ _IMPORTED = __name__ == "contact"
 # The directory of this file; under the `yade` launcher __file__ is the launcher's, argv[0] ours.
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
 import common  # noqa: E402  (same directory)
+import isolate  # noqa: E402  (same directory)
+from common import real, vec  # noqa: E402
 
-import yade.log  # noqa: E402
 from yade import *  # noqa: F401,F403 -- O, PolyhedraMat, the engines (the launcher defines them too)
 from yade.minieigenHP import Quaternion, Vector3  # noqa: E402
 
-# What the launcher's -f2 does: log errors only. Otherwise every new contact logs "Unhandled
-# switch case:0" (do_intersect has no previous separating plane yet) and the collider warns
-# that verletDist is 0 without spheres.
-yade.log.setLevel("Default", 2)
+common.quiet()
 
 FORMAT = "polyoracle-yade-contact/1"
 DEFAULT_KN = 1e8  # N/m^3; golden/README.md: k_n is optional
@@ -74,8 +68,8 @@ NO_INTERACTION = {"interaction": False, "real": False, "active": False}
 MAX_ORIENTATION_DRIFT = 1e-12
 
 
-class CaseError(Exception):
-    """An invalid case file (reported with the case and the field, exit status 2)."""
+# An invalid case file (reported with the case and the field, exit status 2).
+CaseError = isolate.InputError
 
 
 # ---------------------------------------------------------------------------------------------
@@ -142,36 +136,18 @@ def affine_rank(points):
 # output values
 
 
-def f(x):
-    """A YADE Real as a JSON-safe float (None for NaN/inf: JSON has no such numbers)."""
-    x = float(x)
-    return x if math.isfinite(x) else None
-
-
-def vec(v):
-    return [f(v[0]), f(v[1]), f(v[2])]
-
-
 def grain_info(body, given):
     """What YADE made of a grain: its volume, its vertex count after its hull and face merge,
-    and the largest distance of a YADE world-frame vertex (position + orientation * local
-    vertex) from the nearest given vertex: the rounding of moving the centroid to the body
-    position and rotating to principal axes, or a vertex moved by the face merge."""
+    and its largest vertex shift (common.max_vertex_shift)."""
     sh = body.shape
-    pos, ori = body.state.pos, body.state.ori
-    shift = 0.0
-    for vl in sh.v:
-        w = pos + ori * vl
-        shift = max(shift, min(math.sqrt((w[0] - g[0]) ** 2 + (w[1] - g[1]) ** 2 + (w[2] - g[2]) ** 2)
-                               for g in given))
     # The same grain moved so that the mean of its vertices is at the origin (a probe, not part
     # of the scene): its volume differs from `volume` when YADE's face merge, which depends on
     # the distance from the origin (see broken_grain), changed the grain.
     m = [sum(p[i] for p in given) / len(given) for i in range(3)]
     probe = Polyhedra(v=[[p[0] - m[0], p[1] - m[1], p[2] - m[2]] for p in given])
-    return {"volume": f(sh.GetVolume()), "volume_centred": f(probe.GetVolume()),
-            "centroid": vec(pos), "vertices_given": len(given), "vertices_yade": len(sh.v),
-            "vertices_centred": len(probe.v), "max_vertex_shift": f(shift)}
+    return {"volume": real(sh.GetVolume()), "volume_centred": real(probe.GetVolume()),
+            "centroid": vec(body.state.pos), "vertices_given": len(given), "vertices_yade": len(sh.v),
+            "vertices_centred": len(probe.v), "max_vertex_shift": real(common.max_vertex_shift(body, given))}
 
 
 def broken_grain(body, name):
@@ -198,13 +174,13 @@ def record(ia, ib):
     r = {"interaction": True, "real": bool(inter.isReal), "swapped": inter.id1 != ia}
     g, p = inter.geom, inter.phys
     if g is not None:
-        r["penetration_volume"] = f(g.penetrationVolume)
-        r["equivalent_penetration_depth"] = f(g.equivalentPenetrationDepth)
+        r["penetration_volume"] = real(g.penetrationVolume)
+        r["equivalent_penetration_depth"] = real(g.equivalentPenetrationDepth)
         r["contact_point"] = vec(g.contactPoint)
         r["normal"] = vec(g.normal)
     if p is not None:
         r["normal_force"] = vec(p.normalForce)
-        r["kn"] = f(p.kn)
+        r["kn"] = real(p.kn)
     # the test Law2_PolyhedraGeom_PolyhedraPhys_Volumetric makes before it applies a force
     r["active"] = bool(r["real"] and g is not None and p is not None
                        and g.equivalentPenetrationDepth > LAW2_DEPTH_MIN and g.penetrationVolume > 0)
@@ -255,7 +231,7 @@ def run_case(cid, va, vb, kn, stage):
             x.state.ori = Quaternion(q0)
     if drift > MAX_ORIENTATION_DRIFT:
         raise RuntimeError("case %s: a fixed body rotated (%g)" % (cid, drift))
-    return {"id": cid, "k_n": kn, "young": f(mat.young), "grains": grains,
+    return {"id": cid, "k_n": kn, "young": real(mat.young), "grains": grains,
             "orientation_drift": drift, "steps": steps}
 
 
@@ -269,34 +245,15 @@ def prepare(case):
     return [cid, va, vb, kn, "; ".join(flat) or None]
 
 
-def in_path(scratch, k):
-    return os.path.join(scratch, "in-%06d.json" % k)
-
-
-def out_path(scratch, k):
-    return os.path.join(scratch, "out-%06d.json" % k)
-
-
-def split_cases(src, scratch):
-    """(In a child process.) Read and validate the case file; write one input file per case and
-    index.json with their number, or the error. Never returns."""
-    try:
-        with open(src) as fh:
-            doc = json.load(fh)
-        if doc.get("format") != "polyoracle-cases/1":
-            raise CaseError("%s: format is %r, expected polyoracle-cases/1" % (src, doc.get("format")))
-        cases = [c for c in doc["cases"] if c.get("op") == "contact"]
-        for k, c in enumerate(cases):
-            with open(in_path(scratch, k), "w") as fh:
-                fh.write(json.dumps(prepare(c)))
-        index = {"n": len(cases), "other_ops": len(doc["cases"]) - len(cases), "error": None}
-    except CaseError as e:
-        index = {"error": str(e)}
-    except BaseException:  # noqa: B902 -- reported by the parent
-        index = {"error": traceback.format_exc()}
-    with open(os.path.join(scratch, "index.json"), "w") as fh:
-        fh.write(json.dumps(index))
-    os._exit(0)
+def read_cases(src):
+    """(In isolate.py's child.) The validated inputs of the cases of op `contact` in `src`
+    (prepare) and the number of cases of other ops."""
+    with open(src) as fh:
+        doc = json.load(fh)
+    if doc.get("format") != "polyoracle-cases/1":
+        raise CaseError("%s: format is %r, expected polyoracle-cases/1" % (src, doc.get("format")))
+    cases = [c for c in doc["cases"] if c.get("op") == "contact"]
+    return [prepare(c) for c in cases], {"other_ops": len(doc["cases"]) - len(cases)}
 
 
 # A case's child is stopped by SIGALRM after this long: YADE answers a case in milliseconds, but
@@ -305,104 +262,12 @@ def split_cases(src, scratch):
 CASE_SECONDS = 60
 
 
-def run_child(scratch, k):
-    """(In a child process.) Run case k and write its progress and result as JSON lines."""
-    signal.alarm(CASE_SECONDS)
-    out = open(out_path(scratch, k), "w")
-
-    def stage(name):
-        out.write(json.dumps({"stage": name}) + "\n")
-        out.flush()
-    try:
-        with open(in_path(scratch, k)) as fh:
-            cid, va, vb, kn, flat = json.loads(fh.read())
-        if flat:
-            res = not_evaluated(cid, kn, flat)
-        else:
-            res = run_case(cid, [tuple(p) for p in va], [tuple(p) for p in vb], kn, stage)
-        out.write(json.dumps({"result": res}, allow_nan=False) + "\n")
-    except BaseException:  # noqa: B902 -- any failure is reported to the parent
-        out.write(json.dumps({"error": traceback.format_exc()}) + "\n")
-    out.close()
-    os._exit(0)
-
-
-def fork_and_wait(fn, *args):
-    sys.stdout.flush()
-    sys.stderr.flush()
-    pid = os.fork()
-    if pid == 0:
-        fn(*args)  # never returns
-    return os.waitpid(pid, 0)[1]
-
-
-def zygote(scratch, n):
-    """(In a child process.) Fork one child per case, one after the other; write their statuses.
-
-    The cyclic garbage collector is off here and in the children: its runs are triggered by
-    allocation counts, so they would fall at different moments in the child of each position,
-    and a few cases came out differently at different positions in the file. (Collecting at the
-    start of each child also works but costs 75 ms a case: it touches every page.)"""
-    gc.disable()
-    statuses = [0] * n
-    for k in range(n):
-        statuses[k] = fork_and_wait(run_child, scratch, k)
-    with open(os.path.join(scratch, "status.json"), "w") as fh:
-        fh.write(json.dumps(statuses))
-    os._exit(0)
-
-
-def run_all(src, scratch):
-    """YADE's results for every case of op `contact` in `src`.
-
-    Every case runs in its own forked child, so that a crash of YADE (it has some, see
-    golden/yade/README.md) costs only its case. YADE's results depend on heap addresses
-    (golden/yade/README.md, "Reproducibility"), so every child should start from the same heap:
-    the case file is read and split in a separate child, and the per-case children are forked by
-    a "zygote" that does nothing but wait between forks. Each child reads only its own case. So a case's result
-    depends on the case, not on the other cases in the file or its position there (checked by
-    reversing and shuffling a file of 123 cases: all results bit-identical). Children talk
-    through files in `scratch`, read after they have ended."""
-    fork_and_wait(split_cases, src, scratch)
-    with open(os.path.join(scratch, "index.json")) as fh:
-        index = json.loads(fh.read())
-    if index["error"]:
-        raise CaseError(index["error"])
-    if index["other_ops"]:
-        sys.stderr.write("contact.py: %d case(s) of other ops skipped\n" % index["other_ops"])
-    n = index["n"]
-    zst = fork_and_wait(zygote, scratch, n)
-    status_file = os.path.join(scratch, "status.json")
-    if zst != 0 or not os.path.exists(status_file):
-        raise RuntimeError("the process forking the cases failed (status %d)" % zst)
-    with open(status_file) as fh:
-        statuses = json.loads(fh.read())
-    results = []
-    for k in range(n):
-        with open(in_path(scratch, k)) as fh:
-            cid, _, _, kn, _ = json.loads(fh.read())
-        msgs = []
-        if os.path.exists(out_path(scratch, k)):
-            with open(out_path(scratch, k)) as fh:
-                msgs = [json.loads(line) for line in fh.read().splitlines() if line.strip()]
-        last = msgs[-1] if msgs else {}
-        if "result" in last:
-            results.append(last["result"])
-            continue
-        if "error" in last:
-            raise RuntimeError("case %s: %s" % (cid, last["error"]))
-        status = statuses[k]
-        if os.WIFSIGNALED(status) and os.WTERMSIG(status) == signal.SIGALRM:
-            how = "no answer within %d s" % CASE_SECONDS
-        elif os.WIFSIGNALED(status):
-            sig = os.WTERMSIG(status)
-            how = "signal %d (%s)" % (sig, signal.Signals(sig).name)
-        else:
-            how = "exit status %d" % os.WEXITSTATUS(status)
-        where = last.get("stage", "start")
-        sys.stderr.write("contact.py: case %s: YADE crashed (%s) while %s\n" % (cid, how, where))
-        results.append(not_evaluated(cid, kn, "YADE crashed (%s) while %s" % (how, where)))
-    return results
+def run_item(item, stage):
+    """(In isolate.py's child for one case.) The case's record."""
+    cid, va, vb, kn, flat = item
+    if flat:
+        return not_evaluated(cid, kn, flat)
+    return run_case(cid, [tuple(p) for p in va], [tuple(p) for p in vb], kn, stage)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -413,13 +278,14 @@ def main(argv):
         sys.stderr.write("usage: yade -n -x -j1 -f2 %s CASES.json OUT.json\n" % argv[0])
         return 2
     src, out = argv[1], argv[2]
-    scratch = out + ".cases.d"
-    shutil.rmtree(scratch, ignore_errors=True)
-    os.mkdir(scratch)
-    try:
-        results = run_all(src, scratch)
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+    # Every case runs in its own forked child (isolate.py): a crash of YADE (it has some, see
+    # golden/yade/README.md) costs only its case, and every case starts from the same heap, so
+    # its result does not depend on the other cases in the file or its position there.
+    info, outcomes = isolate.run_in(out + ".cases.d", lambda: read_cases(src), run_item, CASE_SECONDS)
+    if info["other_ops"]:
+        sys.stderr.write("contact.py: %d case(s) of other ops skipped\n" % info["other_ops"])
+    results = isolate.results(outcomes, "contact.py", lambda item: "case %s" % item[0],
+                              lambda item, why: not_evaluated(item[0], item[3], why))
     common.write_rendered(out, {"format": FORMAT, **common.versions(), "steps": STEPS, "cases": results}, "cases")
     bad = sum(1 for c in results if "yade_error" in c)
     sys.stderr.write("contact.py: %d case(s) written to %s (%d not evaluated by YADE)\n" % (len(results), out, bad))

@@ -39,7 +39,9 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
 import common  # noqa: E402  (same directory)
 import scenes  # noqa: E402  (same directory; imports YADE)
-from scenes import O, PolyhedraSplitter, PyRunner, Vector3, libVersions, yade  # noqa: E402
+import yade.config  # noqa: E402
+from yade import O, PolyhedraSplitter, PyRunner, libVersions  # noqa: E402
+from yade.minieigenHP import Vector3  # noqa: E402
 
 FORMAT = "polyoracle-yade-crush/1"
 HEAD = "step,time,plate_z,fx,fy,fz,bodies,volume\n"
@@ -67,16 +69,10 @@ def read(path):
         check = max(1, math.floor(r.number(c.get("interval"), "crushing.interval", 1e-3) / dt + 0.5))  # Rust round()
     if not isinstance(check, int) or check <= 0:
         raise r.err("crushing.every", "expected a positive integer")
-    mats = [scenes.crushable_material(r, m, i) for i, m in enumerate(doc.get("materials") or [])]
+    mats = [scenes.crushable_material(r, m, i) for i, m in enumerate(r.array(doc, "materials"))]
     bodies = []
-    for i, b in enumerate(doc.get("bodies") or []):
-        f = "bodies[%d]." % i
-        r.only(b, BODY_KEYS, f)
-        mi = r.material(b, f, mats)
-        motion = b.get("motion", "free")
-        if motion not in ("free", "fixed", "prescribed"):
-            raise r.err(f + "motion", "%r is not mapped to YADE" % (motion,))
-        vel = r.vec3(b.get("velocity"), f + "velocity")
+    for i, b in enumerate(r.array(doc, "bodies")):
+        f, mi, motion, vel = r.body(b, i, BODY_KEYS, mats, ("free", "fixed", "prescribed"))
         if motion == "fixed" and any(vel):
             raise r.err(f + "velocity", "a fixed body must have no velocity")
         bodies.append({"name": b.get("name", "body%d" % i), "material": mi, "motion": motion,

@@ -6,8 +6,8 @@
 #         /usr/bin/python3.11 scripts/yade/generator.py OUT.json
 #
 # Writes OUT.json (format polyoracle-grain-vertices/1, golden/yade/README.md): the world-frame
-# vertices (f64, metres) of each grain, for the statistics comparison of issue 3 (our grains vs
-# YADE's on an equal number of grains).
+# vertices (f64, metres) of each grain, for the comparison of our grains' statistics with
+# YADE's on an equal number of grains (scripts/grain_statistics).
 #
 # YADE's generator (2023.02a, pkg/dem/Polyhedra.cpp, Polyhedra::GenerateRandomGeometry, called
 # by `polyhedra_utils.polyhedra(material, size=..., seed=...)` when no vertices are given):
@@ -54,12 +54,11 @@ import common  # noqa: E402  (same directory)
 import isolate  # noqa: E402  (same directory)
 
 import yade.config  # noqa: E402
-import yade.log  # noqa: E402
 from yade import *  # noqa: F401,F403,E402 -- O, PolyhedraMat
 from yade import libVersions, polyhedra_utils  # noqa: E402
 from yade.minieigenHP import Vector3  # noqa: E402
 
-yade.log.setLevel("Default", 2)
+common.quiet()
 
 FORMAT = "polyoracle-grain-vertices/1"
 GRAINS = 200

@@ -57,13 +57,12 @@ _IMPORTED = __name__ == "grain"
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
 import common  # noqa: E402  (same directory)
 import isolate  # noqa: E402  (same directory)
+from common import real, vec  # noqa: E402
 
-import yade.log  # noqa: E402
 from yade import *  # noqa: F401,F403,E402 -- O, PolyhedraMat (the launcher defines them too)
 from yade import polyhedra_utils  # noqa: E402
 
-# What the launcher's -f2 does: log errors only.
-yade.log.setLevel("Default", 2)
+common.quiet()
 
 FORMAT = "polyoracle-yade-grain/1"
 RESULTS_FORMAT = "polyoracle-results/1"
@@ -84,16 +83,6 @@ def number(v, where):
     if not math.isfinite(x):
         raise isolate.InputError("%s: not finite" % where)
     return x
-
-
-def f(x):
-    """A YADE Real as a JSON-safe float (None for NaN/inf: JSON has no such numbers)."""
-    x = float(x)
-    return x if math.isfinite(x) else None
-
-
-def vec(v):
-    return [f(v[0]), f(v[1]), f(v[2])]
 
 
 def read_grains(src):
@@ -157,22 +146,15 @@ def run_grain(item, stage):
     rot = ori.toRotationMatrix()
     cols = [[float(rot[i][k]) for i in range(3)] for k in range(3)]
     order = sorted(range(3), key=lambda k: (inertia[k], k))
-    # Largest distance of a YADE world-frame vertex (position + orientation x local vertex) from
-    # the nearest given vertex: the rounding of centring and rotating, or a vertex YADE moved.
-    shift = 0.0
-    for vl in sh.v:
-        w = pos + ori * vl
-        shift = max(shift, min(math.sqrt((w[0] - g[0]) ** 2 + (w[1] - g[1]) ** 2 + (w[2] - g[2]) ** 2)
-                               for g in given))
     q = tuple(ori)  # minieigen order: x, y, z, w
     rec = {"id": gid, "vertices_given": len(given), "vertices_yade": len(sh.v),
            "faces_yade": len(sh.GetSurfaces()),
-           "volume": f(V), "mass": f(st.mass), "centroid": vec(pos),
-           "inertia": [f(x) for x in inertia], "moments": [f(inertia[k]) for k in order],
+           "volume": real(V), "mass": real(st.mass), "centroid": vec(pos),
+           "inertia": [real(x) for x in inertia], "moments": [real(inertia[k]) for k in order],
            "axes": [vec(cols[k]) for k in order],
-           "orientation": [f(q[3]), f(q[0]), f(q[1]), f(q[2])],
+           "orientation": [real(q[3]), real(q[0]), real(q[1]), real(q[2])],
            "identity_orientation": tuple(float(x) for x in q) == (0.0, 0.0, 0.0, 1.0),
-           "max_vertex_shift": f(shift)}
+           "max_vertex_shift": real(common.max_vertex_shift(b, given))}
     rec["scale_probe"] = scale_probe(mat, given, float(V), stage)
     return rec
 
@@ -192,8 +174,8 @@ def scale_probe(mat, given, volume, stage):
             stage("building the grain scaled by 2^-%d" % k)
             b = polyhedra_utils.polyhedra(mat, v=[[x * s for x in p] for p in given], fixed=True, seed=1, color=common.GREY)
             inertia = sorted(float(x) for x in b.state.inertia)
-            out.append({"log2_scale": -k, "volume": f(b.shape.GetVolume()), "centroid": vec(b.state.pos),
-                        "moments": [f(x) for x in inertia], "vertices_yade": len(b.shape.v),
+            out.append({"log2_scale": -k, "volume": real(b.shape.GetVolume()), "centroid": vec(b.state.pos),
+                        "moments": [real(x) for x in inertia], "vertices_yade": len(b.shape.v),
                         "faces_yade": len(b.shape.GetSurfaces()),
                         "identity_orientation": tuple(float(x) for x in b.state.ori) == (0.0, 0.0, 0.0, 1.0)})
         k += 1
@@ -208,13 +190,8 @@ def main(argv):
     info, outcomes = isolate.run_in(out + ".grains.d", lambda: read_grains(src), run_grain)
     if info["other_ops"]:
         sys.stderr.write("grain.py: %d result(s) of other ops skipped\n" % info["other_ops"])
-    grains = []
-    for item, o in outcomes:
-        if "result" in o:
-            grains.append(o["result"])
-        else:
-            sys.stderr.write("grain.py: grain %s: YADE crashed (%s)\n" % (item["id"], o["crash"]))
-            grains.append({"id": item["id"], "yade_error": "YADE crashed (%s)" % o["crash"]})
+    grains = isolate.results(outcomes, "grain.py", lambda item: "grain %s" % item["id"],
+                             lambda item, why: {"id": item["id"], "yade_error": why})
     doc = {"format": FORMAT, **common.versions(), "density": DENSITY, "grains": grains}
     common.write_rendered(out, doc, "grains")
     bad = sum(1 for g in grains if "yade_error" in g)

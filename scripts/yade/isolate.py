@@ -1,7 +1,7 @@
 # Run the work items of a YADE script each in its own forked process, all from one heap state.
 #
-# Used by grain.py and generator.py (contact.py has its own copy of the same scheme, older; it
-# is left as it is so that its heap, and with it golden/yade/contact.json, does not change).
+# Used by every script here that runs YADE on a list of inputs: contact.py, grain.py,
+# generator.py, split.py and scenes.py (also under crush.py).
 #
 # Why (golden/yade/README.md, "Reproducibility"): YADE's results depend on heap addresses (CGAL's
 # convex_hull_3 orders its output by vertex handles), and YADE crashes on some inputs. So:
@@ -12,9 +12,14 @@
 #     between forks: every item starts from the same heap, and its result does not depend on
 #     the other items or its position;
 #   - the cyclic garbage collector is off in the zygote and the items (its runs fall at
-#     allocation counts, i.e. at different moments for different positions);
+#     allocation counts, i.e. at different moments for different positions, and a few contact
+#     cases came out differently at different positions in their file; collecting at the start
+#     of each item also works but costs 75 ms an item: it touches every page). So an item's
+#     result depends on the item alone (checked by reversing and shuffling a file of 123 contact
+#     cases: all results bit-identical);
 #   - a crash (segmentation fault, heap corruption) costs only its item, which is reported with
-#     the stage it was in.
+#     the stage it was in; so does an item that gives no answer within a time limit, if the
+#     caller sets one (YADE loops for ever on some inputs under some heap layouts).
 # Children talk to the parent through files in a scratch directory, read after they ended.
 # Standard library only.
 
@@ -65,8 +70,11 @@ def _split(prepare, scratch):
     os._exit(0)
 
 
-def _child(work, scratch, k):
-    """(In a child.) Run item k; write its progress and result as JSON lines."""
+def _child(work, scratch, k, seconds):
+    """(In a child.) Run item k (stopped by SIGALRM after `seconds`, if given); write its
+    progress and result as JSON lines."""
+    if seconds:
+        signal.alarm(seconds)
     out = open(_out_path(scratch, k), "w")
 
     def stage(name):
@@ -83,25 +91,26 @@ def _child(work, scratch, k):
     os._exit(0)
 
 
-def _zygote(work, scratch, n):
+def _zygote(work, scratch, n, seconds):
     """(In a child.) Fork one child per item, one after the other; write their statuses."""
     gc.disable()
     statuses = [0] * n
     for k in range(n):
-        statuses[k] = fork_and_wait(_child, work, scratch, k)
+        statuses[k] = fork_and_wait(_child, work, scratch, k, seconds)
     with open(os.path.join(scratch, "status.json"), "w") as fh:
         fh.write(json.dumps(statuses))
     os._exit(0)
 
 
-def run(prepare, work, scratch):
+def run(prepare, work, scratch, seconds=None):
     """Run `work(item, stage)` on every item of `prepare()`, each in its own forked process.
 
     `prepare()` (run in a child) returns (items, info): JSON-able items and a JSON-able summary;
     it raises InputError for an invalid input. `work` returns a JSON-able result and calls
-    `stage(name)` before each step that might crash. Returns (info, outcomes): one per item,
-    (item, {"result": r}) or (item, {"crash": "signal 11 (SIGSEGV) while <stage>"}). A Python
-    exception in `work` is a bug of the script, not of YADE: it is raised here (RuntimeError)."""
+    `stage(name)` before each step that might crash; with `seconds`, an item still running after
+    that long is stopped. Returns (info, outcomes): one per item, (item, {"result": r}) or
+    (item, {"crash": "signal 11 (SIGSEGV) while <stage>"}). A Python exception in `work` is a
+    bug of the script, not of YADE: it is raised here (RuntimeError)."""
     fork_and_wait(_split, prepare, scratch)
     with open(os.path.join(scratch, "index.json")) as fh:
         index = json.loads(fh.read())
@@ -110,7 +119,7 @@ def run(prepare, work, scratch):
             raise InputError(index["error"])
         raise RuntimeError(index["error"])
     n = index["n"]
-    zst = fork_and_wait(_zygote, work, scratch, n)
+    zst = fork_and_wait(_zygote, work, scratch, n, seconds)
     status_file = os.path.join(scratch, "status.json")
     if zst != 0 or not os.path.exists(status_file):
         raise RuntimeError("the process forking the items failed (status %d)" % zst)
@@ -131,7 +140,9 @@ def run(prepare, work, scratch):
         if "error" in last:
             raise RuntimeError("item %d: %s" % (k, last["error"]))
         status = statuses[k]
-        if os.WIFSIGNALED(status):
+        if seconds and os.WIFSIGNALED(status) and os.WTERMSIG(status) == signal.SIGALRM:
+            how = "no answer within %d s" % seconds
+        elif os.WIFSIGNALED(status):
             sig = os.WTERMSIG(status)
             how = "signal %d (%s)" % (sig, signal.Signals(sig).name)
         else:
@@ -140,11 +151,26 @@ def run(prepare, work, scratch):
     return index["info"], outcomes
 
 
-def run_in(scratch, prepare, work):
-    """run(prepare, work, scratch) in a fresh directory `scratch`, removed afterwards."""
+def run_in(scratch, prepare, work, seconds=None):
+    """run(prepare, work, scratch, seconds) in a fresh directory `scratch`, removed afterwards."""
     shutil.rmtree(scratch, ignore_errors=True)
     os.mkdir(scratch)
     try:
-        return run(prepare, work, scratch)
+        return run(prepare, work, scratch, seconds)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+
+
+def results(outcomes, script, name, crashed):
+    """The results of run()'s outcomes, in order. A crashed item is reported on standard error
+    ("SCRIPT: NAME: YADE crashed (...)", with NAME = name(item)) and stands as
+    crashed(item, "YADE crashed (...)")."""
+    out = []
+    for item, o in outcomes:
+        if "result" in o:
+            out.append(o["result"])
+            continue
+        why = "YADE crashed (%s)" % o["crash"]
+        sys.stderr.write("%s: %s: %s\n" % (script, name(item), why))
+        out.append(crashed(item, why))
+    return out

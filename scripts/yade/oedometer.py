@@ -106,8 +106,9 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
 import common  # noqa: E402  (same directory)
 import scenes  # noqa: E402  (same directory; imports YADE)
-from scenes import O, PeriodicEngine, PolyhedraSplitter, PyRunner, Vector3, libVersions, yade  # noqa: E402
-from yade.minieigenHP import Quaternion  # noqa: E402
+import yade.config  # noqa: E402
+from yade import O, PeriodicEngine, PolyhedraSplitter, PyRunner, libVersions  # noqa: E402
+from yade.minieigenHP import Quaternion, Vector3  # noqa: E402
 
 FORMAT = "polyoracle-yade-oedometer/1"
 LOAD_FORMAT = "polyoracle-oedometer-load/1"
@@ -201,7 +202,7 @@ def read(path):
 
     # Materials and bodies.
     mats = []
-    for i, m in enumerate(doc.get("materials") or []):
+    for i, m in enumerate(r.array(doc, "materials")):
         f = "materials[%d]." % i
         mat = scenes.crushable_material(r, m, i)
         if not (mat["density"] > 0 and mat["k_n"] > 0 and mat["k_s"] >= 0):
@@ -209,17 +210,9 @@ def read(path):
         if mat["k_s"] == 0 and mat["friction"] > 0:
             raise r.err(f + "k_s", "k_s 0 with friction: YADE's pair ks would be 0/0 (NaN)")
         mats.append(mat)
-    if not mats:
-        raise r.err("materials", "expected a non-empty array")
     bodies = []
-    for i, b in enumerate(doc.get("bodies") or []):
-        f = "bodies[%d]." % i
-        r.only(b, BODY_KEYS, f)
-        mi = r.material(b, f, mats)
-        motion = b.get("motion", "free")
-        if motion not in ("free", "fixed"):
-            raise r.err(f + "motion", "%r is not mapped to YADE here (free or fixed)" % (motion,))
-        vel = r.vec3(b.get("velocity"), f + "velocity")
+    for i, b in enumerate(r.array(doc, "bodies")):
+        f, mi, motion, vel = r.body(b, i, BODY_KEYS, mats)
         angvel = r.vec3(b.get("angular_velocity"), f + "angular_velocity")
         force = r.vec3(b.get("force"), f + "force")
         blocked = b.get("blocked", "")
@@ -453,18 +446,18 @@ def run(sc, segment, resume, digest):
             "gravity": sc["gravity"], "load": dict(sc["load"], shape="haversine",
                                                   plate=sc["bodies"][sc["plate"]]["name"]),
             "mapping": {"strength": sc["f0"] / 1e6, "f0": sc["f0"], "iterPeriod": check,
-                        "firstIterRun": check - 1, "min_volume": scenes.fval(min_volume),
+                        "firstIterRun": check - 1, "min_volume": common.real(min_volume),
                         "min_volume_exact": str(sc["min_volume"]),
                         "plate_id": plate, "plate_blockedDOFs": sc["bodies"][sc["plate"]]["blocked"],
                         "load_runner": "PyRunner(iterPeriod=1, initRun=True) after ForceResetter: "
                                        "O.forces.addF(plate, (0, 0, -F(O.iter dt)))",
                         "removal": "PyRunner after PolyhedraSplitter: erases pieces with GetVolume() < min_volume"},
-            "plate": {"initial_position": scenes.vec(Vector3(x0, y0, z0)),
-                      "mass": scenes.fval(pstate.mass),
-                      "final_z": scenes.fval(pstate.pos[2]),
-                      "max_xy_drift": scenes.fval(drift["max_xy"]),
-                      "max_angular_velocity": scenes.fval(drift["max_angvel"]),
-                      "rotation_angle": scenes.fval(rotation_angle(dq))},
+            "plate": {"initial_position": common.vec(Vector3(x0, y0, z0)),
+                      "mass": common.real(pstate.mass),
+                      "final_z": common.real(pstate.pos[2]),
+                      "max_xy_drift": common.real(drift["max_xy"]),
+                      "max_angular_velocity": common.real(drift["max_angvel"]),
+                      "rotation_angle": common.real(rotation_angle(dq))},
             "initial": initial,
             "final": {"crushable_bodies": len(vol1), "volume": math.fsum(vol1.values())},
             "totals": {"breakages": len(st["breakages"]), "removed_volume": st["removed"],

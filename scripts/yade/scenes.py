@@ -70,16 +70,11 @@ _IMPORTED = __name__ == "scenes"
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0] if sys.argv and sys.argv[0] else __file__)))
 import common  # noqa: E402  (same directory)
 import isolate  # noqa: E402  (same directory)
+from common import real, vec  # noqa: E402
 
-import yade.config  # noqa: E402
-import yade.log  # noqa: E402
 from yade import *  # noqa: F401,F403,E402 -- O, PolyhedraMat, the engines (the launcher defines them too)
-from yade import libVersions, polyhedra_utils  # noqa: E402
-from yade.minieigenHP import Vector3  # noqa: E402
 
-# What the launcher's -f2 does: log errors only (every new contact logs "Unhandled switch case:0";
-# the collider warns that verletDist is 0 without spheres).
-yade.log.setLevel("Default", 2)
+common.quiet()
 
 FORMAT = "polyoracle-yade-scenes/1"
 SCENE_FORMAT = "polyoracle-scene/1"
@@ -125,6 +120,27 @@ class Reader:
         if mi is None:
             raise self.err(prefix + "material", "no material %r" % (b.get("material"),))
         return mi
+
+    def array(self, doc, key):
+        """doc[key], a non-empty array."""
+        v = doc.get(key)
+        if not isinstance(v, list) or not v:
+            raise self.err(key, "expected a non-empty array")
+        return v
+
+    def body(self, b, i, keys, materials, motions=("free", "fixed")):
+        """What every scene's body i has: (its fields' prefix "bodies[i].", its material's index
+        in `materials`, its motion, its velocity). Refuses a key not in `keys` and a motion not
+        in `motions`."""
+        f = "bodies[%d]." % i
+        if not isinstance(b, dict):
+            raise self.err("bodies[%d]" % i, "expected an object")
+        self.only(b, keys, f)
+        mi = self.material(b, f, materials)
+        motion = b.get("motion", "free")
+        if motion not in motions:
+            raise self.err(f + "motion", "%r is not mapped to YADE (%s)" % (motion, " or ".join(motions)))
+        return f, mi, motion, self.vec3(b.get("velocity"), f + "velocity")
 
     def exact(self, v, field):
         """The exact value of an input number: a JSON number is its nearest f64, "p/q" exact."""
@@ -258,11 +274,8 @@ def read_scene(path):
     every = out.get("every", DEFAULT_EVERY)
     if isinstance(every, bool) or not isinstance(every, int) or every <= 0:
         raise r.err("output.every", "expected a positive integer")
-    mats = doc.get("materials")
-    if not isinstance(mats, list) or not mats:
-        raise r.err("materials", "expected a non-empty array")
     materials = []
-    for i, m in enumerate(mats):
+    for i, m in enumerate(r.array(doc, "materials")):
         f = "materials[%d]." % i
         if not isinstance(m, dict) or not isinstance(m.get("name"), str):
             raise r.err(f + "name", "expected a string")
@@ -276,20 +289,9 @@ def read_scene(path):
         if any(x["name"] == mat["name"] for x in materials):
             raise r.err(f + "name", "duplicate material %r" % mat["name"])
         materials.append(mat)
-    bs = doc.get("bodies")
-    if not isinstance(bs, list) or not bs:
-        raise r.err("bodies", "expected a non-empty array")
     bodies = []
-    for i, b in enumerate(bs):
-        f = "bodies[%d]." % i
-        if not isinstance(b, dict):
-            raise r.err("bodies[%d]" % i, "expected an object")
-        r.only(b, BODY_KEYS, f)
-        mi = r.material(b, f, materials)
-        motion = b.get("motion", "free")
-        if motion not in ("free", "fixed"):
-            raise r.err(f + "motion", "%r is not mapped to YADE (free or fixed)" % (motion,))
-        vel = r.vec3(b.get("velocity"), f + "velocity")
+    for i, b in enumerate(r.array(doc, "bodies")):
+        f, mi, motion, vel = r.body(b, i, BODY_KEYS, materials)
         angvel = r.vec3(b.get("angular_velocity"), f + "angular_velocity")
         if motion == "fixed" and any(x != 0 for x in vel + angvel):
             # A blocked YADE body moves with its velocity; a fixed polyoracle body does not.
@@ -339,20 +341,10 @@ def num(x):
     return "%s%s%se%d" % ("-" if sign else "", d[0], "." + rest if rest else "", e)
 
 
-def fval(x):
-    """A YADE Real as a JSON-safe float (None for NaN/inf)."""
-    x = float(x)
-    return x if math.isfinite(x) else None
-
-
-def vec(v):
-    return [fval(v[0]), fval(v[1]), fval(v[2])]
-
-
 def quat(q):
     """[w, x, y, z] of a minieigen Quaternion (whose tuple() is x, y, z, w)."""
     x, y, z, w = tuple(q)
-    return [fval(w), fval(x), fval(y), fval(z)]
+    return [real(w), real(x), real(y), real(z)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -405,7 +397,7 @@ def run_scene(sc, stage):
         V = b.shape.GetVolume()
         O.bodies.append(b)
         bodies.append(b)
-        info.append({"name": bd["name"], "volume": fval(V), "mass": fval(b.state.mass),
+        info.append({"name": bd["name"], "volume": real(V), "mass": real(b.state.mass),
                      "inertia": vec(b.state.inertia), "position": vec(b.state.pos),
                      "orientation": quat(b.state.ori), "fixed": bd["fixed"],
                      "vertices_given": len(bd["vertices"]), "vertices_yade": len(b.shape.v)})
@@ -426,8 +418,8 @@ def run_scene(sc, stage):
             if every_step or output or p not in before:
                 crows.append(contact_row(step, p, sign, int(p not in before), i))
             if p not in pairs:
-                pairs[p] = {"bodies": list(p), "first_step": step, "kn": fval(i.phys.kn),
-                            "ks": fval(i.phys.ks), "tan_friction": fval(i.phys.tangensOfFrictionAngle)}
+                pairs[p] = {"bodies": list(p), "first_step": step, "kn": real(i.phys.kn),
+                            "ks": real(i.phys.ks), "tan_friction": real(i.phys.tangensOfFrictionAngle)}
         before = {p for p, _, _ in act}
         if output:
             rows.append(body_rows(step, bodies))
@@ -455,14 +447,14 @@ def main(argv):
     out, srcs = argv[1], argv[2:]
     outdir = os.path.dirname(out) or "."
     _, outcomes = isolate.run_in(out + ".scenes.d", lambda: read_scenes(srcs), run_scene)
+    results = isolate.results(outcomes, "scenes.py", lambda item: item["name"],
+                              lambda item, why: {"info": {"name": item["name"], "scene_file": item["file"],
+                                                          "yade_error": why}})
     scenes = []
-    for item, o in outcomes:
-        if "result" not in o:
-            sys.stderr.write("scenes.py: %s: YADE crashed (%s)\n" % (item["name"], o["crash"]))
-            scenes.append({"name": item["name"], "scene_file": item["file"],
-                           "yade_error": "YADE crashed (%s)" % o["crash"]})
+    for (item, _), res in zip(outcomes, results):
+        if "yade_error" in res["info"]:
+            scenes.append(res["info"])
             continue
-        res = o["result"]
         write_atomically(os.path.join(outdir, res["info"]["files"]["bodies"]), res["bodies_csv"])
         write_atomically(os.path.join(outdir, res["info"]["files"]["contacts"]), res["contacts_csv"])
         scenes.append(res["info"])

@@ -53,12 +53,11 @@ import common  # noqa: E402  (same directory)
 import isolate  # noqa: E402  (same directory)
 
 import numpy  # noqa: E402
-import yade.log  # noqa: E402
 from yade import *  # noqa: F401,F403,E402 -- O, PolyhedraMat, engines, Vector3
 from yade import polyhedra_utils, utils  # noqa: E402
 from yade.minieigenHP import Vector3  # noqa: E402
 
-yade.log.setLevel("Default", 2)
+common.quiet()
 
 FORMAT = "polyoracle-yade-split/1"
 CASES_FORMAT = "polyoracle-cases/1"
@@ -226,14 +225,9 @@ def main(argv):
         return 2
     cases_path, exact_path, out = argv[1], argv[2], argv[3]
     info, outcomes = isolate.run_in(out + ".split.d", lambda: read_cases(cases_path, exact_path), run_case)
-    done = []
-    for item, o in outcomes:
-        if "result" in o:
-            done.append(o["result"])
-        else:
-            sys.stderr.write("split.py: case %s: YADE crashed (%s)\n" % (item["id"], o["crash"]))
-            done.append({"id": item["id"], "criterion": item["criterion"], "engine": item["engine"],
-                         "yade_error": "YADE crashed (%s)" % o["crash"]})
+    done = isolate.results(outcomes, "split.py", lambda item: "case %s" % item["id"],
+                           lambda item, why: {"id": item["id"], "criterion": item["criterion"],
+                                              "engine": item["engine"], "yade_error": why})
     doc = {"format": FORMAT, **common.versions(), "splitter_gap": 1e-8, "skipped": info["skipped"],
            "cases": done}
     common.write_rendered(out, doc, "cases")

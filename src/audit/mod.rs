@@ -43,7 +43,7 @@ mod stats;
 mod thresholds;
 
 pub use cases::{CATEGORIES, Selection, SelectionCounts, contact_cases};
-pub use report::write_report;
+pub use report::{Audited, write_report};
 pub use state::{
     EngineContact, EngineForce, ForcesOn, Header, KnRule, NormalFrom, State, StateBody,
     engine_state_text, read_state, vertices_json,

@@ -155,15 +155,27 @@ fn conventions(state: &State) -> (&'static str, &'static str) {
     )
 }
 
+/// What an audit report is made of.
+#[derive(Clone, Copy)]
+pub struct Audited<'a> {
+    /// The audited state file's name, as the report shows it.
+    pub state_file: &'a str,
+    /// The audited state.
+    pub state: &'a State,
+    /// The error thresholds the report compares against.
+    pub thresholds: &'a Thresholds,
+    /// What the audit measured.
+    pub summary: &'a Summary,
+    /// The state's per-contact flag the statistics are grouped by (`--by`), if any.
+    pub by: Option<&'a str>,
+    /// The MPFR precision of the exact recomputation, in bits.
+    pub precision_bits: u32,
+}
+
 /// `report.json`.
-pub fn report_json(
-    state_file: &str,
-    state: &State,
-    t: &Thresholds,
-    s: &Summary,
-    by: Option<&str>,
-    precision_bits: u32,
-) -> Value {
+pub fn report_json(a: &Audited) -> Value {
+    let (state_file, state, t, s, by) = (a.state_file, a.state, a.thresholds, a.summary, a.by);
+    let precision_bits = a.precision_bits;
     let (nf, fo) = conventions(state);
     let h = &state.header;
     let exceeded: Vec<Value> = s
@@ -283,13 +295,8 @@ fn flags_text(m: &Measured) -> String {
 }
 
 /// `report.md`.
-pub fn markdown(
-    state_file: &str,
-    state: &State,
-    t: &Thresholds,
-    s: &Summary,
-    by: Option<&str>,
-) -> String {
+pub fn markdown(a: &Audited) -> String {
+    let (state_file, state, t, s, by) = (a.state_file, a.state, a.thresholds, a.summary, a.by);
     let h = &state.header;
     let c = &s.counts;
     let mut out = String::new();
@@ -549,15 +556,8 @@ fn panel(
 
 /// Writes report.json, report.md, histograms.png and worst/NN.json into `dir` (which exists),
 /// removing worst files of an earlier run beyond the current count.
-pub fn write_report(
-    dir: &Path,
-    state_file: &str,
-    state: &State,
-    t: &Thresholds,
-    s: &Summary,
-    by: Option<&str>,
-    precision_bits: u32,
-) -> Result<(), String> {
+pub fn write_report(dir: &Path, a: &Audited) -> Result<(), String> {
+    let (state_file, state, t, s, by) = (a.state_file, a.state, a.thresholds, a.summary, a.by);
     let io = |p: &Path, e: std::io::Error| format!("{}: {e}", p.display());
     let worst = dir.join("worst");
     std::fs::create_dir_all(&worst).map_err(|e| io(&worst, e))?;
@@ -571,12 +571,12 @@ pub fn write_report(
             std::fs::remove_file(&p).map_err(|e| io(&p, e))?;
         }
     }
-    let j = report_json(state_file, state, t, s, by, precision_bits);
+    let j = report_json(a);
     let p = dir.join("report.json");
     let text = serde_json::to_string_pretty(&j).expect("JSON") + "\n";
     write_atomically(&p, &text).map_err(|e| io(&p, e))?;
     let p = dir.join("report.md");
-    write_atomically(&p, &markdown(state_file, state, t, s, by)).map_err(|e| io(&p, e))?;
+    write_atomically(&p, &markdown(a)).map_err(|e| io(&p, e))?;
     let mut panels: Vec<HistogramPanel> = (0..4)
         .map(|k| {
             panel(

@@ -7,7 +7,7 @@ use super::scene::read_scene_file;
 use super::{progress_bar, read_text};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use polyoracle::audit::write_report;
+use polyoracle::audit::{Audited, write_report};
 use polyoracle::audit::{CATEGORIES, Selection, contact_cases};
 use polyoracle::audit::{
     Options as AuditOptions, Thresholds, audit, exceeded_text, parse_thresholds,
@@ -106,7 +106,15 @@ impl Audit {
         tmp.commit().or_failed_at(csv_path.display())?;
         let audit_secs = audit_started.elapsed().as_secs_f64();
         let name = state_path.display().to_string();
-        write_report(dir, &name, &state, &t, &summary, by.as_deref(), precision).or_failed()?;
+        let audited = Audited {
+            state_file: &name,
+            state: &state,
+            thresholds: &t,
+            summary: &summary,
+            by: by.as_deref(),
+            precision_bits: precision,
+        };
+        write_report(dir, &audited).or_failed()?;
         let c = &summary.counts;
         say!(
             "audited {}: {} bodies, {} engine contacts, {} pairs evaluated in {:.1} s ({:.0} pairs/s; reading {:.1} s)",
