@@ -190,7 +190,7 @@ fn turning_the_certified_path_off_changes_no_output() {
     )
     .unwrap();
     assert!(
-        counts["counts"]["overlap_128_bits"].as_u64().unwrap() > 500,
+        counts["counts"]["overlap_double_double"].as_u64().unwrap() > 500,
         "{counts}"
     );
     // Crushing: to just before the breakage, then on both ways.

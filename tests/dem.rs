@@ -154,7 +154,7 @@ fn reruns_and_resumption_are_bit_identical() {
     assert_eq!(one["processes"], 1);
     assert_eq!(one["counts"], process_counts("one"));
     assert!(
-        one["counts"]["overlap_128_bits"].as_u64().unwrap() > 0,
+        one["counts"]["overlap_double_double"].as_u64().unwrap() > 0,
         "{one}"
     );
     assert_eq!(

@@ -49,8 +49,10 @@ pub struct Oedometer {
     /// Write the effective configuration (preset + file) to OUTDIR/config.json and stop.
     #[arg(long)]
     print_config: bool,
-    /// Stop as if interrupted after this many steps in this process (tests resumption).
-    #[arg(long, hide = true)]
+    /// Stop after this many steps of this process, at a checkpoint written for it (exit
+    /// status 3; run the same command again to continue): for sessions or job slots of bounded
+    /// length.
+    #[arg(long, value_name = "STEPS")]
     stop_after: Option<u64>,
     /// No progress output (neither the bar on a terminal nor the progress lines in a log)
     #[arg(long)]

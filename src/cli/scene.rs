@@ -207,8 +207,8 @@ pub struct Run {
     /// No progress output (neither the bar on a terminal nor the progress lines in a log)
     #[arg(long)]
     quiet: bool,
-    /// Stop at this step after writing a checkpoint, as if interrupted (to test --resume); at or
-    /// after the last step the run ends as usual
+    /// Stop at this step after writing a checkpoint (exit status 3; continue with --resume): for
+    /// sessions or job slots of bounded length. At or after the last step the run ends as usual
     #[arg(long, value_name = "STEP")]
     stop_after: Option<u64>,
 }
@@ -268,7 +268,7 @@ impl Run {
         })?;
         bar.finish_and_clear();
         let fc = &end.filter_counts;
-        let certified = fc.hint + fc.separation + fc.overlap[0] + fc.overlap[1];
+        let certified = fc.hint + fc.separation + fc.overlap.iter().sum::<u64>();
         let exact = fc.exact_combinatorics + fc.exact_construction + fc.exact_separation;
         say!(
             "certified path: {certified} pairs decided without exact arithmetic, {exact} by the exact path (filter_counts.json)"

@@ -1,7 +1,10 @@
 //! The exact layer: rationals, exact points and planes, sign predicates, rounding to f64 and the
 //! MPFR precision parameter. Nothing in this layer rounds except [`num::rational_to_f64`] (to
-//! nearest, ties to even) and MPFR computations at an explicit [`mpfr::Precision`].
+//! nearest, ties to even), MPFR computations at an explicit [`mpfr::Precision`], and the
+//! rigorous enclosures (outward-rounded f64 intervals, double-double balls, MPFR intervals),
+//! whose rounding is accounted for in their bounds.
 
+pub(crate) mod dd;
 pub(crate) mod f64_interval;
 pub(crate) mod interval;
 pub(crate) mod mpfr;

@@ -28,6 +28,7 @@ use super::broad_phase::Aabb;
 use super::contact::{Candidate, edges};
 use super::polyhedron::ConvexPolyhedron;
 use crate::exact::Precision;
+use crate::exact::dd::Dd;
 use crate::exact::f64_interval::{F64Interval, cross, dot, rotation_enclosure, sub};
 use crate::exact::interval::Interval;
 use rug::Rational;
@@ -48,6 +49,10 @@ pub struct LocalEnclosure {
     /// planes' integer coefficients (the certified contact's first level; once per shape).
     pub(crate) mpfr_vertices: Vec<[Interval; 3]>,
     pub(crate) mpfr_planes: Vec<[Interval; 4]>,
+    /// Double-double balls of the same (the certified contact's double-double level); `None`
+    /// when a value is beyond the f64 range.
+    pub(crate) dd_vertices: Option<Vec<[Dd; 3]>>,
+    pub(crate) dd_planes: Option<Vec<[Dd; 4]>>,
 }
 
 impl LocalEnclosure {
@@ -92,6 +97,27 @@ impl LocalEnclosure {
                 std::array::from_fn(|k| Interval::from_integer(&c[k], bits))
             })
             .collect();
+        let dd_vertices = p
+            .vertices()
+            .iter()
+            .map(|v| {
+                let h = v.homogeneous();
+                let c = [0, 1, 2].map(|k| Dd::from_ratio(&h[k], &h[3]));
+                Some([c[0]?, c[1]?, c[2]?])
+            })
+            .collect();
+        let dd_planes = p
+            .faces()
+            .iter()
+            .map(|f| {
+                // Scaled by 2^-bits like the f64 normals (the same plane; every use is
+                // homogeneous in a plane's coefficients), so huge integers stay in range.
+                let c = f.plane.coefficients();
+                let bits = f.plane.normal_bits();
+                let d = [0, 1, 2, 3].map(|k| Dd::from_rational(&(Rational::from(&c[k]) >> bits)));
+                Some([d[0]?, d[1]?, d[2]?, d[3]?])
+            })
+            .collect();
         LocalEnclosure {
             vertices,
             faces,
@@ -99,6 +125,8 @@ impl LocalEnclosure {
             centroid,
             mpfr_vertices,
             mpfr_planes,
+            dd_vertices,
+            dd_planes,
         }
     }
 }

@@ -21,15 +21,18 @@
 //! faces' edges on its plane (no two faces share a plane: coplanar faces would put a vertex of A
 //! on a plane of B, which no interval decides).
 //!
-//! **Constructions (MPFR intervals).** For a solid, the world planes of its faces and its vertices
-//! are enclosed in MPFR intervals at a precision level ([`LEVELS`]); from them, rigorous
-//! enclosures of V_I (fan of tetrahedra from one vertex: every term non-negative), k_n V_I, the
-//! centroid, and the shell curve's length-weighted covariance (the same formula as the exact
-//! path). An output is the f64 both ends of its enclosure round to ([`Interval::round_f64`]): the
-//! correctly rounded value of the exact quantity. The normal is certified as in
-//! [`super::normal`] and oriented by the sign of `n . (c_B - c_A)` on f64 enclosures of the
-//! exact world centroids. Any rounding not certified at a level is retried at the next; after
-//! the last, the caller runs the exact path. A solid without faces of both grains (one grain
+//! **Constructions (double-double balls, then MPFR intervals).** For a solid, the world planes of
+//! its faces and its vertices are enclosed at a level: first in double-double balls
+//! ([`crate::exact::dd`], about 106 bits, no MPFR), then in MPFR intervals at the precisions of
+//! [`LEVELS`]; from them, rigorous enclosures of V_I (fan of tetrahedra from one vertex: every
+//! term non-negative), k_n V_I, the centroid, and the shell curve's length-weighted covariance
+//! (the same formula as the exact path). An output is the f64 every value of its enclosure
+//! rounds to ([`Interval::round_f64`], [`crate::exact::dd::Dd::round_f64`]): the correctly
+//! rounded value of the exact quantity, whatever the level that certified it. The normal is
+//! certified as in [`super::normal`] (on the covariance's enclosure as an MPFR interval, at 128
+//! bits for the first level) and oriented by the sign of `n . (c_B - c_A)` on f64 enclosures of
+//! the exact world centroids. Any rounding not certified at a level is retried at the next;
+//! after the last, the caller runs the exact path. A solid without faces of both grains (one grain
 //! inside the other: no shell curve) is left to the exact path, whose fallback normal applies.
 //!
 //! The shell curve is the set of edges between a face of A and a face of B: with certified
@@ -42,14 +45,15 @@ use super::normal::{
 };
 use super::polyhedron::ConvexPolyhedron;
 use crate::exact::Precision;
+use crate::exact::dd::Dd;
 use crate::exact::f64_interval::{F64Interval, cross, dot, sub};
 use crate::exact::interval::Interval;
-use rug::Float;
 use std::cmp::Ordering;
 use std::collections::HashMap as StdHashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 use std::ops::{Add, Mul, Sub};
 
+mod arith;
 mod clip;
 mod construct;
 mod separation;
@@ -83,10 +87,13 @@ impl Hasher for IndexHasher {
 type HashMap<K, V> = StdHashMap<K, V, BuildHasherDefault<IndexHasher>>;
 
 type V = [F64Interval; 3];
-type M3 = [Interval; 3];
 
-/// The MPFR precisions of the constructions, tried in order.
+/// The MPFR precisions of the constructions, tried in order after the double-double level.
 pub const LEVELS: [u32; 2] = [128, 320];
+
+/// The MPFR precision of the first level's normal certificate (its covariance enclosure, about
+/// 106 bits wide, converted to an MPFR interval).
+const DD_NORMAL_BITS: u32 = 128;
 
 /// The environment variable that turns the certified path off (any value): every pair then goes
 /// to the exact path, which must give the same outputs.
@@ -167,8 +174,8 @@ pub struct FilterCounts {
     pub empty: u64,
     /// Of those, pairs whose separating candidate was proved (`lazy_separation`).
     pub separation: u64,
-    /// Overlaps certified at each level of `LEVELS`.
-    pub overlap: [u64; 2],
+    /// Overlaps certified at each level: double-double, then each of `LEVELS`.
+    pub overlap: [u64; 3],
     /// Pairs left to the exact path after an uncertain side test.
     pub exact_combinatorics: u64,
     /// Overlaps left to the exact path after the last construction level.
@@ -193,8 +200,9 @@ impl FilterCounts {
         self.hint += o.hint;
         self.empty += o.empty;
         self.separation += o.separation;
-        self.overlap[0] += o.overlap[0];
-        self.overlap[1] += o.overlap[1];
+        for k in 0..3 {
+            self.overlap[k] += o.overlap[k];
+        }
         self.exact_combinatorics += o.exact_combinatorics;
         self.exact_construction += o.exact_construction;
         self.exact_separation += o.exact_separation;
@@ -206,10 +214,7 @@ impl FilterCounts {
             hint: self.hint - earlier.hint,
             empty: self.empty - earlier.empty,
             separation: self.separation - earlier.separation,
-            overlap: [
-                self.overlap[0] - earlier.overlap[0],
-                self.overlap[1] - earlier.overlap[1],
-            ],
+            overlap: std::array::from_fn(|k| self.overlap[k] - earlier.overlap[k]),
             exact_combinatorics: self.exact_combinatorics - earlier.exact_combinatorics,
             exact_construction: self.exact_construction - earlier.exact_construction,
             exact_separation: self.exact_separation - earlier.exact_separation,
@@ -217,14 +222,19 @@ impl FilterCounts {
     }
 
     /// The counters from their JSON fields ([`FilterCounts::to_json`]); None if one is missing
-    /// or not a count.
+    /// or not a count. `overlap_double_double` may be missing (files of versions without that
+    /// level, which counted those overlaps among `overlap_128_bits`): 0.
     pub fn from_json(v: &serde_json::Value) -> Option<FilterCounts> {
         let n = |k: &str| v.get(k)?.as_u64();
+        let dd = match v.get("overlap_double_double") {
+            None => 0,
+            Some(x) => x.as_u64()?,
+        };
         Some(FilterCounts {
             hint: n("hint_separated")?,
             empty: n("filter_empty")?,
             separation: n("filter_separating_candidate")?,
-            overlap: [n("overlap_128_bits")?, n("overlap_320_bits")?],
+            overlap: [dd, n("overlap_128_bits")?, n("overlap_320_bits")?],
             exact_combinatorics: n("exact_after_uncertain_sign")?,
             exact_construction: n("exact_after_uncertain_rounding")?,
             exact_separation: n("exact_separating_search")?,
@@ -237,8 +247,9 @@ impl FilterCounts {
             "hint_separated": self.hint,
             "filter_empty": self.empty,
             "filter_separating_candidate": self.separation,
-            "overlap_128_bits": self.overlap[0],
-            "overlap_320_bits": self.overlap[1],
+            "overlap_double_double": self.overlap[0],
+            "overlap_128_bits": self.overlap[1],
+            "overlap_320_bits": self.overlap[2],
             "exact_after_uncertain_sign": self.exact_combinatorics,
             "exact_after_uncertain_rounding": self.exact_construction,
             "exact_separating_search": self.exact_separation,
@@ -279,17 +290,23 @@ fn side(pl: &FPlane, y: &V) -> i8 {
 }
 
 /// The certified contact of the posed grains `a` and `b` (module documentation), with `k_n` the
-/// pair's normal stiffness (for the rounded `k_n V_I`), and the level that certified an overlap.
+/// pair's normal stiffness (for the rounded `k_n V_I`), and the level that certified an overlap
+/// (0 the double-double level, then 1 + the index in [`LEVELS`]; the index of
+/// [`FilterCounts::overlap`]).
 pub fn lazy_contact(a: &Posed, b: &Posed, k_n: f64) -> (Lazy, usize) {
     let poly = match clip_all(a, b) {
         Clip::Empty => return (Lazy::Empty, 0),
         Clip::Uncertain => return (Lazy::Undecided(Stage::Combinatorics), 0),
         Clip::Solid(p) => p,
     };
+    if let Some(o) = construct::<Dd>(a, b, &poly, k_n, (), Precision(DD_NORMAL_BITS)) {
+        return (Lazy::Overlap(o), 0);
+    }
     for (level, &bits) in LEVELS.iter().enumerate() {
-        if let Some(o) = construct(a, b, &poly, k_n, Precision(bits)) {
-            return (Lazy::Overlap(o), level);
+        let p = Precision(bits);
+        if let Some(o) = construct::<Interval>(a, b, &poly, k_n, p, p) {
+            return (Lazy::Overlap(o), level + 1);
         }
     }
-    (Lazy::Undecided(Stage::Construction), LEVELS.len() - 1)
+    (Lazy::Undecided(Stage::Construction), LEVELS.len())
 }
