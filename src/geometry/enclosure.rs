@@ -46,10 +46,11 @@ pub struct LocalEnclosure {
     /// The exact centroid.
     pub(crate) centroid: V,
     /// MPFR enclosures at [`super::lazy::LEVELS`]`[0]` bits of the exact vertices and of the face
-    /// planes' integer coefficients (the certified contact's first level; once per shape).
+    /// planes' integer coefficients (the certified contact's first MPFR level; once per shape).
     pub(crate) mpfr_vertices: Vec<[Interval; 3]>,
     pub(crate) mpfr_planes: Vec<[Interval; 4]>,
-    /// Double-double balls of the same (the certified contact's double-double level); `None`
+    /// Double-double balls of the same, the planes scaled by
+    /// 2^-[`crate::exact::Plane::normal_bits`] (the certified contact's first level); `None`
     /// when a value is beyond the f64 range.
     pub(crate) dd_vertices: Option<Vec<[Dd; 3]>>,
     pub(crate) dd_planes: Option<Vec<[Dd; 4]>>,

@@ -291,7 +291,7 @@ fn side(pl: &FPlane, y: &V) -> i8 {
 
 /// The certified contact of the posed grains `a` and `b` (module documentation), with `k_n` the
 /// pair's normal stiffness (for the rounded `k_n V_I`), and the level that certified an overlap
-/// (0 the double-double level, then 1 + the index in [`LEVELS`]; the index of
+/// (0 the double-double level, then 1 + the index in `LEVELS`; the index of
 /// [`FilterCounts::overlap`]).
 pub fn lazy_contact(a: &Posed, b: &Posed, k_n: f64) -> (Lazy, usize) {
     let poly = match clip_all(a, b) {
