@@ -56,6 +56,14 @@ pub struct LocalEnclosure {
     pub(crate) dd_planes: Option<Vec<[Dd; 4]>>,
 }
 
+/// A face plane's coefficients scaled by 2^-[`crate::exact::Plane::normal_bits`] (positive: the
+/// same plane and direction; every use is homogeneous in them), so that huge integers stay in the
+/// f64 range.
+fn scaled_coefficients(plane: &crate::exact::Plane) -> [Rational; 4] {
+    let (c, bits) = (plane.coefficients(), plane.normal_bits());
+    std::array::from_fn(|k| Rational::from(&c[k]) >> bits)
+}
+
 impl LocalEnclosure {
     /// The enclosures of `p`'s vertices and face normals, and its sorted edges.
     pub fn of(p: &ConvexPolyhedron) -> LocalEnclosure {
@@ -68,12 +76,8 @@ impl LocalEnclosure {
             .faces()
             .iter()
             .map(|f| {
-                let c = f.plane.coefficients();
-                // Scaled by 2^-bits (positive: same direction) so huge integers stay in range.
-                let bits = f.plane.normal_bits();
-                let n = std::array::from_fn(|k| {
-                    F64Interval::from_rational(&(Rational::from(&c[k]) >> bits))
-                });
+                let c = scaled_coefficients(&f.plane);
+                let n = std::array::from_fn(|k| F64Interval::from_rational(&c[k]));
                 (n, f.corners[0])
             })
             .collect();
@@ -111,11 +115,8 @@ impl LocalEnclosure {
             .faces()
             .iter()
             .map(|f| {
-                // Scaled by 2^-bits like the f64 normals (the same plane; every use is
-                // homogeneous in a plane's coefficients), so huge integers stay in range.
-                let c = f.plane.coefficients();
-                let bits = f.plane.normal_bits();
-                let d = [0, 1, 2, 3].map(|k| Dd::from_rational(&(Rational::from(&c[k]) >> bits)));
+                let c = scaled_coefficients(&f.plane);
+                let d = [0, 1, 2, 3].map(|k| Dd::from_rational(&c[k]));
                 Some([d[0]?, d[1]?, d[2]?, d[3]?])
             })
             .collect();
