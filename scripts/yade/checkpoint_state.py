@@ -14,8 +14,9 @@
 # Shear forces: Law2_PolyhedraGeom_PolyhedraPhys_Volumetric keeps the shear force in one member of
 # the functor, not per contact (golden/yade/README.md): each contact's shearForce is the one before
 # it in the loop, rotated and projected onto its tangent plane, plus its own increment, capped.
-# After O.load that member starts from zero, so the first contact of the loop differs from an
-# uninterrupted run; the others carry on as in any step.
+# That member is the functor's, not an interaction's, so the first contacts of the loop after
+# O.load may differ from an uninterrupted run's; on the paper's stage the shear statistics of the
+# exported step and of the step after it agreed to four digits (docs/oedometer/paper-prep/README.md).
 #
 # Standard library only, besides YADE.
 
