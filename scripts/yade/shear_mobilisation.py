@@ -14,11 +14,15 @@
 # Standard library only.
 
 import argparse
-import json
 import math
+import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from common import dot, failer, load, norm, quantile  # noqa: E402
+
 QUANTILES = (0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 1.0)
+fail = failer("shear_mobilisation.py", 2)
 
 
 def vec(x, what):
@@ -27,35 +31,23 @@ def vec(x, what):
     return [float(c) for c in x]
 
 
-def dot(a, b):
-    return sum(p * q for p, q in zip(a, b))
-
-
-def nearest_rank(xs, q):
-    return xs[min(len(xs) - 1, max(0, math.ceil(q * len(xs)) - 1))]
-
-
 def stats(path, tan_phi):
-    with open(path) as fh:
-        doc = json.load(fh)
-    if doc.get("format") != "polyoracle-state/1":
-        raise ValueError("format: expected polyoracle-state/1, got %r" % doc.get("format"))
-    contacts = doc.get("contacts")
+    doc, contacts = load(path, "polyoracle-state/1", "contacts", fail)
     if not isinstance(contacts, list):
         raise ValueError("contacts: expected a list")
     m, cosines, prev = [], [], None
     for k, c in enumerate(contacts):
         where = "contacts[%d]" % k
         fn = c.get("normal_force")
-        n_mag = math.sqrt(dot(vec(fn, where + ".normal_force"), fn)) if isinstance(fn, list) else abs(float(fn))
+        n_mag = norm(vec(fn, where + ".normal_force")) if isinstance(fn, list) else abs(float(fn))
         fs = vec(c.get("shear_force"), where + ".shear_force")
         n = vec(c.get("normal"), where + ".normal")
-        s_mag = math.sqrt(dot(fs, fs))
+        s_mag = norm(fs)
         if n_mag > 0:
             m.append(s_mag / (tan_phi * n_mag))
         if prev is not None and s_mag > 0:
             p = [a - dot(prev, n) * b for a, b in zip(prev, n)]
-            p_mag = math.sqrt(dot(p, p))
+            p_mag = norm(p)
             if p_mag > 0:
                 cosines.append(dot(p, fs) / (p_mag * s_mag))
         prev = fs
@@ -66,10 +58,10 @@ def stats(path, tan_phi):
     if m:
         line += "; |F_s| / (tan(phi) |F_n|) at %s: %s; at the cap: %d" % (
             ", ".join("%g" % q for q in QUANTILES),
-            ", ".join("%.4g" % nearest_rank(m, q) for q in QUANTILES),
+            ", ".join("%.4g" % quantile(m, q) for q in QUANTILES),
             sum(1 for x in m if x > 0.999))
     if cosines:
-        line += "; cosine with the previous contact's shear force, median %.3f" % nearest_rank(cosines, 0.5)
+        line += "; cosine with the previous contact's shear force, median %.3f" % quantile(cosines, 0.5)
     return line
 
 
@@ -79,14 +71,12 @@ def main():
     ap.add_argument("states", nargs="+")
     a = ap.parse_args()
     if not (0 < a.friction < math.pi / 2):
-        sys.stderr.write("shear_mobilisation.py: --friction: expected an angle in (0, pi/2) rad\n")
-        return 2
+        fail("--friction: expected an angle in (0, pi/2) rad")
     for path in a.states:
         try:
             print(stats(path, math.tan(a.friction)))
-        except (OSError, ValueError, TypeError, AttributeError) as e:
-            sys.stderr.write("shear_mobilisation.py: %s: %s\n" % (path, e))
-            return 2
+        except (ValueError, TypeError, AttributeError) as e:
+            fail("%s: %s" % (path, e))
     return 0
 
 
