@@ -27,7 +27,8 @@
 //! A smaller configuration (scripts/oedometer/quick.json, the pipeline in seconds) checks that a run interrupted
 //! twice and restarted gives the same bytes as an uninterrupted one run with two jobs, and that a
 //! load stage begun without the `staves_fz` column continues in its own columns. Bad
-//! configurations exit 2 with the field named.
+//! configurations exit 2 with the field named. A load stage file run alone (`--stage`) gives the
+//! pipeline's bytes, runs an edited file as edited, and refuses bad stage files naming the field.
 
 mod common;
 use common::scratch;
@@ -644,4 +645,164 @@ fn bad_configurations_exit_2_naming_the_field() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--f0"));
+}
+
+fn stage_command(file: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_polyoracle"))
+        .args(["oedometer", "--quiet", "--stage"])
+        .arg(file)
+        .arg("-o")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+/// `oedometer --stage FILE`: the pipeline's own load stage file, run alone (stopped once and
+/// continued), gives the pipeline's files byte for byte (the VTK files but for their title line,
+/// the stage's name) and its summary record; the same file edited (no friction) is run as
+/// edited; bad stage files exit 2 naming the field, with nothing written.
+#[test]
+fn a_load_stage_file_run_alone_gives_the_pipelines_bytes() {
+    let d = scratch("stage");
+    let q = quick(&d.join("cfg"));
+    let pipeline = d.join("pipeline");
+    let (code, err) = finish(start(
+        &pipeline,
+        &[
+            "--config",
+            q.to_str().unwrap(),
+            "--f0",
+            "12.5",
+            "--jobs",
+            "1",
+        ],
+    ));
+    assert_eq!(code, 0, "{err}");
+    let variant = pipeline.join("f0-12.5");
+    let file = variant.join("stage.json");
+    let alone = d.join("alone");
+    let o = stage_command(&file, &alone, &["--stop-after", "100"]);
+    assert_eq!(o.status.code(), Some(3), "{o:?}");
+    let o = stage_command(&file, &alone, &[]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let mine = common::files_under(&variant, &["ledger.json", "section.png", "view.png"]);
+    let theirs = common::files_under(&alone, &[]);
+    for (p, bytes) in &mine {
+        let (_, other) = theirs
+            .iter()
+            .find(|(q, _)| q == p)
+            .unwrap_or_else(|| panic!("{}: not written by --stage", p.display()));
+        if p.extension().is_some_and(|e| e == "vtk" || e == "vtu") {
+            // Line 2 (legacy) or the title comment (XML) names the stage; the rest is the same.
+            let cut = |b: &[u8]| {
+                let t = String::from_utf8(b.to_vec()).unwrap();
+                t.lines()
+                    .filter(|l| !l.contains("f0-12.5"))
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            };
+            assert_eq!(cut(bytes), cut(other), "{}", p.display());
+        } else {
+            assert!(
+                bytes == other,
+                "{}: differs from the pipeline's",
+                p.display()
+            );
+        }
+    }
+    let ledger = |dir: &Path| {
+        let l = json(&dir.join("ledger.json"));
+        (l["step"].clone(), l["counts"].clone())
+    };
+    assert_eq!(ledger(&variant), ledger(&alone));
+    let summary = json(&alone.join("summary.json"));
+    assert_eq!(summary["format"], "polyoracle-oedometer-stage/1");
+    assert_eq!(summary["name"], json(&file)["name"]);
+    assert_eq!(summary["dt"], json(&pipeline.join("summary.json"))["dt"]);
+    assert_eq!(
+        summary["variant"],
+        json(&pipeline.join("summary.json"))["variants"][0]
+    );
+    for png in ["load_displacement.png", "section.png", "view.png"] {
+        let b = read_bytes(&alone.join(png));
+        assert!(b.starts_with(b"\x89PNG"), "{png}");
+    }
+    // The same packing without friction: the stage as edited, not the pipeline's.
+    let mut doc = json(&file);
+    for m in doc["materials"].as_array_mut().unwrap() {
+        m["friction"] = serde_json::json!(0.0);
+    }
+    let edited = d.join("frictionless.json");
+    std::fs::write(&edited, doc.to_string()).unwrap();
+    let free = d.join("frictionless");
+    let o = stage_command(&edited, &free, &[]);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let s = json(&free.join("summary.json"));
+    assert_eq!(s["variant"]["steps"], summary["variant"]["steps"]);
+    assert_ne!(
+        s["variant"]["peak_displacement"],
+        summary["variant"]["peak_displacement"]
+    );
+    let stage = json(&free.join("stage.json"));
+    assert_eq!(stage["materials"][1]["friction"], 0.0);
+    // Into a directory that holds another stage, or the pipeline's run: refused.
+    let o = stage_command(&edited, &alone, &[]);
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("another configuration"));
+    let o = stage_command(&file, &pipeline, &[]);
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("a run of the pipeline"));
+    // Bad stage files.
+    let base = json(&file);
+    type Edit = fn(&mut Value);
+    let cases: [(&str, Edit, &str); 7] = [
+        (
+            "no-record",
+            |v| {
+                v.as_object_mut().unwrap().remove("oedometer");
+            },
+            "oedometer: missing",
+        ),
+        (
+            "shape",
+            |v| v["oedometer"]["shape"] = "square".into(),
+            "oedometer.shape: expected \"haversine\"",
+        ),
+        (
+            "peak",
+            |v| v["oedometer"]["peak_force"] = (-1.0).into(),
+            "oedometer.peak_force: expected a positive number",
+        ),
+        (
+            "plate",
+            |v| v["oedometer"]["plate"] = "lid".into(),
+            "oedometer.plate: no body \"lid\"",
+        ),
+        (
+            "every",
+            |v| v["oedometer"]["output_every"] = 7.into(),
+            "oedometer.output_every",
+        ),
+        (
+            "extra",
+            |v| v["oedometer"]["speed"] = 1.into(),
+            "oedometer.speed: unknown key",
+        ),
+        ("scene", |v| v["dt"] = "fast".into(), "dt"),
+    ];
+    for (name, edit, want) in cases {
+        let mut v = base.clone();
+        edit(&mut v);
+        let f = d.join(format!("bad-{name}.json"));
+        std::fs::write(&f, v.to_string()).unwrap();
+        let out = d.join(format!("bad-{name}"));
+        let o = stage_command(&f, &out, &[]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(want) && err.contains("bad-"), "{name}: {err}");
+        assert!(!out.exists(), "{name}: wrote output");
+    }
+    let o = stage_command(&file, &d.join("x"), &["--f0", "5"]);
+    assert_eq!(o.status.code(), Some(2), "{o:?}");
 }

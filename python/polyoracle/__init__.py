@@ -12,6 +12,7 @@
 ``polyoracle-checkpoint/1``        :class:`Checkpoint`
 ``polyoracle-state/1``             :class:`State`
 ``polyoracle-oedometer-summary/1`` :class:`Summary`
+``polyoracle-oedometer-stage/1``   :class:`StageSummary`
 ``*.csv``                          :class:`Table`
 =================================  ===============================
 
@@ -35,6 +36,7 @@ from ._formats import (
     Result,
     Results,
     Scene,
+    StageSummary,
     State,
     Summary,
     from_json,
@@ -67,6 +69,7 @@ __all__ = [
     "Checkpoint",
     "State",
     "Summary",
+    "StageSummary",
     "Table",
 ]
 

@@ -21,6 +21,7 @@ __all__ = [
     "Checkpoint",
     "State",
     "Summary",
+    "StageSummary",
 ]
 
 
@@ -549,10 +550,8 @@ class State(Document):
         return _array([c.get(key) for c in self.contacts], exact)
 
 
-class Summary(Document):
-    """An oedometer summary ``polyoracle-oedometer-summary/1`` (``summary.json``)."""
-
-    FORMAT = "polyoracle-oedometer-summary/1"
+class _OedometerDocument(Document):
+    """An oedometer output with a ``name`` and a time step ``dt`` (s)."""
 
     @property
     def name(self):
@@ -561,6 +560,12 @@ class Summary(Document):
     @property
     def dt(self):
         return values(self.raw["dt"])
+
+
+class Summary(_OedometerDocument):
+    """An oedometer summary ``polyoracle-oedometer-summary/1`` (``summary.json``)."""
+
+    FORMAT = "polyoracle-oedometer-summary/1"
 
     @property
     def variants(self):
@@ -575,9 +580,21 @@ class Summary(Document):
         raise KeyError("no variant with f0 = %r" % (f0,))
 
 
+class StageSummary(_OedometerDocument):
+    """The summary of one load stage run from its file, ``polyoracle-oedometer-stage/1``
+    (``summary.json`` of ``polyoracle oedometer --stage``)."""
+
+    FORMAT = "polyoracle-oedometer-stage/1"
+
+    @property
+    def variant(self):
+        """The stage's record (a plain dict), as a variant's in :class:`Summary`."""
+        return plain(self.raw["variant"])
+
+
 FORMATS = {
     cls.FORMAT: cls
-    for cls in (Results, Cases, GrainLibrary, Scene, Checkpoint, State, Summary)
+    for cls in (Results, Cases, GrainLibrary, Scene, Checkpoint, State, Summary, StageSummary)
 }
 
 

@@ -395,6 +395,11 @@ def check_oedometer(work):
     check.bits("summary peak_displacement", v["peak_displacement"], series["displacement"].max())
     check.bits("summary residual_displacement", v["residual_displacement"], series["displacement"][-1])
     check.bits("summary peak_plate_force", v["peak_plate_force"], series["plate_fz"].max())
+    # the same stage run alone from its file (--stage): its summary holds the same record
+    alone = po.load(os.path.join(work, "oed-stage", "summary.json"))
+    check.equal("stage summary name", alone.name, scene.name)
+    check.bits("stage summary dt", alone.dt, summary.dt)
+    check.equal("stage summary variant", alone.variant, v)
     # preparation: the fall stage's series against its final checkpoint and the summary
     fall_dir = os.path.join(out, "prep", "fall")
     fall = po.load(os.path.join(fall_dir, "final.json"))
@@ -420,7 +425,8 @@ def check_oedometer(work):
     n_exact, n_vtk = check_world(check, final, state, po.load(os.path.join(work, "oed-at.json")),
                                  os.path.join(stage, "vtk", "end.vtu"))
     n_pieces = len(final.pieces)
-    check.name += (": series, breakages, summary, fall stage, settled = stage (%d bodies), "
+    check.name += (": series, breakages, summary, --stage summary, fall stage, "
+                   "settled = stage (%d bodies), "
                    "world vertices (%d exact, %d f64, %d pieces)" % (n_same, n_exact, n_vtk, n_pieces))
     return check
 

@@ -30,7 +30,8 @@ SCHEMAS = os.path.join(REPO, "golden", "schema")
 # format tag "polyoracle-NAME/1" -> (schema file NAME-1, JSON pointer of the subschema: the root)
 FORMATS = {f"polyoracle-{name}/1": (f"{name}-1", "") for name in (
     "cases", "results", "state", "scene", "checkpoint", "grains", "grain-vertices", "grain-stats",
-    "filter-counts", "ledger", "audit-thresholds", "audit", "oedometer", "oedometer-summary")}
+    "filter-counts", "ledger", "audit-thresholds", "audit", "oedometer", "oedometer-summary",
+    "oedometer-stage")}
 
 # Files known by their path (glob on the path relative to the repository or to a run's output
 # directory, or on the base name), first match wins. A configuration file for --config holds only

@@ -6,7 +6,10 @@ use super::{progress_bar, read_json};
 use clap::Args;
 use polyoracle::fs::write_atomically;
 use polyoracle::scenario::oedometer::resolve;
-use polyoracle::scenario::oedometer::{OedometerError, Options, report, run};
+use polyoracle::scenario::oedometer::{
+    OedometerError, Options, Progress as StageProgress, report, run, run_load_stage, stage_report,
+};
+use serde_json::Value;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -27,6 +30,8 @@ use std::time::Instant;
 /// --stop-after, 4 when a step makes the state non-finite (the stage's last checkpoint is
 /// kept), 130 when interrupted (temporary files removed; run the same command again to
 /// resume).
+///
+/// With --stage FILE it runs one load stage from its scene file instead (see --stage).
 #[derive(Args)]
 pub struct Oedometer {
     /// The preset the configuration starts from: smoke (minutes) or paper (the full test).
@@ -54,6 +59,15 @@ pub struct Oedometer {
     /// length.
     #[arg(long, value_name = "STEPS")]
     stop_after: Option<u64>,
+    /// Run one load stage from its scene file instead of the pipeline: a variant's
+    /// OUTDIR/f0-<MPa>/stage.json (the settled packing, the plate, crushing and the load record)
+    /// as it is, or edited (other materials, load or strength on the same packing). Its files
+    /// go into OUTDIR itself, as a variant's into its directory, with summary.json
+    /// (polyoracle-oedometer-stage/1), load_displacement.png, section.png and view.png; the
+    /// pipeline's own file gives the pipeline's bytes. Goes with --stop-after and --quiet only;
+    /// run the same command again to continue.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["preset", "config", "f0", "prepare_only", "jobs", "print_config"])]
+    stage: Option<PathBuf>,
     /// No progress output (neither the bar on a terminal nor the progress lines in a log)
     #[arg(long)]
     quiet: bool,
@@ -64,6 +78,9 @@ pub struct Oedometer {
 
 impl Oedometer {
     pub fn run(self) -> Result<Status, Failure> {
+        if let Some(file) = &self.stage {
+            return self.run_stage(file);
+        }
         let output = &self.output;
         let over = match &self.config {
             Some(p) => Some((p.display().to_string(), read_json(p)?)),
@@ -103,17 +120,6 @@ impl Oedometer {
             say!("configuration written to {}", p.display());
             return Ok(Status::Done);
         }
-        polyoracle::fs::set_interrupt_note(format!(
-            "finished stages and the running stage's last checkpoint are kept in {}; run the same command again to continue",
-            output.display()
-        ));
-        let bar = progress_bar(
-            1,
-            "step",
-            self.quiet,
-            "{elapsed_precise} {prefix} [{bar:30}] {pos}/{len} {msg}",
-        )?;
-        let mut stage = String::new();
         let started = Instant::now();
         let jobs = self.jobs.map_or_else(
             || std::thread::available_parallelism().map_or(1, |n| n.get()),
@@ -124,23 +130,15 @@ impl Oedometer {
             stop_after: self.stop_after,
             jobs,
         };
-        let result = run(&doc, &cfg, output, &opts, &mut |p| {
-            if p.stage != stage {
-                stage = p.stage.clone();
-                bar.set_prefix(format!("oedometer {}", p.stage));
-            }
-            bar.set_length(p.max_steps.max(1));
-            bar.set_message(format!("{}, t = {:.4} s", p.phase, p.time));
-            bar.set_position(p.step);
-        });
-        bar.finish_and_clear();
-        let summary = match result {
-            Ok(s) => s,
-            Err(OedometerError::Interrupted(n)) => {
-                say!("stopped after {n} steps as asked; run the same command again to resume");
-                return Ok(Status::Stopped);
-            }
-            Err(e) => return Err(e.into()),
+        let note = format!(
+            "finished stages and the running stage's last checkpoint are kept in {}; run the same command again to continue",
+            output.display()
+        );
+        let Some(summary) = with_progress(self.quiet, note, |progress| {
+            run(&doc, &cfg, output, &opts, progress)
+        })?
+        else {
+            return Ok(Status::Stopped);
         };
         if self.prepare_only {
             say!(
@@ -161,5 +159,76 @@ impl Oedometer {
             output.display()
         );
         Ok(Status::Done)
+    }
+
+    /// `--stage FILE`: one load stage from its file into OUTDIR, then its chart and pictures.
+    fn run_stage(&self, file: &std::path::Path) -> Result<Status, Failure> {
+        let output = &self.output;
+        let doc = read_json(file)?;
+        let started = Instant::now();
+        let opts = Options {
+            prepare_only: false,
+            stop_after: self.stop_after,
+            jobs: 1,
+        };
+        let name = file.display().to_string();
+        let note = format!(
+            "the stage's last checkpoint is kept in {}; run the same command again to continue",
+            output.display()
+        );
+        let Some(summary) = with_progress(self.quiet, note, |progress| {
+            run_load_stage(&doc, &name, output, &opts, progress)
+        })?
+        else {
+            return Ok(Status::Stopped);
+        };
+        let stage = summary["name"].as_str().unwrap_or("stage").to_string();
+        // Any error of the report is exit status 1, whatever its kind.
+        stage_report(output, &stage).or_failed()?;
+        let v = &summary["variant"];
+        say!(
+            "oedometer stage {stage}: {} steps, {} breakage(s), peak displacement {:.2} mm, in {:.1} s; results in {}",
+            v["steps"],
+            v["breakages"],
+            v["peak_displacement"].as_f64().unwrap_or(f64::NAN) * 1e3,
+            started.elapsed().as_secs_f64(),
+            output.display()
+        );
+        Ok(Status::Done)
+    }
+}
+
+/// Runs `job` with a progress bar (the stage, its phase, simulated time and ETA) and `note` for
+/// an interruption; `None` when it stopped as asked (--stop-after), after saying so.
+fn with_progress(
+    quiet: bool,
+    note: String,
+    job: impl FnOnce(&mut dyn FnMut(StageProgress)) -> Result<Value, OedometerError>,
+) -> Result<Option<Value>, Failure> {
+    polyoracle::fs::set_interrupt_note(note);
+    let bar = progress_bar(
+        1,
+        "step",
+        quiet,
+        "{elapsed_precise} {prefix} [{bar:30}] {pos}/{len} {msg}",
+    )?;
+    let mut stage = String::new();
+    let result = job(&mut |p| {
+        if p.stage != stage {
+            stage = p.stage.clone();
+            bar.set_prefix(format!("oedometer {}", p.stage));
+        }
+        bar.set_length(p.max_steps.max(1));
+        bar.set_message(format!("{}, t = {:.4} s", p.phase, p.time));
+        bar.set_position(p.step);
+    });
+    bar.finish_and_clear();
+    match result {
+        Ok(s) => Ok(Some(s)),
+        Err(OedometerError::Interrupted(n)) => {
+            say!("stopped after {n} steps as asked; run the same command again to resume");
+            Ok(None)
+        }
+        Err(e) => Err(e.into()),
     }
 }

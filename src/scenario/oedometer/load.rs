@@ -6,10 +6,10 @@ use super::drivers::{LOAD_HEAD_WITHOUT_STAVES, Load, cos_cr, crushable_volume, s
 use super::prepare::{Prep, materials_json};
 use super::stage::{Budget, run_stage, series_head};
 use super::{
-    OedometerError, Options, Progress, Res, is_grain, mass_of, read_rows, restore, root_of,
-    steps_for, variant_name, write_timing,
+    BALLAST, OedometerError, Options, Progress, Res, is_grain, mass_of, read_rows, restore,
+    root_of, steps_for, variant_name, write_json, write_timing,
 };
-use crate::dem::file::parse_scene;
+use crate::dem::file::{SceneFile, parse_scene};
 use crate::dem::scene::Scene;
 use crate::exact::exact_f64;
 use crate::exact::{rational_string, rational_to_f64};
@@ -78,7 +78,23 @@ fn body_index(scene: &Scene, name: &str) -> Res<usize> {
         .bodies
         .iter()
         .position(|b| b.name == name)
-        .ok_or_else(|| OedometerError::Failed(format!("no body \"{name}\" in the load stage")))
+        .ok_or_else(|| OedometerError::Input(format!("no body \"{name}\" in the load stage")))
+}
+
+/// A load stage's load schedule and what its summary record needs besides its scene.
+struct LoadSpec {
+    /// The loaded body's name.
+    plate: String,
+    /// The peak load (N), the loading and unloading times (s).
+    peak: f64,
+    load_time: f64,
+    unload_time: f64,
+    /// The time step (s).
+    dt: f64,
+    /// The strength f0 of the stage's crushing (Pa), for the record.
+    f0: f64,
+    /// The ballast's density (kg/m^3), for the removed mass.
+    density: f64,
 }
 
 /// One variant's load stage; its summary record.
@@ -92,13 +108,43 @@ fn load_variant(
     progress: &mut dyn FnMut(Progress),
 ) -> Res<Value> {
     let name = variant_name(f0);
-    let dir = out.join(&name);
     let doc = load_doc(cfg, &prep.settled, top, prep.dt, f0);
     let start = parse_scene(&doc).map_err(|e| OedometerError::Failed(e.to_string()))?;
-    let plate = body_index(&start.scene, "plate")?;
+    let spec = LoadSpec {
+        plate: "plate".into(),
+        peak: cfg.peak_force,
+        load_time: cfg.load_time,
+        unload_time: cfg.unload_time,
+        dt: prep.dt,
+        f0,
+        density: cfg.ballast.density,
+    };
+    load_stage(
+        &name,
+        &out.join(&name),
+        &doc,
+        &start,
+        &spec,
+        budget,
+        progress,
+    )
+}
+
+/// Runs (or resumes, or reads back when done) the load stage `doc` (parsed: `start`) in `dir`;
+/// its summary record.
+fn load_stage(
+    name: &str,
+    dir: &Path,
+    doc: &Value,
+    start: &SceneFile,
+    spec: &LoadSpec,
+    budget: &mut Budget,
+    progress: &mut dyn FnMut(Progress),
+) -> Res<Value> {
+    let plate = body_index(&start.scene, &spec.plate)?;
     let floor = body_index(&start.scene, "floor")?;
     let begun_without_staves = dir.join("checkpoint.json").exists()
-        && series_head(&dir).as_deref() == Some(LOAD_HEAD_WITHOUT_STAVES);
+        && series_head(dir).as_deref() == Some(LOAD_HEAD_WITHOUT_STAVES);
     let staves = (!begun_without_staves).then(|| {
         (0..start.scene.bodies.len())
             .filter(|&i| start.scene.bodies[i].name.starts_with("stave"))
@@ -110,14 +156,14 @@ fn load_variant(
         staves,
         plate_z0: start.scene.bodies[plate].state.pos[2],
         volume0: crushable_volume(&start.scene),
-        peak: cfg.peak_force,
-        load_time: cfg.load_time,
-        unload_time: cfg.unload_time,
+        peak: spec.peak,
+        load_time: spec.load_time,
+        unload_time: spec.unload_time,
         steps: start.steps,
-        peak_step: steps_for(cfg.load_time, prep.dt),
-        dt: prep.dt,
+        peak_step: steps_for(spec.load_time, spec.dt),
+        dt: spec.dt,
     };
-    let (_, end) = run_stage(&name, &dir, &doc, &driver, budget, progress)?;
+    let (_, end) = run_stage(name, dir, doc, &driver, budget, progress)?;
     // The state at the peak load (the last state itself when the stage ends there).
     let peak = if dir.join("peak.json").exists() {
         Some(restore(&dir.join("peak.json"))?.scene)
@@ -138,14 +184,13 @@ fn load_variant(
         .iter()
         .map(|b| root_of(&end, b.body))
         .collect();
-    let quasi_static = quasi_static(cfg, &driver, &rows, &start.scene);
+    let quasi_static = quasi_static(spec, &driver, &rows, &start.scene);
     let m0 = mass_of(&start.scene);
     let m1 = mass_of(&end);
     let removed_volume = Rational::from(&driver.volume0 - &crushable_volume(&end));
-    let density = cfg.ballast.density;
-    let removed_mass = Rational::from(&removed_volume * &exact_f64(density));
+    let removed_mass = Rational::from(&removed_volume * &exact_f64(spec.density));
     Ok(json!({
-        "f0": f0,
+        "f0": spec.f0,
         "steps": end.step,
         "grains_at_start": start.scene.bodies.iter().filter(|b| is_grain(b)).count(),
         "bodies_at_end": end.bodies.iter().filter(|b| b.active && end.materials[b.material].crushable).count(),
@@ -164,6 +209,128 @@ fn load_variant(
         "energy": {"at_peak": peak.map(|p| energy_balance(&start.scene, &p)),
                    "at_end": energy_balance(&start.scene, &end)},
     }))
+}
+
+/// The format of a stage summary ([`run_load_stage`]).
+pub const STAGE_SUMMARY_FORMAT: &str = "polyoracle-oedometer-stage/1";
+
+/// The keys of a load stage's `oedometer` record.
+const LOAD_RECORD_KEYS: [&str; 7] = [
+    "format",
+    "plate",
+    "peak_force",
+    "load_time",
+    "unload_time",
+    "shape",
+    "output_every",
+];
+
+/// Runs one load stage from its scene file alone (`polyoracle oedometer --stage`): `doc`, read
+/// from `file` (named in errors), is a load stage as the pipeline writes it (a variant's
+/// `stage.json`: the settled packing, the plate, `crushing` and the `oedometer` record), as it
+/// is or edited (other materials, load or strength on the same packing). Its files go into `out`
+/// itself, as a variant's into its directory, and `out/summary.json`
+/// ([`STAGE_SUMMARY_FORMAT`]: the stage's name, dt and its record, the same as the pipeline's
+/// `variants` entry for the same file). Resumes, or reads back, what an earlier run of the same
+/// file left in `out`; a stage file the pipeline itself wrote gives the pipeline's bytes.
+/// Bad input (the file's fields, an `out` holding a pipeline's run) is
+/// [`OedometerError::Input`], checked before anything is written.
+pub fn run_load_stage(
+    doc: &Value,
+    file: &str,
+    out: &Path,
+    opts: &Options,
+    progress: &mut dyn FnMut(Progress),
+) -> Res<Value> {
+    let bad = |field: &str, what: &str| OedometerError::Input(format!("{file}: {field}: {what}"));
+    let rec = doc.get("oedometer").ok_or_else(|| {
+        bad(
+            "oedometer",
+            "missing: not a load stage (the pipeline writes one per variant, its stage.json)",
+        )
+    })?;
+    let Some(obj) = rec.as_object() else {
+        return Err(bad("oedometer", "expected an object"));
+    };
+    if let Some(k) = obj.keys().find(|k| !LOAD_RECORD_KEYS.contains(&k.as_str())) {
+        return Err(bad(&format!("oedometer.{k}"), "unknown key"));
+    }
+    let text = |k: &str, want: &str| -> Res<()> {
+        match rec.get(k).and_then(Value::as_str) {
+            Some(s) if s == want => Ok(()),
+            _ => Err(bad(
+                &format!("oedometer.{k}"),
+                &format!("expected {want:?}"),
+            )),
+        }
+    };
+    text("format", "polyoracle-oedometer-load/1")?;
+    text("shape", "haversine")?;
+    let positive = |k: &str| -> Res<f64> {
+        rec.get(k)
+            .and_then(Value::as_f64)
+            .filter(|x| x.is_finite() && *x > 0.0)
+            .ok_or_else(|| bad(&format!("oedometer.{k}"), "expected a positive number"))
+    };
+    let (peak, load_time, unload_time) = (
+        positive("peak_force")?,
+        positive("load_time")?,
+        positive("unload_time")?,
+    );
+    let start = parse_scene(doc).map_err(|e| OedometerError::Input(format!("{file}: {e}")))?;
+    let plate = rec
+        .get("plate")
+        .and_then(Value::as_str)
+        .ok_or_else(|| bad("oedometer.plate", "expected the name of a body"))?;
+    body_index(&start.scene, plate).map_err(|e| bad("oedometer.plate", &e.to_string()))?;
+    body_index(&start.scene, "floor").map_err(|e| bad("bodies", &e.to_string()))?;
+    match rec.get("output_every").and_then(Value::as_u64) {
+        Some(n) if n == start.output_every => {}
+        _ => {
+            return Err(bad(
+                "oedometer.output_every",
+                &format!(
+                    "expected the scene's output.every, {} (the rows of both engines)",
+                    start.output_every
+                ),
+            ));
+        }
+    }
+    let Some(crushing) = &start.scene.crushing else {
+        return Err(bad(
+            "crushing",
+            "missing: a load stage crushes its grains (its record names f0)",
+        ));
+    };
+    let f0 = rational_to_f64(&crushing.splitting.strength.f0);
+    let Some(ballast) = start.scene.materials.get(BALLAST).filter(|m| m.crushable) else {
+        return Err(bad(
+            "materials[0]",
+            "expected the ballast (crushable), as the pipeline writes it",
+        ));
+    };
+    let density = ballast.density;
+    if out.join("config.json").exists() {
+        return Err(OedometerError::Input(format!(
+            "{}: this directory holds a run of the pipeline; run the stage into a new directory",
+            out.display()
+        )));
+    }
+    let spec = LoadSpec {
+        plate: plate.to_string(),
+        peak,
+        load_time,
+        unload_time,
+        dt: start.scene.params.dt,
+        f0,
+        density,
+    };
+    let mut budget = Budget(opts.stop_after, 0);
+    let variant = load_stage(&start.name, out, doc, &start, &spec, &mut budget, progress)?;
+    let record = json!({"format": STAGE_SUMMARY_FORMAT, "name": start.name,
+                        "dt": spec.dt, "variant": variant});
+    write_json(&out.join("summary.json"), &record)?;
+    Ok(record)
 }
 
 /// The energy balance of a load stage from its start to `now` (J): what the plate's load and
@@ -200,7 +367,7 @@ pub const AFTER_BREAKAGE: f64 = 0.005;
 /// plate's measure is given over every row and over the rows outside [`AFTER_BREAKAGE`] after a
 /// breakage (rows whose breakage count changed).
 fn quasi_static(
-    cfg: &Config,
+    spec: &LoadSpec,
     load: &Load,
     rows: &[std::collections::BTreeMap<String, f64>],
     start: &Scene,
@@ -223,7 +390,7 @@ fn quasi_static(
             continue;
         }
         let net = get(r, "plate_fz") - load.force(n - 1) + plate_weight;
-        let ratio = net.abs() / cfg.peak_force;
+        let ratio = net.abs() / spec.peak;
         if ratio > worst.0 {
             worst = (ratio, n);
         }
@@ -236,7 +403,7 @@ fn quasi_static(
         .find(|r| get(r, "step") as u64 == load.peak_step && r.contains_key("staves_fz"))
         .map(|r| {
             let (p, fl, st) = (get(r, "plate_fz"), get(r, "floor_fz"), get(r, "staves_fz"));
-            let weight = cfg.ballast.density * get(r, "volume") * g;
+            let weight = spec.density * get(r, "volume") * g;
             json!({"grains_imbalance": (weight - (p + fl + st)).abs() / p,
                    "wall_share": -st / p})
         });

@@ -27,6 +27,11 @@
 //!    rounded), with crushing on. Snapshots (VTK, checkpoint) at the start, at the peak and after
 //!    unloading.
 //!
+//! One load stage can also run from its scene file alone ([`run_load_stage`], `polyoracle
+//! oedometer --stage`): a variant's `stage.json`, as it is or edited (other materials, load or
+//! strength on the same packing), with the same driver, so the pipeline's own file gives the
+//! pipeline's bytes (tested); [`stage_report`] draws its chart and pictures.
+//!
 //! The report ([`report`]) gathers the variants (and YADE's runs of the same load stages, if
 //! present in `OUTDIR/yade/`) into one load-displacement chart, breakage and removed-mass charts,
 //! cross-section pictures and `summary.json`. Formats: golden/README.md, "Oedometer".
@@ -41,8 +46,8 @@ pub use crate::scenario::config::{
     CONFIG_FORMAT, Config, MaterialConfig, PRESETS, SettleConfig, preset, resolve,
 };
 pub use drivers::{LOAD_HEAD, load_at, unbalanced};
-pub use load::AFTER_BREAKAGE;
-pub use report::report;
+pub use load::{AFTER_BREAKAGE, STAGE_SUMMARY_FORMAT, run_load_stage};
+pub use report::{report, stage_report};
 
 use crate::dem::body::Motion;
 use crate::dem::file::{SceneFile, parse_scene, restore_checkpoint};

@@ -85,6 +85,31 @@ fn pictures(dir: &Path, label: &str) -> Res<()> {
     Ok(())
 }
 
+/// The report of one load stage run from its file into `out` ([`super::run_load_stage`]):
+/// `load_displacement.png` (its applied load against the plate's displacement), `section.png`
+/// and `view.png` at its three snapshots, titled with the stage's `name`.
+pub fn stage_report(out: &Path, name: &str) -> Res<()> {
+    use crate::report::plot::{line_chart, png_atomically};
+    let rows = read_rows(&out.join("series.csv"))?;
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter_map(|r| Some((r.get("displacement")? * 1e3, r.get("applied_force")? * 1e-3)))
+        .collect();
+    let title = format!("oedometer stage {name}: load against displacement");
+    let series = [(name.to_string(), pts)];
+    png_atomically(&out.join("load_displacement.png"), |q| {
+        line_chart(
+            q,
+            &title,
+            "plate displacement (mm)",
+            "applied load (kN)",
+            &series,
+        )
+    })
+    .map_err(OedometerError::Failed)?;
+    pictures(out, name)
+}
+
 /// The report over the finished variants in `out` (and YADE's runs in `out/yade/<variant>.csv`):
 /// `load_displacement.csv` (all rows, with variant and engine columns), `load_displacement.png`
 /// and `.svg` (applied load against plate displacement), `breakages.png` and `removed_mass.png`
