@@ -532,7 +532,13 @@ fn a_grain_crushed_between_plates_breaks_conserving_mass() {
     run("one", &[]);
     run("cut", &["--stop-after", &(b.step + 20).to_string()]);
     run("cut", &["--resume"]);
-    for name in ["final.json", "series.csv", "bodies.csv", "breakages.csv"] {
+    for name in [
+        "final.json",
+        "series.csv",
+        "bodies.csv",
+        "breakages.csv",
+        "crushing.csv",
+    ] {
         let a = std::fs::read_to_string(dir.join("one").join(name)).unwrap();
         assert_eq!(
             a,

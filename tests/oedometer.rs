@@ -161,6 +161,13 @@ fn independent_checks(dir: &Path) {
         let end = restore_checkpoint(&json(&vd.join("final.json")))
             .unwrap()
             .scene;
+        crushing_checks(
+            &name,
+            &vd,
+            &start,
+            &lines[1..],
+            v["steps"].as_u64().unwrap(),
+        );
         let removed = crushable_volume(&start) - crushable_volume(&end);
         assert!(removed >= 0);
         assert_eq!(
@@ -199,6 +206,64 @@ fn independent_checks(dir: &Path) {
         assert!(read_bytes(&dir.join(f)).starts_with(b"\x89PNG"), "{f}");
     }
     assert!(read(&dir.join("load_displacement.svg")).contains("<svg"));
+}
+
+/// `crushing.csv` against the stage: a row per crushing check (every `every` steps of the
+/// scene's crushing), whose `splits` are the breakages of `breakages.csv` at its step; its
+/// closest body has sigma_e <= f_t where nothing split, and at least the sigma_e / f_t of every
+/// breakage at its step (compared exactly on the f64s).
+fn crushing_checks(name: &str, dir: &Path, start: &Scene, breakages: &[&str], steps: u64) {
+    let every = start.crushing.as_ref().unwrap().every;
+    let text = read(&dir.join("crushing.csv"));
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("step,time,checked,undecided,splits,body,sigma_e,f_t"),
+        "{name}"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(
+        rows.len() as u64,
+        steps / every,
+        "{name}: crushing.csv rows"
+    );
+    let q = |x: &str| Rational::from_f64(x.parse::<f64>().unwrap()).unwrap();
+    let mut split_rows = 0;
+    for (k, r) in rows.iter().enumerate() {
+        let step = (k as u64 + 1) * every;
+        assert_eq!(r[0].parse::<u64>().unwrap(), step, "{name}: {r:?}");
+        assert_eq!(
+            r[1].parse::<f64>().unwrap(),
+            step as f64 * start.params.dt,
+            "{name}: {r:?}"
+        );
+        let here: Vec<Vec<&str>> = breakages
+            .iter()
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|b| b[0].parse::<u64>().unwrap() == step)
+            .collect();
+        assert_eq!(r[4].parse::<usize>().unwrap(), here.len(), "{name}: {r:?}");
+        if r[5].is_empty() {
+            assert_eq!(r[2], "0", "{name}: {r:?}");
+            continue;
+        }
+        let (se, ft) = (q(r[6]), q(r[7]));
+        if here.is_empty() {
+            assert!(se <= ft, "{name}: nothing split, yet {r:?}");
+        }
+        for b in &here {
+            split_rows += 1;
+            assert!(
+                q(b[4]) * &ft <= se.clone() * q(b[5]),
+                "{name}: breakage {b:?} closer than {r:?}"
+            );
+        }
+    }
+    assert_eq!(
+        split_rows,
+        breakages.len(),
+        "{name}: breakages off the checks"
+    );
 }
 
 /// The summary's energy balance against the plate's path: with a row at every step, the plate's

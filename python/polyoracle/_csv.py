@@ -14,7 +14,9 @@ import numpy as np
 __all__ = ["Table"]
 
 #: Columns of integers (steps, body indices, counts).
-INTEGER_COLUMNS = frozenset(["step", "body", "a", "b", "contacts", "bodies", "breakages"])
+INTEGER_COLUMNS = frozenset(
+    ["step", "body", "a", "b", "contacts", "bodies", "breakages", "checked", "undecided", "splits"]
+)
 #: Columns holding a space-separated list per row (breakages.csv).
 LIST_COLUMNS = {"pieces": "int", "piece_volumes": "f64"}
 
@@ -84,10 +86,12 @@ class Table:
 
     def column(self, name, exact=False):
         """A column: int64 for integer columns (step, body, a, b, contacts, bodies,
-        breakages); for ``pieces`` a list of int64 arrays and for ``piece_volumes`` a list of
-        float64 arrays (one per row); for text columns (``phase``, ``variant``, ``engine``) an
-        array of strings; else float64, an empty field NaN. ``exact=True`` gives the floats as
-        Fractions of their exact binary value (None for an empty field)."""
+        breakages, and checked, undecided, splits of crushing.csv; with an empty field, such as
+        crushing.csv's body where no body was checked, float64 with NaN); for ``pieces`` a list
+        of int64 arrays and for ``piece_volumes`` a list of float64 arrays (one per row); for
+        text columns (``phase``, ``variant``, ``engine``) an array of strings; else float64, an
+        empty field NaN. ``exact=True`` gives the floats as Fractions of their exact binary
+        value (None for an empty field)."""
         key = (name, exact)
         if key in self._cache:
             return self._cache[key]

@@ -90,13 +90,38 @@ pub struct Split {
 }
 
 /// What one crushing check decides: the splits, in body order, and the number of undecided
-/// checks (counted as intact).
+/// checks (counted as intact); and how close the bodies came to their strengths.
 #[derive(Clone, Debug, Default)]
 pub struct Check {
     /// The bodies that split.
     pub splits: Vec<Split>,
     /// Checks left undecided at the precision cap.
     pub undecided: u64,
+    /// What the check found, for `crushing.csv`.
+    pub record: CheckRecord,
+}
+
+/// One crushing check at a glance (a row of `crushing.csv`): the bodies checked, undecided and
+/// split, and the body closest to its strength.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CheckRecord {
+    /// The step of the check.
+    pub step: u64,
+    /// Bodies checked (active free crushable bodies with contacts).
+    pub checked: u64,
+    /// Of them, undecided at the precision cap.
+    pub undecided: u64,
+    /// Of them, split.
+    pub splits: u64,
+    /// The checked body with the largest sigma_e / f_t, with its sigma_e and f_t (Pa, the
+    /// reported f64s: correctly rounded where certified), ranked by the exact quotients of
+    /// those f64s (the first body of equal ones); `None` when no body was checked.
+    pub closest: Option<(usize, f64, f64)>,
+}
+
+/// Whether sigma_e / f_t of `a` exceeds that of `b` (f_t > 0), exactly on the f64s.
+fn closer(a: (f64, f64), b: (f64, f64)) -> bool {
+    exact_f64(a.0) * exact_f64(b.1) > exact_f64(b.0) * exact_f64(a.1)
 }
 
 /// The loads on body `b` in this step: contact points and forces on it, exact.
@@ -131,6 +156,7 @@ pub fn check(
     step: u64,
 ) -> Check {
     let mut out = Check::default();
+    out.record.step = step;
     for (b, body) in bodies.iter().enumerate() {
         if !body.active || body.motion != Motion::Free || !materials[body.material].crushable {
             continue;
@@ -143,13 +169,23 @@ pub fn check(
         let Ok(a) = check_with(&body.volume, &reference, &loads, &c.splitting, precision) else {
             continue; // a stress beyond the f64 range: no decision (cannot happen for f64 loads)
         };
+        out.record.checked += 1;
+        let here = (a.sigma_e.f64, a.f_t.f64);
+        if out
+            .record
+            .closest
+            .is_none_or(|(_, se, ft)| closer(here, (se, ft)))
+        {
+            out.record.closest = Some((b, here.0, here.1));
+        }
         match a.decision {
             Decision::Intact => continue,
             Decision::Undecided => {
                 out.undecided += 1;
+                out.record.undecided += 1;
                 continue;
             }
-            Decision::Split => {}
+            Decision::Split => out.record.splits += 1,
         }
         let density = materials[body.material].density;
         let mut split = Split {

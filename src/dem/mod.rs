@@ -18,7 +18,7 @@ pub mod vec;
 pub(crate) mod vtk;
 
 pub use body::{Body, BodyError, Motion, State as BodyState};
-pub use crush::{Breakage, Crushing, PieceRecord};
+pub use crush::{Breakage, CheckRecord, Crushing, PieceRecord};
 pub use file::{SceneFile, checkpoint_json, parse_scene, restore_checkpoint, scene_at};
 pub use integrator::Energy;
 pub use law::{ContactForces, ContactRecord, ContactState, Material, tan_correctly_rounded};

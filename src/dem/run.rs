@@ -12,6 +12,9 @@
 //! - `breakages.csv`: every breakage (crushing): step, parent body, new bodies, sigma_e, f_t,
 //!   the parent's volume and the new bodies' volumes (space-separated; correctly rounded from
 //!   the exact volumes), removed volume and mass;
+//! - `crushing.csv` (scenes with crushing): one row per crushing check: the bodies checked,
+//!   undecided and split, and the body closest to its strength (the largest sigma_e / f_t) with
+//!   its sigma_e and f_t;
 //! - `vtk/NAME_STEP.vtk`: legacy VTK PolyData of every body's exact world shape rounded to f64
 //!   (one polygon per face; cell data: body id, velocity, grain stress tensor);
 //! - `vtk/NAME_STEP.vtu` and `vtk/NAME_STEP_contacts.vtu`: the same state as VTK XML, one
@@ -187,11 +190,12 @@ pub enum Start {
 }
 
 /// The files a run writes directly in its output directory.
-const RUN_FILES: [&str; 8] = [
+const RUN_FILES: [&str; 9] = [
     "series.csv",
     "bodies.csv",
     "contacts.csv",
     "breakages.csv",
+    "crushing.csv",
     "checkpoint.json",
     "final.json",
     "filter_counts.json",

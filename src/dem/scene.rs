@@ -81,6 +81,9 @@ pub struct Scene {
     pub removed_mass: f64,
     /// Crushing checks that stayed undecided at the precision cap (counted as intact).
     pub undecided: u64,
+    /// The last crushing check (none before the first of this process: a checkpoint does not
+    /// keep it).
+    pub last_check: Option<super::crush::CheckRecord>,
     /// How the certified path resolved the pairs since this scene was made or read.
     pub filter_counts: FilterCounts,
     /// Whether the certified lazy contact runs (`certified_enabled`); otherwise every pair the
@@ -265,6 +268,7 @@ impl Scene {
             pieces: Vec::new(),
             removed_mass: 0.0,
             undecided: 0,
+            last_check: None,
             filter_counts: FilterCounts::default(),
             certified: certified_enabled(),
             plain: plain_baseline().then(Vec::new),
@@ -584,6 +588,7 @@ impl Scene {
     /// and kinetic energy are logged.
     fn apply(&mut self, check: super::crush::Check) {
         self.undecided += check.undecided;
+        self.last_check = Some(check.record);
         for split in check.splits {
             let mut record = split.breakage;
             for (body, piece) in split.pieces {

@@ -2,8 +2,9 @@
 //! ([`super::run`]), the oedometer's preparation and load stages are stages whose drivers set
 //! gravity, friction or the plate's load before each step (`crate::scenario::oedometer`).
 //!
-//! A stage lives in one directory: its CSV tables (the driver's, and `breakages.csv` when the
-//! stage records breakages), VTK snapshots with their `.pvd` collections, `checkpoint.json`
+//! A stage lives in one directory: its CSV tables (the driver's, `breakages.csv` when the
+//! stage records breakages and `crushing.csv`, a row per crushing check, when its scene
+//! crushes), VTK snapshots with their `.pvd` collections, `checkpoint.json`
 //! every `checkpoint_every` steps and `final.json` at the end, all written atomically or
 //! appended row by row. Opened from a checkpoint, the tables are cut back to its step and the
 //! breakages rewritten from it, so the stage goes on to the same bytes as an uninterrupted one.
@@ -93,6 +94,26 @@ pub struct Opened {
 /// Columns of `breakages.csv`.
 pub const BREAKAGES_HEAD: &str =
     "step,time,body,pieces,sigma_e,f_t,parent_volume,piece_volumes,removed_volume,removed_mass\n";
+
+/// Columns of `crushing.csv` (scenes with crushing): one row per crushing check.
+pub const CRUSHING_HEAD: &str = "step,time,checked,undecided,splits,body,sigma_e,f_t\n";
+
+/// The row of `crushing.csv` for a check: step, time, bodies checked, undecided and split, and
+/// the checked body closest to its strength (the largest sigma_e / f_t) with its sigma_e and
+/// f_t (empty without a checked body).
+pub fn crushing_row(scene: &Scene, r: &super::crush::CheckRecord) -> String {
+    let closest = r
+        .closest
+        .map_or(",,".to_string(), |(b, se, ft)| format!("{b},{se:e},{ft:e}"));
+    format!(
+        "{},{:e},{},{},{},{closest}\n",
+        r.step,
+        r.step as f64 * scene.params.dt,
+        r.checked,
+        r.undecided,
+        r.splits
+    )
+}
 
 /// What a stage does around its steps and what it records.
 pub trait Driver {
@@ -209,6 +230,16 @@ impl Stage<'_> {
     pub fn open(&self, scene: &Scene, resumed: bool) -> Result<Opened, RunError> {
         std::fs::create_dir_all(self.dir.join("vtk")).map_err(io(self.dir))?;
         let breakages = self.dir.join("breakages.csv");
+        let crushing = self.dir.join("crushing.csv");
+        let crushes = self.file.scene.crushing.is_some();
+        if crushes && resumed {
+            // Cut back to the checkpoint (a stage begun before the file existed gets the rows
+            // from the checkpoint on).
+            crate::fs::truncate_rows(&crushing, CRUSHING_HEAD, scene.step)
+                .map_err(io(&crushing))?;
+        } else if crushes {
+            write_atomically(&crushing, CRUSHING_HEAD).map_err(io(&crushing))?;
+        }
         if resumed {
             for (name, head) in self.driver.tables() {
                 let p = self.dir.join(name);
@@ -267,6 +298,12 @@ impl Stage<'_> {
             .map(|(name, _)| dir.join(name))
             .collect();
         let (breakages, ckpt) = (dir.join("breakages.csv"), dir.join("checkpoint.json"));
+        let crushing = self
+            .file
+            .scene
+            .crushing
+            .is_some()
+            .then(|| dir.join("crushing.csv"));
         let mut snapshots = Collection::scan(&dir.join("vtk"), scene.step).map_err(io(dir))?;
         let every = self.file.output_every.max(1);
         let ck_every = self.file.checkpoint_every.max(1);
@@ -286,6 +323,11 @@ impl Stage<'_> {
                 .map_err(|e| RunError::Step(self.label.clone(), e))?;
             if self.breakages && scene.breakages.len() > broken {
                 append(&breakages, &breakage_rows(scene, broken))?;
+            }
+            if let (Some(p), Some(r)) = (&crushing, &scene.last_check)
+                && r.step == scene.step
+            {
+                append(p, &crushing_row(scene, r))?;
             }
             let done = driver.done(scene);
             let named = driver.snapshot(scene.step);
