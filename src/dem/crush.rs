@@ -89,15 +89,13 @@ pub struct Split {
     pub pieces: Vec<(Body, PieceRecord)>,
 }
 
-/// What one crushing check decides: the splits, in body order, and the number of undecided
-/// checks (counted as intact); and how close the bodies came to their strengths.
+/// What one crushing check decides: the splits, in body order; and its record: the bodies
+/// checked, the undecided ones (counted as intact), and how close they came to their strengths.
 #[derive(Clone, Debug, Default)]
 pub struct Check {
     /// The bodies that split.
     pub splits: Vec<Split>,
-    /// Checks left undecided at the precision cap.
-    pub undecided: u64,
-    /// What the check found, for `crushing.csv`.
+    /// The check at a glance, for `crushing.csv`.
     pub record: CheckRecord,
 }
 
@@ -181,7 +179,6 @@ pub fn check(
         match a.decision {
             Decision::Intact => continue,
             Decision::Undecided => {
-                out.undecided += 1;
                 out.record.undecided += 1;
                 continue;
             }

@@ -587,7 +587,7 @@ impl Scene {
     /// parent is deactivated and its contact states and hints are dropped, and the removed mass
     /// and kinetic energy are logged.
     fn apply(&mut self, check: super::crush::Check) {
-        self.undecided += check.undecided;
+        self.undecided += check.record.undecided;
         self.last_check = Some(check.record);
         for split in check.splits {
             let mut record = split.breakage;
