@@ -405,6 +405,99 @@ fn picture_draws_scenes_and_refuses_bad_arguments() {
     assert_eq!(std::fs::read(&keep).unwrap(), before);
 }
 
+/// `plot`: columns of CSV files in one PNG, scaled and labelled; bad arguments exit 2 with one
+/// line naming the option, file or column, and an existing picture is kept whole.
+#[test]
+fn plot_draws_columns_and_refuses_bad_arguments() {
+    let dir = scratch("plot");
+    let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+    std::fs::write(
+        &a,
+        "step,displacement,applied_force\n0,0,0\n1,0.001,2e5\n2,0.004,1e6\n",
+    )
+    .unwrap();
+    std::fs::write(&b, "step,displacement,applied_force\n0,0,0\n1,0.003,4e5\n").unwrap();
+    let png = dir.join("load.png");
+    let (sa, sb, sp) = (
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        png.to_str().unwrap(),
+    );
+    let base = [
+        "plot",
+        sa,
+        sb,
+        "--x",
+        "displacement",
+        "--y",
+        "applied_force",
+        "-o",
+        sp,
+    ];
+    let o = run(&base);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let plain = std::fs::read(&png).unwrap();
+    assert_eq!(&plain[1..4], b"PNG");
+    let mut scaled_args = base.to_vec();
+    scaled_args.extend([
+        "--x-scale",
+        "1e3",
+        "--y-scale",
+        "1e-3",
+        "--x-label",
+        "displacement (mm)",
+        "--y-label",
+        "applied load (kN)",
+        "--labels",
+        "first,second",
+        "--title",
+        "load",
+    ]);
+    let o = run(&scaled_args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let scaled = std::fs::read(&png).unwrap();
+    assert_eq!(&scaled[1..4], b"PNG");
+    assert_ne!(scaled, plain, "the scales and labels changed nothing");
+    std::fs::write(
+        dir.join("c.csv"),
+        "step,displacement,applied_force\n0,0,x\n",
+    )
+    .unwrap();
+    let sc = dir.join("c.csv");
+    for (extra, files, field) in [
+        (vec!["--x-scale", "0"], vec![sa], "--x-scale"),
+        (vec!["--y-scale", "nan"], vec![sa], "--y-scale"),
+        (vec!["--y-scale", "inf"], vec![sa], "--y-scale"),
+        (vec!["--labels", "one"], vec![sa, sb], "--labels"),
+        (vec!["--where", "step"], vec![sa], "--where"),
+        (vec!["--where", "nope=1"], vec![sa], "no column \"nope\""),
+        (
+            vec![],
+            vec![sc.to_str().unwrap()],
+            "row 2: column \"applied_force\"",
+        ),
+    ] {
+        let mut all = vec!["plot"];
+        all.extend(files);
+        all.extend(["--x", "displacement", "--y", "applied_force", "-o", sp]);
+        all.extend(extra);
+        let o = run(&all);
+        assert_eq!(o.status.code(), Some(2), "{field}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(field), "{err} lacks {field}");
+        assert_eq!(
+            std::fs::read(&png).unwrap(),
+            scaled,
+            "{field}: the picture changed"
+        );
+    }
+    // A negative scale is a scale: the plot is drawn mirrored.
+    let mut mirrored = base.to_vec();
+    mirrored.extend(["--y-scale", "-1"]);
+    assert!(run(&mirrored).status.success());
+}
+
 /// Off a terminal (stderr is a pipe here) a run writes plain progress lines at the interval of
 /// `POLYORACLE_PROGRESS_SECONDS`, with the stage, the count, the rate and the ETA, and a last
 /// line; `--quiet` and an interval of 0 write none; the result files are the same bytes.

@@ -14,7 +14,9 @@ use std::path::PathBuf;
 /// Plot columns of CSV files (e.g. a run's bodies.csv beside YADE's) as lines in one PNG.
 ///
 /// Example: `polyoracle plot out/bodies.csv golden/yade/scenes/drop.csv --x time --y z
-/// --where body=1 --labels polyoracle,YADE -o drop-z.png`.
+/// --where body=1 --labels polyoracle,YADE -o drop-z.png`. With `--x-scale 1e3 --x-label
+/// "displacement (mm)"` a column in metres is drawn in millimetres (the scales multiply the
+/// values as read, in f64: a picture, not an output to compare).
 #[derive(Args)]
 pub struct Plot {
     /// CSV files with a header row, one series each.
@@ -35,6 +37,28 @@ pub struct Plot {
     /// Chart title (default: the y column).
     #[arg(long)]
     title: Option<String>,
+    /// Multiply the x values by F before drawing (e.g. 1e3 for metres drawn in millimetres).
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    x_scale: f64,
+    /// Multiply the y values by F before drawing.
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 1.0,
+        allow_negative_numbers = true
+    )]
+    y_scale: f64,
+    /// Label of the horizontal axis (default: the x column).
+    #[arg(long, value_name = "TEXT")]
+    x_label: Option<String>,
+    /// Label of the vertical axis (default: the y column).
+    #[arg(long, value_name = "TEXT")]
+    y_label: Option<String>,
     /// Output PNG.
     #[arg(short, long)]
     output: PathBuf,
@@ -53,14 +77,31 @@ impl Plot {
                     })
             })
             .collect::<Result<_, _>>()?;
+        for (flag, f) in [("--x-scale", self.x_scale), ("--y-scale", self.y_scale)] {
+            if !f.is_finite() || f == 0.0 {
+                return Err(Failure::input(format!(
+                    "{flag}: expected a finite nonzero number, got {f}"
+                )));
+            }
+        }
         let labels = labels_for(&self.files, self.labels)?;
         let (x, y) = (&self.x, &self.y);
         let mut series = Vec::new();
         for (f, label) in self.files.iter().zip(labels) {
-            series.push((label, csv_series(f, x, y, &filters).or_input()?));
+            let points = csv_series(f, x, y, &filters).or_input()?;
+            let scaled = points
+                .into_iter()
+                .map(|(a, b)| (a * self.x_scale, b * self.y_scale))
+                .collect();
+            series.push((label, scaled));
         }
         let title = self.title.unwrap_or_else(|| y.clone());
-        png_atomically(&self.output, |p| line_chart(p, &title, x, y, &series)).or_failed()?;
+        let x_label = self.x_label.as_deref().unwrap_or(x);
+        let y_label = self.y_label.as_deref().unwrap_or(y);
+        png_atomically(&self.output, |p| {
+            line_chart(p, &title, x_label, y_label, &series)
+        })
+        .or_failed()?;
         say!("plot written to {}", self.output.display());
         Ok(Status::Done)
     }

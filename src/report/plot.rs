@@ -289,7 +289,13 @@ pub fn csv_series(
             cells
                 .get(i)
                 .and_then(|c| c.parse::<f64>().ok())
-                .ok_or_else(|| at(format!("row {}: column {i} is not a number", n + 2)))
+                .ok_or_else(|| {
+                    at(format!(
+                        "row {}: column {:?} is not a number",
+                        n + 2,
+                        head[i]
+                    ))
+                })
         };
         out.push((num(ix)?, num(iy)?));
     }
