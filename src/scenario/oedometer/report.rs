@@ -13,6 +13,9 @@ use crate::geometry::ConvexPolyhedron;
 use rug::Rational;
 use std::path::{Path, PathBuf};
 
+/// A row of a series CSV: its numeric cells by column.
+type Row = std::collections::BTreeMap<String, f64>;
+
 /// One variant's finished load stage in `out`, by f0.
 fn finished_variants(cfg: &Config, out: &Path) -> Vec<(f64, String, PathBuf)> {
     cfg.f0
@@ -85,26 +88,31 @@ fn pictures(dir: &Path, label: &str) -> Res<()> {
     Ok(())
 }
 
+const DISPLACEMENT_MM: &str = "plate displacement (mm)";
+const LOAD_KN: &str = "applied load (kN)";
+
+/// The points `(x * xs, y * ys)` of the series rows that have both columns.
+fn points(rows: &[Row], x: &str, xs: f64, y: &str, ys: f64) -> Vec<(f64, f64)> {
+    rows.iter()
+        .filter_map(|r| Some((r.get(x)? * xs, r.get(y)? * ys)))
+        .collect()
+}
+
+/// The load-displacement curve of a stage's series: (displacement in mm, applied load in kN).
+fn load_displacement(rows: &[Row]) -> Vec<(f64, f64)> {
+    points(rows, "displacement", 1e3, "applied_force", 1e-3)
+}
+
 /// The report of one load stage run from its file into `out` ([`super::run_load_stage`]):
 /// `load_displacement.png` (its applied load against the plate's displacement), `section.png`
 /// and `view.png` at its three snapshots, titled with the stage's `name`.
 pub fn stage_report(out: &Path, name: &str) -> Res<()> {
     use crate::report::plot::{line_chart, png_atomically};
     let rows = read_rows(&out.join("series.csv"))?;
-    let pts: Vec<(f64, f64)> = rows
-        .iter()
-        .filter_map(|r| Some((r.get("displacement")? * 1e3, r.get("applied_force")? * 1e-3)))
-        .collect();
     let title = format!("oedometer stage {name}: load against displacement");
-    let series = [(name.to_string(), pts)];
+    let series = [(name.to_string(), load_displacement(&rows))];
     png_atomically(&out.join("load_displacement.png"), |q| {
-        line_chart(
-            q,
-            &title,
-            "plate displacement (mm)",
-            "applied load (kN)",
-            &series,
-        )
+        line_chart(q, &title, DISPLACEMENT_MM, LOAD_KN, &series)
     })
     .map_err(OedometerError::Failed)?;
     pictures(out, name)
@@ -141,21 +149,11 @@ pub fn report(cfg: &Config, out: &Path) -> Res<()> {
                 csv.push_str(&format!("{name},{engine},{line}\n"));
             }
             let rows = read_rows(&path)?;
-            let pts = |x: &str, xs: f64, y: &str, ys: f64| -> Vec<(f64, f64)> {
-                rows.iter()
-                    .filter_map(|r| Some((r.get(x)? * xs, r.get(y)? * ys)))
-                    .collect()
-            };
             let label = format!("{engine}, f0 = {mpa} MPa");
-            ld.push((
-                label.clone(),
-                pts("displacement", 1e3, "applied_force", 1e-3),
-            ));
-            br.push((label.clone(), pts("applied_force", 1e-3, "breakages", 1.0)));
-            rm.push((
-                label,
-                pts("applied_force", 1e-3, "removed_volume", density * 1e3),
-            ));
+            ld.push((label.clone(), load_displacement(&rows)));
+            let against_load = |y: &str, ys: f64| points(&rows, "applied_force", 1e-3, y, ys);
+            br.push((label.clone(), against_load("breakages", 1.0)));
+            rm.push((label, against_load("removed_volume", density * 1e3)));
         }
         pictures(dir, &format!("{} {name}", cfg.name))?;
     }
@@ -165,28 +163,28 @@ pub fn report(cfg: &Config, out: &Path) -> Res<()> {
         (
             "load_displacement.png",
             "load against displacement",
-            "plate displacement (mm)",
-            "applied load (kN)",
+            DISPLACEMENT_MM,
+            LOAD_KN,
             &ld,
         ),
         (
             "load_displacement.svg",
             "load against displacement",
-            "plate displacement (mm)",
-            "applied load (kN)",
+            DISPLACEMENT_MM,
+            LOAD_KN,
             &ld,
         ),
         (
             "breakages.png",
             "breakages against load",
-            "applied load (kN)",
+            LOAD_KN,
             "breakages (cumulative)",
             &br,
         ),
         (
             "removed_mass.png",
             "mass removed (fragments below min_volume) against load",
-            "applied load (kN)",
+            LOAD_KN,
             "removed mass (g)",
             &rm,
         ),
