@@ -37,7 +37,7 @@ pub struct Audit {
     /// Report directory (created; files in it are replaced atomically).
     #[arg(short, long)]
     output_dir: PathBuf,
-    /// Also break the errors down by this key of the contacts' `flags` (e.g. `new`).
+    /// Also break the errors down by this key of the contacts' `flags` (e.g. `first_step`).
     #[arg(long, value_name = "FLAG")]
     by: Option<String>,
     /// MPFR precision in bits of our normals and the irrational error measures.

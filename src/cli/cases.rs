@@ -26,7 +26,8 @@ pub struct Eval {
     /// Result file (written atomically); standard output when omitted.
     #[arg(short, long)]
     output: Option<PathBuf>,
-    /// MPFR precision in bits for irrational outputs (principal axes).
+    /// MPFR precision in bits for irrational outputs (principal axes, the shell curve's covariance,
+    /// contact normals and normal forces).
     #[arg(long, default_value_t = 256, value_parser = clap::value_parser!(u32).range(53..=65536))]
     precision: u32,
     /// Instead of results, print `ID<TAB>mean seconds` per case over N evaluations.

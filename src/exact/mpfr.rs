@@ -1,7 +1,7 @@
 //! MPFR working precision: the one documented parameter of every irrational quantity.
 //!
-//! Irrational values (principal axes of inertia now; normals, eigenvectors and square roots in
-//! later layers) are computed with `rug::Float` at a [`Precision`]. Every function that takes a
+//! Irrational values (principal axes of inertia, the shell curve's covariance, contact normals
+//! and normal forces, square roots) are computed with `rug::Float` at a [`Precision`]. Every function that takes a
 //! precision says what is exact, what is rounded, and how the f64 it outputs relates to the exact
 //! value.
 
